@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.16)
+project(sht_tracker CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# The core's hot loops (batched coding, remap) gain ~2x from AVX2/FMA. ON for builds made on the
+# machine that runs them (the set-up script); switch OFF for binaries that move to other CPUs.
+option(SHT_NATIVE "Compile with -march=native" ON)
+option(SHT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(SHT_BUILD_ROS "Build the ROS nodelet, node, messages and rostests" ON)
+
+add_compile_options(-Wall -Wextra -Wno-maybe-uninitialized)
+if(SHT_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(SHT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio ximgproc tracking video)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+
+set(SHT_ROS_COMPONENTS roscpp nodelet cv_bridge image_transport dynamic_reconfigure sensor_msgs
+    geometry_msgs std_msgs std_srvs message_generation)
+if(SHT_BUILD_ROS)
+  find_package(catkin REQUIRED COMPONENTS ${SHT_ROS_COMPONENTS})
+  include(cmake/ros_interfaces.cmake)   # messages, services, dynamic_reconfigure
+  catkin_package(
+    INCLUDE_DIRS include
+    LIBRARIES sht_tracker_core
+    CATKIN_DEPENDS roscpp nodelet cv_bridge image_transport dynamic_reconfigure sensor_msgs
+                   geometry_msgs std_msgs std_srvs message_runtime
+    DEPENDS OpenCV)
+  set(SHT_BIN_DIR ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+else()
+  set(SHT_BIN_DIR ${CMAKE_BINARY_DIR}/bin)
+  enable_testing()
+endif()
+
+# ---- ROS-free core: OpenCV + Eigen only --------------------------------------------------
+add_library(sht_tracker_core
+  src/core/params.cpp
+  src/core/warp.cpp
+  src/core/particle_filter.cpp
+  src/core/incremental_pca.cpp
+  src/core/l2rls.cpp
+  src/core/steerable_pyramid.cpp
+  src/core/saliency.cpp
+  src/core/superpixel_matching.cpp
+  src/core/refinement.cpp
+  src/core/tracker.cpp)
+target_include_directories(sht_tracker_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(sht_tracker_core PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)
+set_target_properties(sht_tracker_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ---- command-line tools --------------------------------------------------------------------
+include(cmake/tools.cmake)
+
+# ---- ROS layer ------------------------------------------------------------------------------
+if(SHT_BUILD_ROS)
+  include(cmake/ros.cmake)
+endif()
+
+# ---- tests ----------------------------------------------------------------------------------
+include(cmake/tests.cmake)

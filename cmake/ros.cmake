@@ -1,0 +1,1 @@
+# The nodelet, the standalone node, launch checks and rostests.

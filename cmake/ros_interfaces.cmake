@@ -1,0 +1,1 @@
+# Messages, services and dynamic_reconfigure options (before catkin_package).

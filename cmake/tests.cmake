@@ -1,0 +1,13 @@
+# Core unit tests (gtest) and sequence tests; rostests are added in ros.cmake.
+find_package(GTest REQUIRED)
+set(SHT_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/test/data)
+
+function(sht_core_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} sht_tools_common GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SHT_TEST_DATA="${SHT_TEST_DATA}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME ${name} COMMAND ${name} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/core/${name}.xml)
+endfunction()
+
+sht_core_test(test_core test/core/test_warp.cpp test/core/test_params.cpp test/core/test_l2rls.cpp)

@@ -1,0 +1,71 @@
+// L2-RLS observation model (Xiao, Lu, Wang, TCSVT 2014): PCA basis U plus square templates B,
+// ridge coding solved through the structure UᵀU = I, BᵀB = 4I, occlusion-aware update.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sht_tracker/incremental_pca.hpp"
+#include "sht_tracker/params.hpp"
+
+namespace sht {
+
+/// Per-particle outputs of L2RlsModel::evaluate, one entry per patch column.
+struct L2RlsScores {
+  Eigen::VectorXf error;            ///< (‖r‖² + δc‖e‖₁) / d, r zeroed on occluded pixels
+  Eigen::VectorXf reconstruction;   ///< ‖r‖² / d (e_v1 of the joint likelihood)
+  Eigen::VectorXf occlusion_ratio;  ///< fraction of pixels with |e| ≥ τ_occ
+  Eigen::VectorXf confidence;       ///< exp(−error / σ_L), in (0, 1]
+};
+
+/// The appearance model. Patches are T·T grey vectors in [0, 1].
+class L2RlsModel {
+ public:
+  /// Starts a model from the first target patch (mean = patch, no basis yet).
+  void init(const Eigen::VectorXf& first_patch, int template_size, const Params& params);
+  bool initialised() const { return dim_ > 0; }
+
+  /// Codes every column of `patches` (d×N) and scores it. `occlusion`, when given, receives
+  /// e = B·a for every pixel (d×N).
+  void evaluate(const Eigen::MatrixXf& patches, const Params& params, L2RlsScores* scores,
+                Eigen::MatrixXf* occlusion = nullptr) const;
+
+  /// Adds the patch of the frame's estimate to the pending batch (occlusion-aware: unchanged
+  /// below occlusion_ratio_add, occluded pixels replaced by the mean up to occlusion_ratio_skip,
+  /// skipped above) and runs the incremental PCA every update_interval patches.
+  /// Returns the occlusion ratio of the patch.
+  double addTrackedPatch(const Eigen::VectorXf& patch, const Params& params);
+
+  /// Direct (unstructured) solve of (DᵀD + λI)⁻¹Dᵀ(y − μ) with D = [U, B]: reference for tests.
+  Eigen::VectorXf solveDirect(const Eigen::VectorXf& patch, double lambda) const;
+  /// The structured solve for one patch, returning [c; a] in the same layout as solveDirect.
+  Eigen::VectorXf solveFast(const Eigen::VectorXf& patch, double lambda) const;
+
+  /// The square-template matrix B (d × (T/2)²), 1 on each 2×2 block.
+  Eigen::MatrixXf squareTemplates() const;
+
+  const Eigen::MatrixXf& basis() const { return basis_; }
+  const Eigen::VectorXf& mean() const { return mean_; }
+  const IncrementalPca& pca() const { return pca_; }
+  int templateSize() const { return side_; }
+  int pendingPatches() const { return static_cast<int>(pending_.size()); }
+
+ private:
+  void refreshDictionary();
+  // ((1+λ)I − WᵀW/(4+λ))⁻¹, the k×k Schur complement left after eliminating a.
+  Eigen::MatrixXf schurInverse(double lambda) const;
+  // Block sums Bᵀ·X of the columns of X (d × N) into (T/2)² × N.
+  void blockSums(const Eigen::MatrixXf& x, Eigen::MatrixXf* out) const;
+
+  IncrementalPca pca_;
+  int side_ = 0;
+  int dim_ = 0;
+  int blocks_ = 0;
+  Eigen::MatrixXf basis_;      // U, d×k (float copy of the PCA basis)
+  Eigen::VectorXf mean_;       // μ
+  Eigen::MatrixXf w_;          // W = BᵀU, blocks×k
+  std::vector<Eigen::VectorXf> pending_;
+};
+
+}  // namespace sht

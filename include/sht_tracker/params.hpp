@@ -1,0 +1,108 @@
+// Every parameter of the SHT tracker, with the paper's defaults, a name table for
+// command lines / YAML / dynamic_reconfigure, and validation that names the value and its limit.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace sht {
+
+/// How superpixel HSV matching segments the Ns candidate patches.
+enum class SuperpixelMode : int {
+  kPerPatch = 0,  ///< SLIC on each candidate's warped colour patch (the paper's way).
+  kUnion = 1,     ///< SLIC once on the (resized) union of the candidates, then intersect.
+};
+
+/// All tunable values. One instance serves every sequence: no per-sequence tuning.
+struct Params {
+  // ---- particle filter (paper §II, IVT motion model) --------------------------------------
+  int num_particles = 600;        ///< particles drawn around the centre each frame
+  int template_size = 32;         ///< side of the canonical template grid (even: 2x2 square templates)
+  double sigma_x = 4.0;           ///< random-walk std. dev. of cx, pixels
+  double sigma_y = 4.0;           ///< random-walk std. dev. of cy, pixels
+  double sigma_rotation = 0.02;   ///< std. dev. of θ, radians
+  double sigma_scale = 0.02;      ///< std. dev. of log(s) (relative scale change)
+  double sigma_aspect = 0.005;    ///< std. dev. of log(a) (relative aspect change)
+  double sigma_skew = 0.001;      ///< std. dev. of φ, radians
+  int seed = 1;                   ///< seed of the particle generator (same seed, same output)
+
+  // ---- L2-RLS observation model (Xiao et al. 2014) ----------------------------------------
+  int max_basis = 16;                ///< PCA basis vectors kept
+  int update_interval = 5;           ///< patches per incremental-PCA batch
+  double forgetting_factor = 0.95;   ///< IVT "ff" applied to the old subspace at each batch
+  double lambda = 5e-6;              ///< ridge weight of the coding (both PCA and square coefficients)
+  double occlusion_threshold = 0.05; ///< τ_occ: |e| at or above this marks a pixel occluded
+  double occlusion_penalty = 1.0;    ///< δc: weight of ‖e‖₁ in the likelihood
+  double likelihood_scale = 0.05;    ///< σ_L: per-pixel error that divides the exponent (calibration)
+  double occlusion_ratio_add = 0.1;  ///< below: patch enters the PCA update unchanged
+  double occlusion_ratio_skip = 0.6; ///< above: patch is left out of the PCA update
+
+  // ---- saliency-guided global search (paper §III, §IV) ------------------------------------
+  bool use_global_search = true;     ///< false = the paper's NSGS ablation
+  int saliency_size = 200;           ///< side of the resized frame the 19 maps are computed on
+  double saliency_lambda = 0.05;     ///< λS of the ridge regression for w_S
+  double distance_penalty = 2.0;     ///< δs of the distance prior exp(-δs·Dis/maxDis)
+  double binarize_threshold = 0.5;   ///< δb relative to the map's maximum
+  int min_region_area = 20;          ///< σs, pixels of the 200x200 map
+  int max_candidates = 8;            ///< at most this many regions (largest first) become candidates
+  double tau_low = 0.3;              ///< τc: below, local search around the last estimate
+  double tau_high = 0.6;             ///< τ̄c: above, accept the candidate and skip local search
+  double tau_weight = 0.45;          ///< τcw: above, re-learn w_S (τc < τcw < τ̄c)
+
+  // ---- superpixel HSV matching and joint likelihood (paper §V-A) --------------------------
+  bool use_superpixel_matching = true;  ///< false = the paper's NSM ablation
+  int num_superpixel_candidates = 70;   ///< Ns
+  int num_superpixels = 16;             ///< N_h, SLIC regions wanted per patch
+  int slic_iterations = 5;              ///< SLIC iterations
+  int superpixel_mode = static_cast<int>(SuperpixelMode::kPerPatch);  ///< see SuperpixelMode
+  int superpixel_patch_size = 32;       ///< side of the warped colour patch SLIC runs on
+  double histogram_sharpness = 10.0;    ///< k_o of eq. (hisbin)
+  double histogram_error_offset = 1.0;  ///< k_h of e_h = 1/(k_h + L_h)
+  double template_rate = 0.95;          ///< γ of the H_t update
+  double appearance_weight = 0.5;       ///< μ1 (μ2 = 1 − μ1)
+
+  // ---- linear refinement search (paper §V-B) ----------------------------------------------
+  bool use_refinement = true;     ///< false = the paper's NLRS ablation (MAP)
+  int num_refine = 5;             ///< Nl
+  double refine_kappa = 0.005;    ///< κ
+  double refine_ridge = 1e-6;     ///< added to MᵀM (relative to its trace) against singularity
+  int refine_max_iterations = 20; ///< iteration cap
+  double refine_tolerance = 1e-6; ///< stop when ‖α(i+1) − α(i)‖∞ is below
+
+  // ---- reported status ---------------------------------------------------------------------
+  double low_confidence_threshold = 0.35;  ///< confidence below: status kLowConfidence
+  double lost_threshold = 0.15;            ///< confidence below: status kLost
+
+  /// Every problem found, one message per bad value naming it and its allowed range.
+  std::vector<std::string> validate() const;
+  /// True when validate() finds nothing.
+  bool valid() const { return validate().empty(); }
+
+  /// Set one parameter from text ("600", "0.5", "true"). Returns false and fills *error on an
+  /// unknown name or unparsable value (range is checked by validate()).
+  bool set(const std::string& name, const std::string& value, std::string* error);
+  /// Current value of a parameter as text; empty if the name is unknown.
+  std::string get(const std::string& name) const;
+};
+
+/// Kind of a parameter in the table.
+enum class ParamType { kBool, kInt, kDouble };
+
+/// One row of the parameter table (drives --set, YAML files, dynamic_reconfigure and docs).
+struct ParamInfo {
+  std::string name;
+  ParamType type;
+  double min_value;
+  double max_value;
+  std::string stage;        ///< particle_filter, l2rls, global_search, superpixel, refinement, status
+  bool needs_reinit;        ///< true: a change applies at the next init only
+  std::string description;
+  std::function<double(const Params&)> read;
+  std::function<void(Params&, double)> write;
+};
+
+/// The table of all parameters, in declaration order.
+const std::vector<ParamInfo>& paramTable();
+
+}  // namespace sht

@@ -1,0 +1,18 @@
+// Random-walk motion model of the affine particle filter (paper §II).
+#pragma once
+
+#include <random>
+#include <vector>
+
+#include "sht_tracker/params.hpp"
+#include "sht_tracker/types.hpp"
+
+namespace sht {
+
+/// Draws params.num_particles states x = centre + N(0, diag(σ²)); scale and aspect move
+/// multiplicatively (log-normal), the others additively. The first particle is the centre
+/// itself, so the previous estimate is always among the hypotheses.
+std::vector<AffineState> drawParticles(const AffineState& centre, const Params& params,
+                                       std::mt19937_64* rng);
+
+}  // namespace sht

@@ -1,0 +1,82 @@
+// The SHT tracker facade (paper Algorithm 2): owns the stages and runs them on each frame.
+#pragma once
+
+#include <random>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "sht_tracker/l2rls.hpp"
+#include "sht_tracker/params.hpp"
+#include "sht_tracker/saliency.hpp"
+#include "sht_tracker/superpixel_matching.hpp"
+#include "sht_tracker/types.hpp"
+
+namespace sht {
+
+/// Saliency-guided hierarchical tracker.
+///
+/// Input frames are CV_8UC1 (grey), CV_8UC3 (BGR) or CV_8UC4 (BGRA); CV_16U frames are scaled
+/// to 8 bits. Anything else, an empty frame or a frame whose size differs from the init frame
+/// is rejected: the result has ok = false and an error naming the value and the limit. A size
+/// change also stops tracking (status kNoTarget) since the box no longer refers to the image.
+///
+/// Same parameters (including seed) and same frames give the same results.
+class Tracker {
+ public:
+  explicit Tracker(const Params& params = Params());
+
+  /// Replaces the parameters after validating them (false and *error on a bad set, the old set
+  /// stays). Values marked needs_reinit in paramTable() take effect at the next init.
+  bool setParams(const Params& params, std::string* error = nullptr);
+  /// Parameters in force now (those awaiting a re-init are in pendingParams()).
+  const Params& params() const { return active_; }
+  const Params& pendingParams() const { return pending_; }
+
+  /// Starts tracking the axis-aligned box (x, y, w, h; 0-based top-left) in `image`.
+  TrackResult init(const cv::Mat& image, const cv::Rect2d& box);
+  /// Starts tracking from an affine state (a rotated or skewed quadrilateral).
+  TrackResult init(const cv::Mat& image, const AffineState& state);
+  /// Tracks one frame.
+  TrackResult update(const cv::Mat& image);
+  /// Stops tracking; update() then returns status kNoTarget until the next init.
+  void stop();
+
+  bool tracking() const { return initialised_; }
+  const AffineState& state() const { return state_; }
+  cv::Size frameSize() const { return frame_size_; }
+
+  /// Display helpers for the last frame (empty until computed).
+  const cv::Mat& saliencyMap() const { return saliency_.saliencyMap(); }
+  const cv::Mat& binarySaliencyMap() const { return saliency_.binaryMap(); }
+  const cv::Mat& superpixelImage() const { return matcher_.lastSegmentation(); }
+  const SaliencySearch& saliency() const { return saliency_; }
+  const L2RlsModel& appearance() const { return model_; }
+
+ private:
+  // Converts an accepted frame to grey float [0,1] (grey_) and BGR 8-bit (bgr_); false + error.
+  bool prepareFrame(const cv::Mat& image, std::string* error);
+  // Clamps a state to the frame so that a drifting estimate stays a valid warp.
+  AffineState clampToFrame(const AffineState& s) const;
+  // Local search (paper §V) around `centre`; fills best-histogram for the H_t update.
+  AffineState localSearch(const AffineState& centre, TrackResult* result,
+                          Eigen::VectorXf* best_histogram);
+  void fillResult(const AffineState& estimate, TrackResult* result) const;
+
+  Params active_;
+  Params pending_;
+  std::mt19937_64 rng_;
+  L2RlsModel model_;
+  SaliencySearch saliency_;
+  SuperpixelMatcher matcher_;
+  bool initialised_ = false;
+  AffineState state_;
+  cv::Size frame_size_;
+  TrackStatus last_status_ = TrackStatus::kNoTarget;
+  cv::Mat grey_;  // CV_32F in [0, 1]
+  cv::Mat bgr_;   // CV_8UC3
+  cv::Mat grey8_; // CV_8UC1 (for the saliency maps of grey frames)
+  bool colour_ = false;
+};
+
+}  // namespace sht

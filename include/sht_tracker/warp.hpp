@@ -1,0 +1,40 @@
+// Affine warping: state <-> 2x3 matrix <-> corners, and batched bilinear patch sampling.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "sht_tracker/types.hpp"
+
+namespace sht {
+
+/// 2x3 matrix mapping template coordinates (u, v), centred at 0, to image coordinates.
+cv::Matx23d stateToMatrix(const AffineState& state);
+
+/// Inverse of stateToMatrix. The decomposition is made unique by keeping the skew in
+/// (−π/4, π/4] and the rotation in (−π, π]. Returns false for a singular or reflecting matrix.
+bool matrixToState(const cv::Matx23d& matrix, AffineState* state);
+
+/// State of an axis-aligned box (x, y, w, h; top-left, 0-based) for a template of side T.
+AffineState boxToState(const cv::Rect2d& box, int template_size);
+
+/// Corners of the warped template (TL, TR, BR, BL) of side T.
+std::array<cv::Point2d, 4> stateCorners(const AffineState& state, int template_size);
+
+/// Axis-aligned box with the state's centre and its rotation-free size (s·T × s·a·T).
+cv::Rect2d stateBox(const AffineState& state, int template_size);
+
+/// Bilinear samples of a single-channel CV_32F image at the T×T grid of each state, one column
+/// per state (column-major T·T vector, row by row of the patch). Out-of-image samples replicate
+/// the border. Uses one cv::remap call for the whole batch.
+void samplePatches(const cv::Mat& grey, const std::vector<AffineState>& states, int template_size,
+                   Eigen::MatrixXf* patches);
+
+/// Colour patches (CV_8UC3, T×T each, stacked vertically into one image) for the states.
+void sampleColourPatches(const cv::Mat& bgr, const std::vector<AffineState>& states,
+                         int patch_size, cv::Mat* stacked);
+
+}  // namespace sht

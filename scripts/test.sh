@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, runs every test (core gtests, sequence tests, rostests) and
+# ends with the line "N passed, N failed". Exit status 0 only when nothing failed.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build_dir="${BUILD_DIR:-$here/build}"
+"$here/scripts/setup.sh"
+
+rm -rf "$build_dir/test_results"
+mkdir -p "$build_dir/test_results"
+echo "test: core and sequence tests (ctest)"
+(cd "$build_dir" && ctest --output-on-failure -j1 >"$build_dir/ctest.log" 2>&1) || true
+grep -E "tests passed|Failed|\*\*\*" "$build_dir/ctest.log" || true
+
+if [ -f "$build_dir/devel/setup.bash" ] && grep -q "run_tests_sht_tracker_rostest" "$build_dir/Makefile" 2>/dev/null; then
+  echo "test: rostests"
+  set +u
+  # shellcheck disable=SC1091
+  source "$build_dir/devel/setup.bash"
+  set -u
+  export ROS_PACKAGE_PATH="$here:${ROS_PACKAGE_PATH:-}"
+  export ROS_HOME="$build_dir/ros_home" ROS_LOG_DIR="$build_dir/ros_home/log"
+  make -C "$build_dir" run_tests_sht_tracker_rostest >"$build_dir/rostest.log" 2>&1 || true
+fi
+
+/usr/bin/python3 "$here/scripts/summarize_tests.py" "$build_dir/test_results"

@@ -1,0 +1,183 @@
+#include "sht_tracker/l2rls.hpp"
+
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+namespace sht {
+
+void L2RlsModel::init(const Eigen::VectorXf& first_patch, int template_size,
+                      const Params& params) {
+  (void)params;
+  side_ = template_size;
+  dim_ = template_size * template_size;
+  blocks_ = (template_size / 2) * (template_size / 2);
+  pca_.reset(first_patch.cast<double>(), 1.0);
+  pending_.clear();
+  refreshDictionary();
+}
+
+void L2RlsModel::refreshDictionary() {
+  basis_ = pca_.basis().cast<float>();
+  mean_ = pca_.mean().cast<float>();
+  blockSums(basis_, &w_);
+}
+
+Eigen::MatrixXf L2RlsModel::schurInverse(double lambda) const {
+  const int k = static_cast<int>(basis_.cols());
+  Eigen::MatrixXd s = (1.0 + lambda) * Eigen::MatrixXd::Identity(k, k) -
+                      (w_.transpose() * w_).cast<double>() / (4.0 + lambda);
+  return s.ldlt().solve(Eigen::MatrixXd::Identity(k, k)).cast<float>();
+}
+
+void L2RlsModel::blockSums(const Eigen::MatrixXf& x, Eigen::MatrixXf* out) const {
+  const int half = side_ / 2;
+  out->resize(blocks_, x.cols());
+  for (int n = 0; n < x.cols(); ++n) {
+    const float* col = x.col(n).data();
+    float* o = out->col(n).data();
+    for (int bi = 0; bi < half; ++bi) {
+      const float* r0 = col + (2 * bi) * side_;
+      const float* r1 = r0 + side_;
+      for (int bj = 0; bj < half; ++bj) {
+        o[bi * half + bj] = r0[2 * bj] + r0[2 * bj + 1] + r1[2 * bj] + r1[2 * bj + 1];
+      }
+    }
+  }
+}
+
+Eigen::MatrixXf L2RlsModel::squareTemplates() const {
+  const int half = side_ / 2;
+  Eigen::MatrixXf b = Eigen::MatrixXf::Zero(dim_, blocks_);
+  for (int i = 0; i < side_; ++i) {
+    for (int j = 0; j < side_; ++j) b(i * side_ + j, (i / 2) * half + j / 2) = 1.0f;
+  }
+  return b;
+}
+
+void L2RlsModel::evaluate(const Eigen::MatrixXf& patches, const Params& params,
+                          L2RlsScores* scores, Eigen::MatrixXf* occlusion) const {
+  const int n = static_cast<int>(patches.cols());
+  const int k = static_cast<int>(basis_.cols());
+  const int half = side_ / 2;
+  const float lam = static_cast<float>(params.lambda);
+  const float inv4 = 1.0f / (4.0f + lam);
+
+  // Centred patches y − μ.
+  Eigen::MatrixXf centred = patches.colwise() - mean_;
+  Eigen::MatrixXf bty;
+  blockSums(centred, &bty);  // Bᵀ(y − μ)
+
+  // Normal equations [(1+λ)I  Wᵀ; W  (4+λ)I][c; a] = [Uᵀy; Bᵀy]; eliminate a:
+  // c = S⁻¹(Uᵀy − WᵀBᵀy/(4+λ)),  a = (Bᵀy − W c)/(4+λ).
+  Eigen::MatrixXf coef_a;
+  Eigen::MatrixXf recon;  // U c, d×N
+  if (k > 0) {
+    const Eigen::MatrixXf sinv = schurInverse(params.lambda);
+    Eigen::MatrixXf rhs = basis_.transpose() * centred;
+    rhs.noalias() -= (w_.transpose() * bty) * inv4;
+    const Eigen::MatrixXf c = sinv * rhs;
+    coef_a = (bty - w_ * c) * inv4;
+    recon.noalias() = basis_ * c;
+  } else {
+    coef_a = bty * inv4;
+  }
+
+  scores->error.resize(n);
+  scores->reconstruction.resize(n);
+  scores->occlusion_ratio.resize(n);
+  scores->confidence.resize(n);
+  if (occlusion) occlusion->resize(dim_, n);
+  const float tau = static_cast<float>(params.occlusion_threshold);
+  const double inv_d = 1.0 / dim_;
+  for (int p = 0; p < n; ++p) {
+    const float* y = centred.col(p).data();
+    const float* u = k > 0 ? recon.col(p).data() : nullptr;
+    const float* a = coef_a.col(p).data();
+    double r2 = 0.0;
+    double e1 = 0.0;
+    int occluded = 0;
+    for (int i = 0; i < side_; ++i) {
+      const float* arow = a + (i / 2) * half;
+      for (int j = 0; j < side_; ++j) {
+        const int idx = i * side_ + j;
+        const float e = arow[j / 2];
+        const float fitted = u ? u[idx] + e : e;
+        const float r = y[idx] - fitted;
+        const float ae = std::fabs(e);
+        if (ae >= tau) {
+          ++occluded;  // residual zeroed where the square templates claim the pixel
+        } else {
+          r2 += static_cast<double>(r) * r;
+        }
+        e1 += ae;
+        if (occlusion) (*occlusion)(idx, p) = e;
+      }
+    }
+    const double err = (r2 + params.occlusion_penalty * e1) * inv_d;
+    scores->error(p) = static_cast<float>(err);
+    scores->reconstruction(p) = static_cast<float>(r2 * inv_d);
+    scores->occlusion_ratio(p) = static_cast<float>(occluded * inv_d);
+    scores->confidence(p) = static_cast<float>(std::exp(-err / params.likelihood_scale));
+  }
+}
+
+double L2RlsModel::addTrackedPatch(const Eigen::VectorXf& patch, const Params& params) {
+  L2RlsScores s;
+  Eigen::MatrixXf e;
+  evaluate(patch, params, &s, &e);
+  const double ratio = s.occlusion_ratio(0);
+  if (ratio <= params.occlusion_ratio_skip) {
+    Eigen::VectorXf clean = patch;
+    if (ratio >= params.occlusion_ratio_add) {
+      // Partly occluded: the occluded pixels take the mean's value before the update.
+      const float tau = static_cast<float>(params.occlusion_threshold);
+      for (int i = 0; i < dim_; ++i) {
+        if (std::fabs(e(i, 0)) >= tau) clean(i) = mean_(i);
+      }
+    }
+    pending_.push_back(clean);
+  }
+  if (static_cast<int>(pending_.size()) >= params.update_interval) {
+    Eigen::MatrixXd batch(dim_, static_cast<int>(pending_.size()));
+    for (size_t i = 0; i < pending_.size(); ++i) {
+      batch.col(static_cast<int>(i)) = pending_[i].cast<double>();
+    }
+    pca_.update(batch, params.forgetting_factor, params.max_basis);
+    pending_.clear();
+    refreshDictionary();
+  }
+  return ratio;
+}
+
+Eigen::VectorXf L2RlsModel::solveDirect(const Eigen::VectorXf& patch, double lambda) const {
+  const int k = static_cast<int>(basis_.cols());
+  Eigen::MatrixXd d(dim_, k + blocks_);
+  d.leftCols(k) = basis_.cast<double>();
+  d.rightCols(blocks_) = squareTemplates().cast<double>();
+  const Eigen::VectorXd y = (patch - mean_).cast<double>();
+  const Eigen::MatrixXd a =
+      d.transpose() * d + lambda * Eigen::MatrixXd::Identity(k + blocks_, k + blocks_);
+  return a.ldlt().solve(d.transpose() * y).cast<float>();
+}
+
+Eigen::VectorXf L2RlsModel::solveFast(const Eigen::VectorXf& patch, double lambda) const {
+  const int k = static_cast<int>(basis_.cols());
+  const float inv4 = static_cast<float>(1.0 / (4.0 + lambda));
+  const Eigen::MatrixXf centred = patch - mean_;
+  Eigen::MatrixXf bty;
+  blockSums(centred, &bty);
+  Eigen::VectorXf out(k + blocks_);
+  if (k > 0) {
+    const Eigen::VectorXf c =
+        schurInverse(lambda) * (basis_.transpose() * centred - w_.transpose() * bty * inv4);
+    out.head(k) = c;
+    out.tail(blocks_) = (bty - w_ * c) * inv4;
+  } else {
+    out = bty * inv4;
+  }
+  return out;
+}
+
+}  // namespace sht

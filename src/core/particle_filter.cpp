@@ -1,0 +1,23 @@
+#include "sht_tracker/particle_filter.hpp"
+
+#include <cmath>
+
+namespace sht {
+
+std::vector<AffineState> drawParticles(const AffineState& centre, const Params& params,
+                                       std::mt19937_64* rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<AffineState> particles(static_cast<size_t>(params.num_particles), centre);
+  for (size_t i = 1; i < particles.size(); ++i) {
+    AffineState& p = particles[i];
+    p.cx += params.sigma_x * normal(*rng);
+    p.cy += params.sigma_y * normal(*rng);
+    p.rotation += params.sigma_rotation * normal(*rng);
+    p.scale *= std::exp(params.sigma_scale * normal(*rng));
+    p.aspect *= std::exp(params.sigma_aspect * normal(*rng));
+    p.skew += params.sigma_skew * normal(*rng);
+  }
+  return particles;
+}
+
+}  // namespace sht

@@ -1,0 +1,417 @@
+#include "sht_tracker/tracker.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "sht_tracker/particle_filter.hpp"
+#include "sht_tracker/refinement.hpp"
+#include "sht_tracker/warp.hpp"
+
+namespace sht {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+bool finiteState(const AffineState& s) {
+  return std::isfinite(s.cx) && std::isfinite(s.cy) && std::isfinite(s.rotation) &&
+         std::isfinite(s.scale) && std::isfinite(s.aspect) && std::isfinite(s.skew);
+}
+
+// Indices of the `count` smallest values, smallest first (ties by index: deterministic).
+std::vector<int> smallestIndices(const Eigen::VectorXf& values, int count) {
+  std::vector<int> idx(static_cast<size_t>(values.size()));
+  std::iota(idx.begin(), idx.end(), 0);
+  count = std::min<int>(count, static_cast<int>(idx.size()));
+  std::partial_sort(idx.begin(), idx.begin() + count, idx.end(), [&](int a, int b) {
+    return values(a) < values(b) || (values(a) == values(b) && a < b);
+  });
+  idx.resize(static_cast<size_t>(count));
+  return idx;
+}
+
+}  // namespace
+
+Tracker::Tracker(const Params& params) : active_(params), pending_(params) {
+  rng_.seed(static_cast<uint64_t>(active_.seed));
+}
+
+bool Tracker::setParams(const Params& params, std::string* error) {
+  const std::vector<std::string> errors = params.validate();
+  if (!errors.empty()) {
+    if (error) {
+      std::ostringstream os;
+      for (size_t i = 0; i < errors.size(); ++i) os << (i ? "; " : "") << errors[i];
+      *error = os.str();
+    }
+    return false;
+  }
+  pending_ = params;
+  if (!initialised_) {
+    active_ = params;
+    return true;
+  }
+  // Live update: everything except the values that shape the model, which wait for init.
+  Params next = params;
+  for (const ParamInfo& info : paramTable()) {
+    if (info.needs_reinit) info.write(next, info.read(active_));
+  }
+  active_ = next;
+  return true;
+}
+
+bool Tracker::prepareFrame(const cv::Mat& image, std::string* error) {
+  if (image.empty() || image.rows <= 0 || image.cols <= 0) {
+    *error = "empty image";
+    return false;
+  }
+  if (image.dims != 2) {
+    *error = "image has " + std::to_string(image.dims) + " dimensions, expected 2";
+    return false;
+  }
+  if (image.rows < 8 || image.cols < 8 || image.rows > 16384 || image.cols > 16384) {
+    std::ostringstream os;
+    os << "image size " << image.cols << "x" << image.rows
+       << " is outside the supported range 8x8 .. 16384x16384";
+    *error = os.str();
+    return false;
+  }
+  const int depth = image.depth();
+  const int channels = image.channels();
+  if (depth != CV_8U && depth != CV_16U) {
+    *error = "image depth " + std::to_string(depth) + " is not supported (8-bit or 16-bit)";
+    return false;
+  }
+  if (channels != 1 && channels != 3 && channels != 4) {
+    *error = "image has " + std::to_string(channels) + " channels, expected 1, 3 or 4";
+    return false;
+  }
+  cv::Mat eight;
+  if (depth == CV_16U) {
+    image.convertTo(eight, CV_8U, 1.0 / 257.0);
+  } else {
+    eight = image;
+  }
+  colour_ = channels != 1;
+  if (channels == 1) {
+    grey8_ = eight;
+    cv::cvtColor(eight, bgr_, cv::COLOR_GRAY2BGR);
+    eight.convertTo(grey_, CV_32F, 1.0 / 255.0);
+  } else {
+    if (channels == 4) {
+      cv::cvtColor(eight, bgr_, cv::COLOR_BGRA2BGR);
+    } else {
+      bgr_ = eight;
+    }
+    cv::Mat g;
+    cv::cvtColor(bgr_, g, cv::COLOR_BGR2GRAY);
+    g.convertTo(grey_, CV_32F, 1.0 / 255.0);
+  }
+  return true;
+}
+
+AffineState Tracker::clampToFrame(const AffineState& s) const {
+  AffineState c = s;
+  c.cx = std::min(std::max(c.cx, 0.0), frame_size_.width - 1.0);
+  c.cy = std::min(std::max(c.cy, 0.0), frame_size_.height - 1.0);
+  const double t = active_.template_size;
+  const double max_side = 2.0 * std::max(frame_size_.width, frame_size_.height);
+  c.scale = std::min(std::max(c.scale, 2.0 / t), max_side / t);
+  c.aspect = std::min(std::max(c.aspect, 0.05), 20.0);
+  c.skew = std::min(std::max(c.skew, -0.7), 0.7);
+  return c;
+}
+
+void Tracker::fillResult(const AffineState& estimate, TrackResult* result) const {
+  result->state = estimate;
+  result->corners = stateCorners(estimate, active_.template_size);
+  result->box = stateBox(estimate, active_.template_size);
+}
+
+TrackResult Tracker::init(const cv::Mat& image, const cv::Rect2d& box) {
+  if (!(std::isfinite(box.x) && std::isfinite(box.y) && std::isfinite(box.width) &&
+        std::isfinite(box.height))) {
+    TrackResult r;
+    r.error = "init box has a non-finite value";
+    return r;
+  }
+  if (box.width < 2.0 || box.height < 2.0) {
+    TrackResult r;
+    std::ostringstream os;
+    os << "init box " << box.width << "x" << box.height << " is smaller than the minimum 2x2";
+    r.error = os.str();
+    return r;
+  }
+  return init(image, boxToState(box, pending_.template_size));
+}
+
+TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
+  TrackResult result;
+  const auto t0 = Clock::now();
+  std::string error;
+  if (!prepareFrame(image, &error)) {
+    result.error = error;
+    return result;
+  }
+  if (!finiteState(state) || state.scale <= 0.0 || state.aspect <= 0.0) {
+    result.error = "init state has a non-finite or non-positive value";
+    return result;
+  }
+  const cv::Size size = image.size();
+  const double t = pending_.template_size;
+  const cv::Rect2d box = stateBox(state, pending_.template_size);
+  const cv::Rect2d frame(0, 0, size.width, size.height);
+  const double inter = (box & frame).area();
+  if (inter < 0.5 * box.area()) {
+    std::ostringstream os;
+    os << "init box (" << box.x << ", " << box.y << ", " << box.width << ", " << box.height
+       << ") lies less than half inside the " << size.width << "x" << size.height << " image";
+    result.error = os.str();
+    return result;
+  }
+  if (state.scale * t < 2.0 || state.scale * state.aspect * t < 2.0 ||
+      box.width > 4.0 * size.width || box.height > 4.0 * size.height) {
+    std::ostringstream os;
+    os << "init box size " << box.width << "x" << box.height
+       << " is outside 2x2 .. 4x the image size";
+    result.error = os.str();
+    return result;
+  }
+
+  active_ = pending_;
+  rng_.seed(static_cast<uint64_t>(active_.seed));
+  frame_size_ = size;
+  state_ = state;
+
+  Eigen::MatrixXf patch;
+  samplePatches(grey_, {state_}, active_.template_size, &patch);
+  model_.init(patch.col(0), active_.template_size, active_);
+  matcher_ = SuperpixelMatcher();
+  if (active_.use_superpixel_matching) matcher_.init(bgr_, state_, active_);
+  saliency_ = SaliencySearch();
+  if (active_.use_global_search) {
+    const auto ts = Clock::now();
+    saliency_.computeFeatures(colour_ ? bgr_ : grey8_, active_);
+    saliency_.learnWeights(state_, active_.template_size, frame_size_, active_);
+    result.timings_ms["saliency_update"] = msSince(ts);
+    result.saliency_weights_updated = true;
+  }
+  initialised_ = true;
+  last_status_ = TrackStatus::kTracking;
+
+  L2RlsScores scores;
+  model_.evaluate(patch, active_, &scores);
+  result.ok = true;
+  result.status = TrackStatus::kTracking;
+  result.confidence = scores.confidence(0);
+  fillResult(state_, &result);
+  result.timings_ms["total"] = msSince(t0);
+  return result;
+}
+
+void Tracker::stop() {
+  initialised_ = false;
+  last_status_ = TrackStatus::kNoTarget;
+}
+
+AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
+                                 Eigen::VectorXf* best_histogram) {
+  const Params& p = active_;
+  auto t0 = Clock::now();
+  std::vector<AffineState> particles = drawParticles(centre, p, &rng_);
+  for (AffineState& s : particles) s = clampToFrame(s);
+  Eigen::MatrixXf patches;
+  samplePatches(grey_, particles, p.template_size, &patches);
+  L2RlsScores scores;
+  model_.evaluate(patches, p, &scores);
+  result->timings_ms["l2rls"] += msSince(t0);
+
+  // Rank by L2-RLS; with superpixel matching, re-rank the Ns best by the joint likelihood.
+  std::vector<int> order;
+  Eigen::VectorXf likelihood;
+  if (p.use_superpixel_matching && matcher_.initialised()) {
+    t0 = Clock::now();
+    order = smallestIndices(scores.error, p.num_superpixel_candidates);
+    std::vector<AffineState> chosen;
+    Eigen::VectorXf e1(static_cast<int>(order.size()));
+    for (size_t i = 0; i < order.size(); ++i) {
+      chosen.push_back(particles[static_cast<size_t>(order[i])]);
+      e1(static_cast<int>(i)) = scores.error(order[i]);
+    }
+    Eigen::MatrixXf histograms;
+    Eigen::VectorXf e2;
+    matcher_.score(bgr_, chosen, p, &histograms, &e2);
+    const Eigen::VectorXf joint = jointLikelihood(e1, e2, p.appearance_weight);
+    // Sort the chosen by decreasing joint likelihood.
+    const std::vector<int> by_joint = smallestIndices(-joint, static_cast<int>(order.size()));
+    std::vector<int> reordered;
+    likelihood.resize(static_cast<int>(order.size()));
+    for (size_t i = 0; i < by_joint.size(); ++i) {
+      reordered.push_back(order[static_cast<size_t>(by_joint[i])]);
+      likelihood(static_cast<int>(i)) = joint(by_joint[i]);
+    }
+    *best_histogram = histograms.col(by_joint[0]);
+    order = reordered;
+    result->timings_ms["superpixel"] += msSince(t0);
+  } else {
+    const int keep = std::max(p.num_refine, 1);
+    order = smallestIndices(scores.error, keep);
+    likelihood.resize(static_cast<int>(order.size()));
+    for (size_t i = 0; i < order.size(); ++i) {
+      likelihood(static_cast<int>(i)) = scores.confidence(order[i]);
+    }
+  }
+
+  AffineState estimate = particles[static_cast<size_t>(order[0])];
+  if (p.use_refinement && model_.basis().cols() > 0 && p.num_refine > 1 && order.size() > 1) {
+    t0 = Clock::now();
+    const int nl = std::min<int>(p.num_refine, static_cast<int>(order.size()));
+    Eigen::MatrixXd m(patches.rows(), nl);
+    std::vector<AffineState> states;
+    Eigen::VectorXd alpha0(nl);
+    for (int i = 0; i < nl; ++i) {
+      m.col(i) = (patches.col(order[static_cast<size_t>(i)]) - model_.mean()).cast<double>();
+      states.push_back(particles[static_cast<size_t>(order[static_cast<size_t>(i)])]);
+      alpha0(i) = std::max(1e-12, static_cast<double>(likelihood(i)));
+    }
+    const RefinementResult refined =
+        refineCombination(m, model_.basis().cast<double>(), alpha0, p);
+    if (refined.alpha.allFinite() && refined.alpha.sum() > 0.5) {
+      estimate = combineStates(states, refined.alpha);
+    }
+    result->timings_ms["refinement"] += msSince(t0);
+  }
+  return estimate;
+}
+
+TrackResult Tracker::update(const cv::Mat& image) {
+  TrackResult result;
+  const auto t_start = Clock::now();
+  if (!initialised_) {
+    result.error = "not tracking: call init first";
+    result.status = TrackStatus::kNoTarget;
+    return result;
+  }
+  std::string error;
+  if (!prepareFrame(image, &error)) {
+    result.error = error;
+    result.status = last_status_;
+    fillResult(state_, &result);
+    return result;
+  }
+  if (image.size() != frame_size_) {
+    std::ostringstream os;
+    os << "image size changed from " << frame_size_.width << "x" << frame_size_.height << " to "
+       << image.cols << "x" << image.rows << "; tracking stopped, re-initialise";
+    result.error = os.str();
+    stop();
+    result.status = TrackStatus::kNoTarget;
+    return result;
+  }
+  const Params& p = active_;
+  result.timings_ms["l2rls"] = 0.0;
+
+  // ---- global search and integration mechanism (paper §III-IV) ----
+  AffineState centre = state_;
+  bool skip_local = false;
+  double theta_star = 0.0;
+  AffineState best_candidate = state_;
+  if (p.use_global_search) {
+    auto t0 = Clock::now();
+    saliency_.computeFeatures(colour_ ? bgr_ : grey8_, p);
+    const std::vector<cv::Point2d> centres = saliency_.findCandidates(state_, frame_size_, p);
+    for (const cv::Point2d& c : centres) {
+      AffineState s = state_;
+      s.cx = c.x;
+      s.cy = c.y;
+      result.candidates.push_back(clampToFrame(s));
+    }
+    result.timings_ms["saliency"] = msSince(t0);
+    if (!result.candidates.empty()) {
+      t0 = Clock::now();
+      Eigen::MatrixXf patches;
+      samplePatches(grey_, result.candidates, p.template_size, &patches);
+      L2RlsScores scores;
+      model_.evaluate(patches, p, &scores);
+      int best = 0;
+      scores.confidence.maxCoeff(&best);
+      theta_star = scores.confidence(best);
+      best_candidate = result.candidates[static_cast<size_t>(best)];
+      result.timings_ms["saliency"] += msSince(t0);
+    }
+    result.best_candidate_confidence = theta_star;
+    if (theta_star > p.tau_high) {
+      result.search_case = SearchCase::kAcceptCandidate;
+      skip_local = true;
+    } else if (theta_star > p.tau_low) {
+      result.search_case = SearchCase::kLocalAtCandidate;
+      centre = best_candidate;
+    } else {
+      result.search_case = SearchCase::kLocalAtLast;
+    }
+  }
+
+  // ---- local search (paper §V) ----
+  Eigen::VectorXf best_histogram;
+  AffineState estimate =
+      skip_local ? best_candidate : localSearch(centre, &result, &best_histogram);
+  estimate = clampToFrame(estimate);
+
+  // ---- confidence of the estimate and status ----
+  auto t0 = Clock::now();
+  Eigen::MatrixXf patch;
+  samplePatches(grey_, {estimate}, p.template_size, &patch);
+  L2RlsScores scores;
+  model_.evaluate(patch, p, &scores);
+  result.confidence = scores.confidence(0);
+  result.occlusion_ratio = scores.occlusion_ratio(0);
+  if (result.confidence < p.lost_threshold) {
+    result.status = TrackStatus::kLost;
+  } else if (result.confidence < p.low_confidence_threshold) {
+    result.status = TrackStatus::kLowConfidence;
+  } else {
+    result.status = TrackStatus::kTracking;
+  }
+
+  // ---- model updates (paper Algorithm 2, lines 22-25); none while the target is lost, so the
+  // model does not learn the background ----
+  if (result.status != TrackStatus::kLost) {
+    model_.addTrackedPatch(patch.col(0), p);
+  }
+  result.timings_ms["l2rls"] += msSince(t0);
+  if (p.use_superpixel_matching && matcher_.initialised() &&
+      result.status != TrackStatus::kLost) {
+    t0 = Clock::now();
+    if (best_histogram.size() != kHistogramLength) {
+      Eigen::MatrixXf h;
+      Eigen::VectorXf e;
+      matcher_.score(bgr_, {estimate}, p, &h, &e);
+      best_histogram = h.col(0);
+    }
+    matcher_.updateTemplate(best_histogram, p);
+    result.timings_ms["superpixel"] += msSince(t0);
+  }
+  if (p.use_global_search && theta_star > p.tau_weight) {
+    t0 = Clock::now();
+    saliency_.learnWeights(estimate, p.template_size, frame_size_, p);
+    result.saliency_weights_updated = true;
+    result.timings_ms["saliency_update"] = msSince(t0);
+  }
+
+  state_ = estimate;
+  last_status_ = result.status;
+  result.ok = true;
+  fillResult(state_, &result);
+  result.timings_ms["total"] = msSince(t_start);
+  return result;
+}
+
+}  // namespace sht

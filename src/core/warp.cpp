@@ -1,0 +1,167 @@
+#include "sht_tracker/warp.hpp"
+
+#include <cmath>
+#include <cstring>
+
+#include <Eigen/Eigenvalues>
+#include <opencv2/imgproc.hpp>
+
+namespace sht {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+cv::Matx22d rot(double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return cv::Matx22d(c, -s, s, c);
+}
+
+double wrapAngle(double a) {
+  while (a > kPi) a -= 2 * kPi;
+  while (a <= -kPi) a += 2 * kPi;
+  return a;
+}
+
+// Builds the remap grid of all states: map is (T·n) rows × T columns, CV_32FC2.
+void buildMap(const std::vector<AffineState>& states, int side, cv::Mat* map) {
+  map->create(side * static_cast<int>(states.size()), side, CV_32FC2);
+  const double half = (side - 1) / 2.0;
+  for (size_t k = 0; k < states.size(); ++k) {
+    const cv::Matx23d m = stateToMatrix(states[k]);
+    for (int i = 0; i < side; ++i) {
+      cv::Vec2f* out = map->ptr<cv::Vec2f>(static_cast<int>(k) * side + i);
+      const double v = i - half;
+      const double bx = m(0, 1) * v + m(0, 2);
+      const double by = m(1, 1) * v + m(1, 2);
+      for (int j = 0; j < side; ++j) {
+        const double u = j - half;
+        out[j][0] = static_cast<float>(m(0, 0) * u + bx);
+        out[j][1] = static_cast<float>(m(1, 0) * u + by);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+const char* toString(TrackStatus status) {
+  switch (status) {
+    case TrackStatus::kNoTarget: return "no_target";
+    case TrackStatus::kTracking: return "tracking";
+    case TrackStatus::kLowConfidence: return "low_confidence";
+    case TrackStatus::kLost: return "lost";
+  }
+  return "unknown";
+}
+
+const char* toString(SearchCase search_case) {
+  switch (search_case) {
+    case SearchCase::kLocalOnly: return "local_only";
+    case SearchCase::kAcceptCandidate: return "accept_candidate";
+    case SearchCase::kLocalAtCandidate: return "local_at_candidate";
+    case SearchCase::kLocalAtLast: return "local_at_last";
+  }
+  return "unknown";
+}
+
+cv::Matx23d stateToMatrix(const AffineState& st) {
+  // A = s·R(θ)·R(−φ)·diag(1, a)·R(φ)
+  const cv::Matx22d a = st.scale * rot(st.rotation) * rot(-st.skew) *
+                        cv::Matx22d(1.0, 0.0, 0.0, st.aspect) * rot(st.skew);
+  return cv::Matx23d(a(0, 0), a(0, 1), st.cx, a(1, 0), a(1, 1), st.cy);
+}
+
+bool matrixToState(const cv::Matx23d& m, AffineState* st) {
+  Eigen::Matrix2d a;
+  a << m(0, 0), m(0, 1), m(1, 0), m(1, 1);
+  if (!a.allFinite() || a.determinant() <= 1e-12) return false;
+  // AᵀA = R(−φ)·s²·diag(1, a²)·R(φ): its eigenvectors give φ, its eigenvalues s² and s²a².
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(a.transpose() * a);
+  if (eig.info() != Eigen::Success) return false;
+  double phi = 0.0, s2 = 0.0, s2a2 = 0.0;
+  bool found = false;
+  for (int k = 0; k < 2 && !found; ++k) {
+    // Column k of R(−φ) is the eigenvector of eigenvalue s² (k = 0) — try either eigenvector as
+    // the "width" axis and keep the one whose φ falls in (−π/4, π/4].
+    const Eigen::Vector2d v = eig.eigenvectors().col(k);
+    double cand = std::atan2(-v.y(), v.x());  // R(−φ)·e1 = (cos φ, −sin φ)
+    // An eigenvector is defined up to sign: fold φ into (−π/2, π/2].
+    while (cand > kPi / 2) cand -= kPi;
+    while (cand <= -kPi / 2) cand += kPi;
+    if (cand > -kPi / 4 - 1e-12 && cand <= kPi / 4 + 1e-12) {
+      phi = cand;
+      s2 = eig.eigenvalues()(k);
+      s2a2 = eig.eigenvalues()(1 - k);
+      found = true;
+    }
+  }
+  if (!found || s2 <= 0 || s2a2 <= 0) return false;
+  const double s = std::sqrt(s2);
+  const double asp = std::sqrt(s2a2 / s2);
+  // R(θ) = A·R(−φ)·diag(1, 1/a)·R(φ) / s
+  const cv::Matx22d am(m(0, 0), m(0, 1), m(1, 0), m(1, 1));
+  const cv::Matx22d r =
+      am * rot(-phi) * cv::Matx22d(1.0, 0.0, 0.0, 1.0 / asp) * rot(phi) * (1.0 / s);
+  st->cx = m(0, 2);
+  st->cy = m(1, 2);
+  st->rotation = wrapAngle(std::atan2(r(1, 0), r(0, 0)));
+  st->scale = s;
+  st->aspect = asp;
+  st->skew = phi;
+  return true;
+}
+
+AffineState boxToState(const cv::Rect2d& box, int template_size) {
+  AffineState st;
+  st.cx = box.x + (box.width - 1.0) / 2.0;
+  st.cy = box.y + (box.height - 1.0) / 2.0;
+  st.scale = box.width / template_size;
+  st.aspect = box.height / box.width;
+  return st;
+}
+
+std::array<cv::Point2d, 4> stateCorners(const AffineState& st, int template_size) {
+  const cv::Matx23d m = stateToMatrix(st);
+  const double h = template_size / 2.0;
+  const double uv[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
+  std::array<cv::Point2d, 4> out;
+  for (int k = 0; k < 4; ++k) {
+    out[k].x = m(0, 0) * uv[k][0] + m(0, 1) * uv[k][1] + m(0, 2);
+    out[k].y = m(1, 0) * uv[k][0] + m(1, 1) * uv[k][1] + m(1, 2);
+  }
+  return out;
+}
+
+cv::Rect2d stateBox(const AffineState& st, int template_size) {
+  const double w = st.scale * template_size;
+  const double h = st.scale * st.aspect * template_size;
+  return cv::Rect2d(st.cx - (w - 1.0) / 2.0, st.cy - (h - 1.0) / 2.0, w, h);
+}
+
+void samplePatches(const cv::Mat& grey, const std::vector<AffineState>& states, int side,
+                   Eigen::MatrixXf* patches) {
+  CV_Assert(grey.type() == CV_32FC1);
+  const int n = static_cast<int>(states.size());
+  patches->resize(side * side, n);
+  if (n == 0) return;
+  cv::Mat map, out;
+  buildMap(states, side, &map);
+  cv::remap(grey, out, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  // out is (side·n) × side: patch k occupies rows [k·side, (k+1)·side), contiguous in memory,
+  // which is exactly column k of the column-major Eigen matrix.
+  CV_Assert(out.isContinuous());
+  std::memcpy(patches->data(), out.ptr<float>(), sizeof(float) * side * side * n);
+}
+
+void sampleColourPatches(const cv::Mat& bgr, const std::vector<AffineState>& states,
+                         int patch_size, cv::Mat* stacked) {
+  if (states.empty()) {
+    stacked->release();
+    return;
+  }
+  cv::Mat map;
+  buildMap(states, patch_size, &map);
+  cv::remap(bgr, *stacked, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+}
+
+}  // namespace sht

@@ -1,0 +1,137 @@
+#include <random>
+
+#include <Eigen/SVD>
+#include <gtest/gtest.h>
+
+#include "sht_tracker/incremental_pca.hpp"
+#include "sht_tracker/l2rls.hpp"
+#include "sht_tracker/particle_filter.hpp"
+
+namespace {
+
+Eigen::MatrixXd randomData(int d, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  // Low-rank structure plus noise, and a non-zero mean.
+  Eigen::MatrixXd basis(d, 4), coef(4, n), x(d, n);
+  for (int i = 0; i < basis.size(); ++i) basis.data()[i] = g(rng);
+  for (int i = 0; i < coef.size(); ++i) coef.data()[i] = 3.0 * g(rng);
+  for (int i = 0; i < x.size(); ++i) x.data()[i] = 0.1 * g(rng);
+  x += basis * coef;
+  x.colwise() += Eigen::VectorXd::Constant(d, 0.5);
+  return x;
+}
+
+// Distance between the subspaces spanned by orthonormal a and b (same rank).
+double subspaceDistance(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a * a.transpose() - b * b.transpose()).norm();
+}
+
+}  // namespace
+
+TEST(IncrementalPca, MatchesBatchSvd) {
+  const int d = 60, n = 31;
+  const Eigen::MatrixXd x = randomData(d, n, 7);
+  sht::IncrementalPca pca;
+  pca.reset(x.col(0), 1.0);
+  for (int start = 1; start < n; start += 5) {
+    pca.update(x.middleCols(start, 5), 1.0, 40, 1e-12);
+  }
+  const Eigen::VectorXd mean = x.rowwise().mean();
+  EXPECT_LT((pca.mean() - mean).norm(), 1e-9);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(x.colwise() - mean, Eigen::ComputeThinU);
+  const int k = 8;
+  ASSERT_GE(pca.rank(), k);
+  for (int i = 0; i < k; ++i) EXPECT_NEAR(pca.singularValues()(i), svd.singularValues()(i), 1e-6);
+  EXPECT_LT(subspaceDistance(pca.basis().leftCols(k), svd.matrixU().leftCols(k)), 1e-6);
+  // Orthonormal basis.
+  const Eigen::MatrixXd gram = pca.basis().transpose() * pca.basis();
+  EXPECT_LT((gram - Eigen::MatrixXd::Identity(gram.rows(), gram.cols())).norm(), 1e-9);
+}
+
+TEST(IncrementalPca, KeepsAtMostMaxBasis) {
+  const Eigen::MatrixXd x = randomData(50, 40, 3);
+  sht::IncrementalPca pca;
+  pca.reset(x.col(0), 1.0);
+  for (int s = 1; s + 5 <= 40; s += 5) pca.update(x.middleCols(s, 5), 0.95, 6);
+  EXPECT_EQ(pca.rank(), 6);
+}
+
+class L2RlsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(0.f, 1.f);
+    Eigen::VectorXf first(1024);
+    for (int i = 0; i < 1024; ++i) first(i) = u(rng);
+    model.init(first, 32, params);
+    // Ten noisy variants build a basis (two batches of five).
+    std::normal_distribution<float> g(0.f, 0.05f);
+    for (int k = 0; k < 10; ++k) {
+      Eigen::VectorXf p = first;
+      for (int i = 0; i < 1024; ++i) p(i) += g(rng);
+      model.addTrackedPatch(p, params);
+    }
+    target = first;
+  }
+  sht::Params params;
+  sht::L2RlsModel model;
+  Eigen::VectorXf target;
+};
+
+TEST_F(L2RlsTest, FastCodingMatchesDirectSolve) {
+  ASSERT_GT(model.basis().cols(), 0);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  for (double lambda : {5e-6, 1e-2, 1.0}) {
+    Eigen::VectorXf y(1024);
+    for (int i = 0; i < 1024; ++i) y(i) = u(rng);
+    const Eigen::VectorXf direct = model.solveDirect(y, lambda);
+    const Eigen::VectorXf fast = model.solveFast(y, lambda);
+    ASSERT_EQ(direct.size(), fast.size());
+    EXPECT_LT((direct - fast).norm(), 1e-3 * (1.0 + direct.norm())) << "lambda " << lambda;
+  }
+}
+
+TEST_F(L2RlsTest, OcclusionRatioOfCorruptedBlock) {
+  // Black out a 16x16 block (a quarter of the patch): about 25% of pixels become occluded.
+  Eigen::VectorXf y = target;
+  for (int i = 0; i < 16; ++i)
+    for (int j = 0; j < 16; ++j) y(i * 32 + j) = 1.5f;
+  sht::L2RlsScores clean, occluded;
+  model.evaluate(target, params, &clean);
+  model.evaluate(y, params, &occluded);
+  EXPECT_LT(clean.occlusion_ratio(0), 0.02);
+  EXPECT_NEAR(occluded.occlusion_ratio(0), 0.25, 0.03);
+  EXPECT_GT(clean.confidence(0), occluded.confidence(0));
+  EXPECT_GT(clean.confidence(0), 0.0f);
+  EXPECT_LE(clean.confidence(0), 1.0f);
+}
+
+TEST_F(L2RlsTest, HeavilyOccludedPatchSkipsUpdate) {
+  Eigen::VectorXf y = Eigen::VectorXf::Constant(1024, 2.0f);
+  const int before = model.pendingPatches();
+  const double ratio = model.addTrackedPatch(y, params);
+  EXPECT_GT(ratio, params.occlusion_ratio_skip);
+  EXPECT_EQ(model.pendingPatches(), before);
+}
+
+TEST(ParticleFilter, SameSeedSameParticles) {
+  sht::Params p;
+  sht::AffineState c;
+  c.cx = 50;
+  c.cy = 60;
+  std::mt19937_64 a(42), b(42), other(43);
+  const auto pa = sht::drawParticles(c, p, &a);
+  const auto pb = sht::drawParticles(c, p, &b);
+  const auto po = sht::drawParticles(c, p, &other);
+  ASSERT_EQ(pa.size(), 600u);
+  EXPECT_EQ(pa[0].cx, 50);  // the centre itself is kept
+  bool differs = false;
+  for (size_t i = 0; i < pa.size(); ++i) {
+    EXPECT_EQ(pa[i].cx, pb[i].cx);
+    EXPECT_EQ(pa[i].scale, pb[i].scale);
+    differs = differs || pa[i].cx != po[i].cx;
+  }
+  EXPECT_TRUE(differs);
+}

@@ -1,0 +1,78 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "sht_tracker/warp.hpp"
+
+using sht::AffineState;
+
+TEST(Warp, StateMatrixRoundTrip) {
+  const double rotations[] = {0.0, 0.3, -1.2, 2.9};
+  const double skews[] = {0.0, 0.05, -0.3, 0.7};
+  const double aspects[] = {0.4, 1.0, 2.5};
+  for (double r : rotations) {
+    for (double k : skews) {
+      for (double a : aspects) {
+        AffineState s;
+        s.cx = 120.5;
+        s.cy = -7.25;
+        s.rotation = r;
+        s.scale = 1.7;
+        s.aspect = a;
+        s.skew = k;
+        AffineState back;
+        ASSERT_TRUE(sht::matrixToState(sht::stateToMatrix(s), &back));
+        EXPECT_NEAR(back.cx, s.cx, 1e-9);
+        EXPECT_NEAR(back.cy, s.cy, 1e-9);
+        EXPECT_NEAR(back.scale, s.scale, 1e-9);
+        EXPECT_NEAR(back.aspect, s.aspect, 1e-9);
+        // With a = 1 the skew is undefined (A = s·R(θ)): only the matrix must come back.
+        const cv::Matx23d m0 = sht::stateToMatrix(s), m1 = sht::stateToMatrix(back);
+        EXPECT_LT(cv::norm(m0 - m1), 1e-9);
+        if (a != 1.0) {
+          EXPECT_NEAR(back.rotation, s.rotation, 1e-9) << "r=" << r << " k=" << k << " a=" << a;
+          EXPECT_NEAR(back.skew, s.skew, 1e-9);
+        }
+      }
+    }
+  }
+}
+
+TEST(Warp, RejectsSingularMatrix) {
+  AffineState back;
+  EXPECT_FALSE(sht::matrixToState(cv::Matx23d(1, 2, 0, 2, 4, 0), &back));
+  EXPECT_FALSE(sht::matrixToState(cv::Matx23d(NAN, 0, 0, 0, 1, 0), &back));
+}
+
+TEST(Warp, BoxCornersAndBack) {
+  const cv::Rect2d box(10, 20, 64, 32);
+  const AffineState s = sht::boxToState(box, 32);
+  EXPECT_DOUBLE_EQ(s.scale, 2.0);
+  EXPECT_DOUBLE_EQ(s.aspect, 0.5);
+  const auto corners = sht::stateCorners(s, 32);
+  EXPECT_NEAR(corners[0].x, 9.5, 1e-12);   // pixel-centre convention: box edge half a pixel out
+  EXPECT_NEAR(corners[0].y, 19.5, 1e-12);
+  EXPECT_NEAR(corners[2].x, 73.5, 1e-12);
+  EXPECT_NEAR(corners[2].y, 51.5, 1e-12);
+  const cv::Rect2d back = sht::stateBox(s, 32);
+  EXPECT_NEAR(back.x, box.x, 1e-12);
+  EXPECT_NEAR(back.y, box.y, 1e-12);
+  EXPECT_NEAR(back.width, box.width, 1e-12);
+  EXPECT_NEAR(back.height, box.height, 1e-12);
+}
+
+TEST(Warp, SamplesIdentityPatch) {
+  // An image whose value is its x coordinate: the identity warp reproduces the crop exactly.
+  cv::Mat img(64, 64, CV_32F);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) img.at<float>(y, x) = 0.01f * x + 0.001f * y;
+  AffineState s = sht::boxToState(cv::Rect2d(8, 4, 32, 32), 32);
+  Eigen::MatrixXf patches;
+  sht::samplePatches(img, {s, s}, 32, &patches);
+  ASSERT_EQ(patches.rows(), 1024);
+  ASSERT_EQ(patches.cols(), 2);
+  for (int i = 0; i < 32; ++i)
+    for (int j = 0; j < 32; ++j)
+      EXPECT_NEAR(patches(i * 32 + j, 1), img.at<float>(4 + i, 8 + j), 1e-5);
+}
