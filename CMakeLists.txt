@@ -62,6 +62,7 @@ set_target_properties(sht_tracker_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---- command-line tools --------------------------------------------------------------------
 include(cmake/tools.cmake)
+include(cmake/bench.cmake)
 
 # ---- ROS layer ------------------------------------------------------------------------------
 if(SHT_BUILD_ROS)

@@ -1,0 +1,1 @@
+# The benchmark tool sht_bench (issue 6).

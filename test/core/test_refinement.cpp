@@ -1,0 +1,1 @@
+// Tests for this stage are being written.
