@@ -1,6 +1,7 @@
 // Steerable pyramid (Simoncelli & Freeman 1995) in its Fourier-domain construction
-// (Portilla & Simoncelli 2000): log-radial high/low-pass masks and angular masks ∝ cos^(K−1).
-// No packaged library offers it, so it is written here; cv::dft does the transforms.
+// (Portilla & Simoncelli 2000, as in matlabPyrTools buildSFpyr): log-radial high/low-pass masks
+// and angular masks ∝ cos^(K−1). No packaged library offers it, so it is written here; cv::dft
+// does the transforms.
 #pragma once
 
 #include <vector>
@@ -9,19 +10,48 @@
 
 namespace sht {
 
+/// Real steerable pyramid of a single-channel image, built in the frequency domain.
+///
+/// Radial masks (r = |ω|/π, so r = 1 at Nyquist), with H(l) = cos(π/2·clamp(−l, 0, 1)) and
+/// L(l) = sin(π/2·clamp(−l, 0, 1)), so H² + L² = 1:
+///   high-pass residual  H0(r)  = H(log2 r)          (pass band r ∈ [0.5, 1])
+///   scale j oriented    B_j(r) = L(log2 r)·Π_{i<j} L(log2 r + i + 1)·H(log2 r + j + 1)
+///   low-pass residual   L(log2 r)·Π_{i<J} L(log2 r + i + 1)
+/// Angular masks A_k(θ) = α·cos^(K−1)(θ − πk/K)·(−i)^(K−1), α² = 2^(2(K−1))((K−1)!)²/(K(2(K−1))!),
+/// θ = atan2(ω_y, ω_x) with y pointing down the image rows. Σ|masks|² = 1: a tight frame, so the
+/// synthesis (each band filtered again by its conjugate mask and summed) reproduces the image.
+///
+/// Scale j ≥ 1 is band-limited to r < 2^−j, so it is computed exactly on a cropped spectrum, i.e.
+/// on a smaller grid (about size/2^j; bandSize()). Its samples are centre-aligned the way
+/// cv::resize aligns pixels (grid pixel k ↔ image coordinate (k + 0.5)·size/grid − 0.5; a
+/// sub-pixel phase shift in the masks takes care of it), so cv::resize back to the image size
+/// puts every band in register with the image.
 class SteerablePyramid {
  public:
   /// Prepares the masks for images of `size` with `scales` scales and `orientations` bands each.
+  /// Throws std::invalid_argument, naming the value and the limit, when scales is outside
+  /// [1, 6], orientations outside [1, 16], or a side is smaller than 2^(scales+1).
   void build(cv::Size size, int scales = 3, int orientations = 4);
 
-  /// Decomposes a CV_32F image of the built size. `bands` receives, in this order, the
-  /// high-pass residual, then scale 0 orientations 0..K−1, scale 1 ..., and last the low-pass
-  /// residual: 1 + scales·orientations + 1 real CV_32F images, each of the input size
-  /// (the subbands are kept at full resolution: the masks are applied, not subsampled).
-  void decompose(const cv::Mat& image, std::vector<cv::Mat>* bands) const;
+  /// Decomposes a CV_32FC1 image of the built size. `bands` receives, in this order, the
+  /// high-pass residual, then scale 0 orientations 0..K−1, scale 1 ..., and (when
+  /// `with_lowpass`) last the low-pass residual: real CV_32F images of size bandSize(b).
+  /// The vector's images are reused across calls (no allocation once sizes are settled).
+  /// Throws std::invalid_argument if the pyramid is not built or the image does not fit it.
+  void decompose(const cv::Mat& image, std::vector<cv::Mat>* bands, bool with_lowpass = true);
 
-  /// Sums the bands back (exact for this tight frame up to floating point).
+  /// Synthesis: filters every band again by its conjugate mask and sums in the frequency
+  /// domain. Exact (up to floating point) for the output of decompose with the low-pass
+  /// residual; missing bands count as zero. Throws std::invalid_argument on a band whose size
+  /// does not match bandSize().
   cv::Mat reconstruct(const std::vector<cv::Mat>& bands) const;
+
+  /// Number of bands decompose returns with the low-pass residual: 2 + scales·orientations.
+  int numBands() const { return 2 + scales_ * orientations_; }
+  /// Index of the oriented band (scale, orientation) in the decompose output.
+  int bandIndex(int scale, int orientation) const { return 1 + scale * orientations_ + orientation; }
+  /// Grid size of band `band` (the image size for the high-pass residual and scale 0).
+  cv::Size bandSize(int band) const;
 
   int scales() const { return scales_; }
   int orientations() const { return orientations_; }
@@ -31,7 +61,12 @@ class SteerablePyramid {
   cv::Size size_;
   int scales_ = 0;
   int orientations_ = 0;
-  std::vector<cv::Mat> masks_;  // one real frequency mask per band, CV_32F, dft layout
+  std::vector<cv::Size> level_sizes_;  // grid of each scale (level 0: the image size)
+  std::vector<int> band_level_;        // grid level each band is computed on
+  std::vector<cv::Mat> masks_;         // one complex CV_32FC2 mask per band, dft layout, ×1/N
+  cv::Mat spectrum_;                   // workspace: dft of the image
+  std::vector<cv::Mat> cropped_;       // workspace: cropped spectrum of each level ≥ 1
+  std::vector<cv::Mat> products_;      // workspace per level: spectrum ⊙ mask
 };
 
 }  // namespace sht

@@ -1,13 +1,221 @@
-// PLACEHOLDER: replaced by the real implementation (issue 3).
 #include "sht_tracker/steerable_pyramid.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
 namespace sht {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Signed frequency index of dft position i on a grid of m samples (0, 1, .., −2, −1).
+int signedIndex(int i, int m) { return i < (m + 1) / 2 ? i : i - m; }
+
+// Raised-cosine transitions in log2 radius (Portilla & Simoncelli 2000): H = 1 for l ≥ 0,
+// 0 for l ≤ −1; L = sqrt(1 − H²).
+double highTransition(double l) {
+  const double t = std::min(std::max(-l, 0.0), 1.0);
+  return std::cos(0.5 * kPi * t);
+}
+double lowTransition(double l) {
+  const double t = std::min(std::max(-l, 0.0), 1.0);
+  return std::sin(0.5 * kPi * t);
+}
+
+double factorial(int n) {
+  double f = 1.0;
+  for (int i = 2; i <= n; ++i) f *= i;
+  return f;
+}
+
+// Copies the low frequencies of a full dft-layout spectrum into the smaller grid `dst`
+// (the four corner blocks: non-negative and negative indices along each axis).
+void cropSpectrum(const cv::Mat& src, cv::Mat* dst, cv::Size grid) {
+  dst->create(grid, CV_32FC2);
+  const int px = (grid.width + 1) / 2, qx = grid.width - px;
+  const int py = (grid.height + 1) / 2, qy = grid.height - py;
+  const int w = src.cols, h = src.rows;
+  src(cv::Rect(0, 0, px, py)).copyTo((*dst)(cv::Rect(0, 0, px, py)));
+  if (qx > 0) src(cv::Rect(w - qx, 0, qx, py)).copyTo((*dst)(cv::Rect(px, 0, qx, py)));
+  if (qy > 0) src(cv::Rect(0, h - qy, px, qy)).copyTo((*dst)(cv::Rect(0, py, px, qy)));
+  if (qx > 0 && qy > 0) {
+    src(cv::Rect(w - qx, h - qy, qx, qy)).copyTo((*dst)(cv::Rect(px, py, qx, qy)));
+  }
+}
+
+// Adds a small-grid spectrum into the matching frequencies of the full spectrum `dst`.
+void embedSpectrum(const cv::Mat& src, cv::Mat* dst) {
+  const int px = (src.cols + 1) / 2, qx = src.cols - px;
+  const int py = (src.rows + 1) / 2, qy = src.rows - py;
+  const int w = dst->cols, h = dst->rows;
+  auto add = [&](cv::Rect from, cv::Rect to) {
+    if (from.area() == 0) return;
+    cv::Mat target = (*dst)(to);
+    cv::add(target, src(from), target);
+  };
+  add(cv::Rect(0, 0, px, py), cv::Rect(0, 0, px, py));
+  add(cv::Rect(px, 0, qx, py), cv::Rect(w - qx, 0, qx, py));
+  add(cv::Rect(0, py, px, qy), cv::Rect(0, h - qy, px, qy));
+  add(cv::Rect(px, py, qx, qy), cv::Rect(w - qx, h - qy, qx, qy));
+}
+
+}  // namespace
+
 void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
-  size_ = size; scales_ = scales; orientations_ = orientations;
+  if (scales < 1 || scales > 6) {
+    std::ostringstream os;
+    os << "steerable pyramid: scales = " << scales << " is outside [1, 6]";
+    throw std::invalid_argument(os.str());
+  }
+  if (orientations < 1 || orientations > 16) {
+    std::ostringstream os;
+    os << "steerable pyramid: orientations = " << orientations << " is outside [1, 16]";
+    throw std::invalid_argument(os.str());
+  }
+  const int min_side = 1 << (scales + 1);
+  if (size.width < min_side || size.height < min_side) {
+    std::ostringstream os;
+    os << "steerable pyramid: image size " << size.width << "x" << size.height
+       << " is smaller than " << min_side << "x" << min_side << " needed for " << scales
+       << " scales";
+    throw std::invalid_argument(os.str());
+  }
+  size_ = size;
+  scales_ = scales;
+  orientations_ = orientations;
+
+  // Scale j ≥ 1 lives in r < 2^−j, i.e. |frequency index| < n/2^(j+1): an even grid of
+  // 2·ceil(n/2^(j+1)) samples holds it exactly (its own Nyquist row is zero).
+  level_sizes_.assign(static_cast<size_t>(scales), size);
+  for (int j = 1; j < scales; ++j) {
+    const int div = 1 << (j + 1);
+    level_sizes_[static_cast<size_t>(j)] =
+        cv::Size(2 * ((size.width + div - 1) / div), 2 * ((size.height + div - 1) / div));
+  }
+  const int nbands = numBands();
+  band_level_.assign(static_cast<size_t>(nbands), 0);
+  for (int j = 0; j < scales; ++j) {
+    for (int k = 0; k < orientations; ++k) band_level_[static_cast<size_t>(bandIndex(j, k))] = j;
+  }
+  band_level_[static_cast<size_t>(nbands - 1)] = scales - 1;  // low-pass residual: last grid
+
+  // α of the angular masks: Σ_k α² cos^(2(K−1))(θ − πk/K) = 1 (Portilla & Simoncelli 2000).
+  const int order = orientations - 1;
+  const double alpha = std::sqrt(std::pow(2.0, 2 * order) * factorial(order) * factorial(order) /
+                                 (orientations * factorial(2 * order)));
+  // (−i)^order makes each oriented filter real in space.
+  const double order_phase = -0.5 * kPi * order;
+  const double inv_n = 1.0 / (static_cast<double>(size.width) * size.height);
+
+  masks_.assign(static_cast<size_t>(nbands), cv::Mat());
+  for (int b = 0; b < nbands; ++b) {
+    const int level = band_level_[static_cast<size_t>(b)];
+    const cv::Size grid = level_sizes_[static_cast<size_t>(level)];
+    // Centre alignment of the cropped grid (see header): sample k sits at image coordinate
+    // k·n/m + δ, δ = 0.5·n/m − 0.5, i.e. the spectrum is multiplied by e^{2πi·u·δ/n}.
+    const double dx = 0.5 * size.width / grid.width - 0.5;
+    const double dy = 0.5 * size.height / grid.height - 0.5;
+    const bool oriented = b > 0 && b < nbands - 1;
+    const int scale = oriented ? (b - 1) / orientations : 0;
+    const int orientation = oriented ? (b - 1) % orientations : 0;
+    const double theta_k = kPi * orientation / orientations;
+    cv::Mat mask(grid, CV_32FC2);
+    for (int iy = 0; iy < grid.height; ++iy) {
+      const int v = signedIndex(iy, grid.height);
+      const double fy = 2.0 * v / size.height;  // 1 = Nyquist
+      cv::Vec2f* row = mask.ptr<cv::Vec2f>(iy);
+      for (int ix = 0; ix < grid.width; ++ix) {
+        const int u = signedIndex(ix, grid.width);
+        const double fx = 2.0 * u / size.width;
+        const double r = std::sqrt(fx * fx + fy * fy);
+        const double lr = r > 0.0 ? std::log2(r) : -1e9;
+        double radial;
+        double angular = 1.0;
+        double phase = 2.0 * kPi * (u * dx / size.width + v * dy / size.height);
+        if (b == 0) {
+          radial = highTransition(lr);  // H0
+        } else if (b == nbands - 1) {
+          radial = lowTransition(lr);  // L0 · Π_{i<J} L_i
+          for (int i = 0; i < scales; ++i) radial *= lowTransition(lr + i + 1);
+        } else {
+          radial = lowTransition(lr);  // L0 · Π_{i<j} L_i · H_j
+          for (int i = 0; i < scale; ++i) radial *= lowTransition(lr + i + 1);
+          radial *= highTransition(lr + scale + 1);
+          const double theta = std::atan2(fy, fx);
+          angular = alpha * std::pow(std::cos(theta - theta_k), order);
+          phase += order_phase;
+        }
+        const double value = inv_n * radial * angular;
+        row[ix] = cv::Vec2f(static_cast<float>(value * std::cos(phase)),
+                            static_cast<float>(value * std::sin(phase)));
+      }
+    }
+    masks_[static_cast<size_t>(b)] = mask;
+  }
+  cropped_.assign(static_cast<size_t>(scales), cv::Mat());
+  products_.assign(static_cast<size_t>(scales), cv::Mat());
 }
-void SteerablePyramid::decompose(const cv::Mat& image, std::vector<cv::Mat>* bands) const {
-  bands->assign(1, image.clone());
+
+cv::Size SteerablePyramid::bandSize(int band) const {
+  if (band < 0 || band >= static_cast<int>(band_level_.size())) return cv::Size();
+  return level_sizes_[static_cast<size_t>(band_level_[static_cast<size_t>(band)])];
 }
+
+void SteerablePyramid::decompose(const cv::Mat& image, std::vector<cv::Mat>* bands,
+                                 bool with_lowpass) {
+  if (masks_.empty()) throw std::invalid_argument("steerable pyramid: build() was not called");
+  if (image.type() != CV_32FC1 || image.size() != size_) {
+    std::ostringstream os;
+    os << "steerable pyramid: input " << image.cols << "x" << image.rows << " type "
+       << image.type() << " does not match the built " << size_.width << "x" << size_.height
+       << " CV_32FC1";
+    throw std::invalid_argument(os.str());
+  }
+  const int nbands = numBands();
+  const int count = with_lowpass ? nbands : nbands - 1;
+  bands->resize(static_cast<size_t>(count));
+  cv::dft(image, spectrum_, cv::DFT_COMPLEX_OUTPUT);
+  for (int j = 1; j < scales_; ++j) {
+    cropSpectrum(spectrum_, &cropped_[static_cast<size_t>(j)],
+                 level_sizes_[static_cast<size_t>(j)]);
+  }
+  for (int b = 0; b < count; ++b) {
+    const int level = band_level_[static_cast<size_t>(b)];
+    const cv::Mat& source = level == 0 ? spectrum_ : cropped_[static_cast<size_t>(level)];
+    cv::Mat& product = products_[static_cast<size_t>(level)];
+    cv::mulSpectrums(source, masks_[static_cast<size_t>(b)], product, 0);
+    // The masks carry the 1/N of the inverse transform, so no DFT_SCALE here.
+    cv::dft(product, (*bands)[static_cast<size_t>(b)], cv::DFT_INVERSE | cv::DFT_REAL_OUTPUT);
+  }
+}
+
 cv::Mat SteerablePyramid::reconstruct(const std::vector<cv::Mat>& bands) const {
-  return bands.empty() ? cv::Mat() : bands[0].clone();
+  if (masks_.empty()) throw std::invalid_argument("steerable pyramid: build() was not called");
+  const double n = static_cast<double>(size_.width) * size_.height;
+  cv::Mat sum = cv::Mat::zeros(size_, CV_32FC2);
+  cv::Mat spectrum, filtered;
+  const int count = std::min<int>(static_cast<int>(bands.size()), numBands());
+  for (int b = 0; b < count; ++b) {
+    const cv::Mat& band = bands[static_cast<size_t>(b)];
+    if (band.empty()) continue;
+    const cv::Size grid = bandSize(b);
+    if (band.size() != grid || band.type() != CV_32FC1) {
+      std::ostringstream os;
+      os << "steerable pyramid: band " << b << " is " << band.cols << "x" << band.rows
+         << " type " << band.type() << ", expected " << grid.width << "x" << grid.height
+         << " CV_32FC1";
+      throw std::invalid_argument(os.str());
+    }
+    cv::dft(band, spectrum, cv::DFT_COMPLEX_OUTPUT);
+    // X̂ = Σ_b conj(M_b)·N²/m·DFT_m(band_b): the band spectrum was X·M_b on a grid of m samples.
+    cv::mulSpectrums(spectrum, masks_[static_cast<size_t>(b)], filtered, 0, true);
+    filtered *= n * n / (static_cast<double>(grid.width) * grid.height);
+    embedSpectrum(filtered, &sum);
+  }
+  cv::Mat image;
+  cv::dft(sum, image, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
+  return image;
 }
+
 }  // namespace sht
