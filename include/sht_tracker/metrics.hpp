@@ -1,4 +1,9 @@
 // OTB one-pass evaluation: IoU, success curve and AUC, precision curve, centre error.
+//
+// The thresholds follow the OTB toolkit (Wu et al., TPAMI 2015): success = fraction of frames
+// with overlap > t for t = 0, 0.05, .., 1 (21 values), AUC = their mean; precision = fraction of
+// frames with centre error ≤ t px for t = 0, 1, .., 50. Every tracker in sht_bench and sht_track
+// is scored by scoreTrack below, so all numbers come from the same code.
 #pragma once
 
 #include <vector>
@@ -7,24 +12,47 @@
 
 namespace sht {
 
-/// Intersection over union of two boxes (0 if either has no area).
+/// Number of overlap thresholds of the success curve (t = 0, 0.05, .., 1).
+constexpr int kSuccessThresholds = 21;
+/// Number of centre-error thresholds of the precision curve (t = 0, 1, .., 50 px).
+constexpr int kPrecisionThresholds = 51;
+
+/// True when every field is finite and width and height are positive.
+bool validBox(const cv::Rect2d& box);
+/// Intersection over union of two boxes (0 if either has no area or a NaN field).
 double iou(const cv::Rect2d& a, const cv::Rect2d& b);
 /// Distance of the OTB centres (x + (w−1)/2, y + (h−1)/2).
 double centreError(const cv::Rect2d& a, const cv::Rect2d& b);
 
 struct Scores {
   int frames = 0;            ///< frames scored (ground truth valid)
+  int missing = 0;           ///< scored frames where the tracker gave no valid box
   double mean_iou = 0.0;
   double auc = 0.0;          ///< mean of the success curve over 21 thresholds 0, 0.05, .., 1
   double precision20 = 0.0;  ///< fraction of frames with centre error ≤ 20 px
   double mean_centre_error = 0.0;
   std::vector<double> success;    ///< fraction with IoU > t, t = 0, 0.05, .., 1
   std::vector<double> precision;  ///< fraction with centre error ≤ t, t = 0, 1, .., 50
+  /// Per input frame (index = frame): IoU and centre error, NaN where the ground truth is
+  /// invalid (frame not scored). Same length as the shorter of track and truth.
+  std::vector<double> frame_iou;
+  std::vector<double> frame_centre_error;
 };
 
-/// Scores a track against ground truth frame by frame. Frames whose ground truth has NaN or
-/// non-positive size are skipped (OTB marks absent targets so); a tracker box with no area
-/// counts as IoU 0 and the largest centre error of the frame diagonal.
-Scores scoreTrack(const std::vector<cv::Rect2d>& track, const std::vector<cv::Rect2d>& truth);
+/// Scores a track against ground truth frame by frame (both in the same convention, e.g. OTB's
+/// 1-based top-left). Only the first min(track, truth) frames are scored. Frames whose ground
+/// truth has NaN or non-positive size are skipped (OTB marks absent targets so).
+///
+/// A tracker box with no area (or a NaN field) counts as IoU 0 and fails every precision
+/// threshold; its centre error in the mean is the diagonal of `frame_size` or, when that is
+/// empty, the diagonal of the smallest frame holding every ground-truth box (x + w, y + h) —
+/// the largest error a box inside the frame could have.
+Scores scoreTrack(const std::vector<cv::Rect2d>& track, const std::vector<cv::Rect2d>& truth,
+                  cv::Size frame_size = cv::Size());
+
+/// Mean over sequences, as the OTB toolkit averages per-sequence curves: every scalar and every
+/// curve point is the unweighted mean of the inputs; frames and missing are summed; the
+/// per-frame vectors are left empty. An empty input gives zero curves.
+Scores averageScores(const std::vector<Scores>& per_sequence);
 
 }  // namespace sht

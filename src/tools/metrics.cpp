@@ -2,14 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sht {
-namespace {
+
 bool validBox(const cv::Rect2d& b) {
   return std::isfinite(b.x) && std::isfinite(b.y) && std::isfinite(b.width) &&
          std::isfinite(b.height) && b.width > 0 && b.height > 0;
 }
-}  // namespace
 
 double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
   if (!validBox(a) || !validBox(b)) return 0.0;
@@ -27,37 +27,51 @@ double centreError(const cv::Rect2d& a, const cv::Rect2d& b) {
   return std::hypot(ax - bx, ay - by);
 }
 
-Scores scoreTrack(const std::vector<cv::Rect2d>& track, const std::vector<cv::Rect2d>& truth) {
+Scores scoreTrack(const std::vector<cv::Rect2d>& track, const std::vector<cv::Rect2d>& truth,
+                  cv::Size frame_size) {
   Scores s;
-  std::vector<double> ious, errors;
   const size_t n = std::min(track.size(), truth.size());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  s.frame_iou.assign(n, nan);
+  s.frame_centre_error.assign(n, nan);
+  s.success.assign(kSuccessThresholds, 0.0);
+  s.precision.assign(kPrecisionThresholds, 0.0);
+
+  // Centre error charged for a frame without a tracker box (see the header).
+  double missing_error = 0.0;
+  if (frame_size.width > 0 && frame_size.height > 0) {
+    missing_error = std::hypot(frame_size.width, frame_size.height);
+  } else {
+    double w = 0.0, h = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      if (!validBox(truth[i])) continue;
+      w = std::max(w, truth[i].x + truth[i].width);
+      h = std::max(h, truth[i].y + truth[i].height);
+    }
+    missing_error = std::hypot(w, h);
+  }
+
+  double sum_iou = 0.0, sum_err = 0.0;
   for (size_t i = 0; i < n; ++i) {
     if (!validBox(truth[i])) continue;
+    const bool has_box = validBox(track[i]);
     const double o = iou(track[i], truth[i]);
-    double e = 0.0;
-    if (validBox(track[i])) {
-      e = centreError(track[i], truth[i]);
-    } else {
-      e = std::hypot(truth[i].width, truth[i].height) + 1e6;  // no box: beyond every threshold
+    const double e = has_box ? centreError(track[i], truth[i]) : missing_error;
+    s.frame_iou[i] = o;
+    s.frame_centre_error[i] = e;
+    ++s.frames;
+    if (!has_box) ++s.missing;
+    sum_iou += o;
+    sum_err += e;
+    for (int t = 0; t < kSuccessThresholds; ++t) {
+      if (o > t * 0.05) s.success[static_cast<size_t>(t)] += 1.0;
     }
-    ious.push_back(o);
-    errors.push_back(e);
+    if (!has_box) continue;  // no box fails every precision threshold
+    for (int t = 0; t < kPrecisionThresholds; ++t) {
+      if (e <= t) s.precision[static_cast<size_t>(t)] += 1.0;
+    }
   }
-  s.frames = static_cast<int>(ious.size());
-  s.success.assign(21, 0.0);
-  s.precision.assign(51, 0.0);
   if (s.frames == 0) return s;
-  double sum_iou = 0.0, sum_err = 0.0;
-  for (size_t i = 0; i < ious.size(); ++i) {
-    sum_iou += ious[i];
-    sum_err += std::min(errors[i], 1e6);
-    for (int t = 0; t <= 20; ++t) {
-      if (ious[i] > t * 0.05) s.success[static_cast<size_t>(t)] += 1.0;
-    }
-    for (int t = 0; t <= 50; ++t) {
-      if (errors[i] <= t) s.precision[static_cast<size_t>(t)] += 1.0;
-    }
-  }
   for (double& v : s.success) v /= s.frames;
   for (double& v : s.precision) v /= s.frames;
   s.mean_iou = sum_iou / s.frames;
@@ -65,8 +79,31 @@ Scores scoreTrack(const std::vector<cv::Rect2d>& track, const std::vector<cv::Re
   s.precision20 = s.precision[20];
   double auc = 0.0;
   for (double v : s.success) auc += v;
-  s.auc = auc / s.success.size();
+  s.auc = auc / static_cast<double>(s.success.size());
   return s;
+}
+
+Scores averageScores(const std::vector<Scores>& per_sequence) {
+  Scores m;
+  m.success.assign(kSuccessThresholds, 0.0);
+  m.precision.assign(kPrecisionThresholds, 0.0);
+  if (per_sequence.empty()) return m;
+  const double k = static_cast<double>(per_sequence.size());
+  for (const Scores& s : per_sequence) {
+    m.frames += s.frames;
+    m.missing += s.missing;
+    m.mean_iou += s.mean_iou / k;
+    m.auc += s.auc / k;
+    m.precision20 += s.precision20 / k;
+    m.mean_centre_error += s.mean_centre_error / k;
+    for (size_t t = 0; t < m.success.size() && t < s.success.size(); ++t) {
+      m.success[t] += s.success[t] / k;
+    }
+    for (size_t t = 0; t < m.precision.size() && t < s.precision.size(); ++t) {
+      m.precision[t] += s.precision[t] / k;
+    }
+  }
+  return m;
 }
 
 }  // namespace sht

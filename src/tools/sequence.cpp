@@ -16,11 +16,18 @@ std::vector<cv::Rect2d> parseGroundTruth(const std::string& text) {
   std::istringstream in(text);
   std::string line;
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  size_t pending_blank = 0;  // blank lines seen since the last box: kept only if a box follows
   while (std::getline(in, line)) {
     for (char& c : line) {
       if (c == ',' || c == '\t' || c == '\r' || c == ';') c = ' ';
     }
-    if (line.find_first_not_of(' ') == std::string::npos) continue;
+    if (line.find_first_not_of(' ') == std::string::npos) {
+      ++pending_blank;
+      continue;
+    }
+    // A blank line between boxes is a frame without a box; trailing blank lines are not frames.
+    boxes.insert(boxes.end(), pending_blank, cv::Rect2d(nan, nan, nan, nan));
+    pending_blank = 0;
     std::istringstream fields(line);
     double v[4];
     bool ok = true;
@@ -83,7 +90,7 @@ bool loadSequences(const std::string& dir, const std::string& groundtruth,
   } else {
     for (int k = 1; k < 10; ++k) {
       const fs::path p = root / ("groundtruth_rect." + std::to_string(k) + ".txt");
-      if (fs::exists(p)) gt_files.emplace_back("." + std::to_string(k), p.string());
+      if (fs::exists(p)) gt_files.emplace_back("-" + std::to_string(k), p.string());  // OTB: Jogging-1
     }
   }
   if (gt_files.empty()) {

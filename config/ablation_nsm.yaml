@@ -1,0 +1,2 @@
+# NSM ablation (paper, Fig. comval): SHT without the superpixel HSV matching.
+use_superpixel_matching: false

@@ -1,0 +1,5 @@
+# The L2-RLS particle-filter baseline alone: no global search, no superpixel matching, no
+# refinement (all three stages of SHT off).
+use_global_search: false
+use_superpixel_matching: false
+use_refinement: false

@@ -1,0 +1,892 @@
+// sht_bench: runs SHT and OpenCV 4.6's trackers side by side on OTB sequences and writes a
+// Markdown report, the OTB success and precision plots and the raw per-frame results.
+//
+//   sht_bench --output DIR [--params NAME=FILE.yaml ...] [--trackers LIST] [--max-frames N]
+//             [--jobs N] [--note TEXT] [--quiet] SEQ_DIR[:TARGET]...
+//
+// OTB one-pass evaluation: every tracker starts from the first ground-truth box and is never
+// re-initialised. Every tracker gets the same decoded frames, is timed the same way (init and
+// update calls only) and is scored by the same code (metrics.hpp).
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/core/version.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "sht_tracker/bench_plot.hpp"
+#include "sht_tracker/bench_trackers.hpp"
+#include "sht_tracker/metrics.hpp"
+#include "sht_tracker/params_io.hpp"
+#include "sht_tracker/sequence.hpp"
+
+#ifndef SHT_BUILD_TYPE
+#define SHT_BUILD_TYPE "unknown"
+#endif
+#ifndef SHT_NATIVE_BUILD
+#define SHT_NATIVE_BUILD 0
+#endif
+
+namespace fs = std::filesystem;
+using sht::bench::BenchTracker;
+using sht::bench::Frame;
+using sht::bench::TrackerKind;
+using sht::bench::TrackerSpec;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const char* kUsage =
+    "usage: sht_bench --output DIR [--params NAME=FILE.yaml ...] [--trackers LIST]\n"
+    "                 [--max-frames N] [--jobs N] [--note TEXT] [--quiet] SEQ_DIR[:TARGET]...\n"
+    "  SEQ_DIR         OTB folder (img/ + groundtruth_rect.txt, or groundtruth_rect.N.txt for\n"
+    "                  several targets, as Jogging); every target is run unless :TARGET (1-based)\n"
+    "                  picks one, e.g. Jogging:1 for Jogging-1.\n"
+    "  --output DIR    writes DIR/BENCHMARK.md, DIR/benchmark/{success,precision}.png,\n"
+    "                  DIR/benchmark/results.csv and DIR/raw/<sequence>/<tracker>.csv\n"
+    "  --params N=F    adds an SHT entry called N with the parameters of YAML file F (name: value)\n"
+    "  --trackers L    comma-separated built-in entries (default all: SHT,CSRT,KCF,KCF-noloss,\n"
+    "                  MIL,MOSSE,MedianFlow; 'none' for only the --params entries)\n"
+    "  --max-frames N  use at most the first N frames of each sequence (N >= 2)\n"
+    "  --jobs N        trackers run at once on a sequence (default 1: timings least disturbed)\n"
+    "  --note TEXT     a line for the report header (e.g. the generating script and commit)\n"
+    "  --quiet         no progress bar\n"
+    "All frames of a sequence are decoded before any tracker runs; decoding is not timed.\n";
+
+const char* kStageKeys[] = {"l2rls", "saliency", "saliency_update", "superpixel", "refinement",
+                            "total"};
+
+// ---- inputs ------------------------------------------------------------------------------------
+
+struct Options {
+  std::string output;
+  std::vector<std::string> inputs;
+  std::vector<std::string> param_entries;  // NAME=FILE
+  std::string trackers;                    // "" = all built-ins
+  int max_frames = 0;
+  int jobs = 1;
+  std::string note;
+  bool quiet = false;
+};
+
+/// A sequence ready to run: frames decoded, ground truth trimmed to the frames used.
+struct SequenceData {
+  sht::Sequence seq;
+  std::vector<Frame> frames;
+  cv::Size frame_size;
+  double decode_ms = 0.0;
+};
+
+/// One tracker on one sequence.
+struct RunResult {
+  std::vector<cv::Rect2d> boxes;  // OTB convention (1-based), one per frame
+  std::vector<double> ms;         // frame 0: init; then update
+  std::vector<char> lost;         // the tracker reported loss on this frame
+  std::string init_error;
+  std::string first_exception;
+  int exceptions = 0;
+  double total_ms = 0.0;          // init + every update
+  std::map<std::string, double> stage_sum;
+  int stage_frames = 0;
+  sht::Scores scores;
+  int lostFrames() const { return int(std::count(lost.begin(), lost.end(), char(1))); }
+};
+
+bool isDirectory(const std::string& p) {
+  std::error_code ec;
+  return fs::is_directory(p, ec);
+}
+
+bool validName(const std::string& n) {
+  if (n.empty() || n.size() > 40) return false;
+  for (char c : n) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.' &&
+        c != '+') {
+      return false;
+    }
+  }
+  return true;
+}
+
+[[noreturn]] void fail(const std::string& message, int code = 2) {
+  std::cerr << "sht_bench: " << message << "\n";
+  std::exit(code);
+}
+
+Options parseArgs(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << kUsage;
+        fail(a + " needs a value");
+      }
+      return argv[++i];
+    };
+    auto number = [&](const std::string& text, int lo, int hi) {
+      char* end = nullptr;
+      const long v = std::strtol(text.c_str(), &end, 10);
+      if (text.empty() || *end != '\0' || v < lo || v > hi) {
+        fail(a + " " + text + ": expected a whole number in [" + std::to_string(lo) + ", " +
+             std::to_string(hi) + "]");
+      }
+      return int(v);
+    };
+    if (a == "--output") o.output = next();
+    else if (a == "--params") o.param_entries.push_back(next());
+    else if (a == "--trackers") o.trackers = next();
+    else if (a == "--max-frames") o.max_frames = number(next(), 2, 1000000);
+    else if (a == "--jobs") o.jobs = number(next(), 1, 16);
+    else if (a == "--note") o.note = next();
+    else if (a == "--quiet") o.quiet = true;
+    else if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    } else if (!a.empty() && a[0] == '-') {
+      std::cerr << kUsage;
+      fail("unknown option '" + a + "'");
+    } else {
+      o.inputs.push_back(a);
+    }
+  }
+  if (o.output.empty() || o.inputs.empty()) {
+    std::cerr << kUsage;
+    fail("give --output DIR and at least one SEQ_DIR");
+  }
+  return o;
+}
+
+std::vector<TrackerSpec> buildSpecs(const Options& o) {
+  std::vector<TrackerSpec> specs;
+  std::string error;
+  std::vector<std::string> names;
+  if (o.trackers.empty()) {
+    names = sht::bench::builtinTrackerNames();
+  } else if (o.trackers != "none") {
+    std::stringstream ss(o.trackers);
+    std::string n;
+    while (std::getline(ss, n, ',')) {
+      if (!n.empty()) names.push_back(n);
+    }
+  }
+  for (const std::string& n : names) {
+    TrackerSpec s;
+    if (!sht::bench::builtinTracker(n, &s, &error)) fail("--trackers: " + error);
+    specs.push_back(s);
+  }
+  // --params entries go right after the default SHT (or first when there is none).
+  size_t insert_at = 0;
+  for (size_t i = 0; i < specs.size(); ++i) {
+    if (specs[i].kind == TrackerKind::kSht) insert_at = i + 1;
+  }
+  for (const std::string& entry : o.param_entries) {
+    const size_t eq = entry.find('=');
+    if (eq == std::string::npos) fail("--params '" + entry + "' is not NAME=FILE.yaml");
+    TrackerSpec s;
+    s.name = entry.substr(0, eq);
+    s.kind = TrackerKind::kSht;
+    s.params_file = entry.substr(eq + 1);
+    if (!validName(s.name)) {
+      fail("--params name '" + s.name + "' must be 1-40 letters, digits or - _ . +");
+    }
+    if (!sht::loadParamsYaml(s.params_file, &s.params, &error)) fail("--params: " + error);
+    const std::vector<std::string> problems = s.params.validate();
+    if (!problems.empty()) fail("--params " + s.params_file + ": parameter " + problems.front());
+    s.description = "sht::Tracker with " + fs::path(s.params_file).filename().string();
+    specs.insert(specs.begin() + long(insert_at++), s);
+  }
+  std::set<std::string> seen;
+  for (const TrackerSpec& s : specs) {
+    if (!seen.insert(s.name).second) fail("tracker name '" + s.name + "' given twice");
+  }
+  if (specs.empty()) fail("no trackers to run (--trackers none and no --params)");
+  return specs;
+}
+
+// Loads SEQ_DIR[:TARGET] into sequences with ground truth (frames not decoded yet).
+std::vector<sht::Sequence> loadInputs(const Options& o) {
+  std::vector<sht::Sequence> out;
+  std::set<std::string> names;
+  for (const std::string& input : o.inputs) {
+    std::string dir = input;
+    int target = 0;
+    const size_t colon = input.rfind(':');
+    if (!isDirectory(input) && colon != std::string::npos && colon + 1 < input.size() &&
+        input.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
+      dir = input.substr(0, colon);
+      target = std::atoi(input.c_str() + colon + 1);
+    }
+    std::vector<sht::Sequence> seqs;
+    std::string error;
+    if (!sht::loadSequences(dir, "", &seqs, &error)) fail(error, 1);
+    if (target > 0) {
+      if (target > int(seqs.size())) {
+        fail("'" + input + "': target " + std::to_string(target) + " asked, folder has " +
+                 std::to_string(seqs.size()),
+             1);
+      }
+      seqs = {seqs[size_t(target - 1)]};
+    } else if (colon != std::string::npos && dir != input) {
+      fail("'" + input + "': targets are numbered from 1", 1);
+    }
+    for (sht::Sequence& s : seqs) {
+      if (s.groundtruth.empty()) fail("'" + dir + "' has no groundtruth_rect*.txt", 1);
+      if (!sht::validBox(s.groundtruth.front())) {
+        fail(s.name + ": the first ground-truth box is not a box with positive size", 1);
+      }
+      size_t n = std::min(s.frames.size(), s.groundtruth.size());
+      if (s.frames.size() != s.groundtruth.size()) {
+        std::cerr << "sht_bench: " << s.name << ": " << s.frames.size() << " frames, "
+                  << s.groundtruth.size() << " boxes; using the first " << n << "\n";
+      }
+      if (o.max_frames > 0) n = std::min(n, size_t(o.max_frames));
+      if (n < 2) fail(s.name + ": needs at least 2 frames with ground truth", 1);
+      s.frames.resize(n);
+      s.groundtruth.resize(n);
+      if (!names.insert(s.name).second) fail("sequence '" + s.name + "' given twice", 1);
+      out.push_back(std::move(s));
+    }
+  }
+  return out;
+}
+
+bool decodeFrames(SequenceData* data, std::string* error) {
+  const auto t0 = Clock::now();
+  data->frames.clear();
+  data->frames.reserve(data->seq.frames.size());
+  for (size_t i = 0; i < data->seq.frames.size(); ++i) {
+    const std::string& path = data->seq.frames[i];
+    Frame f;
+    f.raw = cv::imread(path, cv::IMREAD_UNCHANGED);
+    if (f.raw.empty()) {
+      *error = "cannot decode frame '" + path + "'";
+      return false;
+    }
+    f.bgr = f.raw.type() == CV_8UC3 ? f.raw : cv::imread(path, cv::IMREAD_COLOR);
+    if (i == 0) {
+      data->frame_size = f.raw.size();
+      // All frames stay in memory (so that decoding is outside the timing); refuse sizes that
+      // would not fit comfortably.
+      const double bytes = double(f.raw.total() * f.raw.elemSize() +
+                                  (f.bgr.data == f.raw.data ? 0 : f.bgr.total() * 3)) *
+                           double(data->seq.frames.size());
+      const double limit = 8.0 * 1024 * 1024 * 1024;
+      if (bytes > limit) {
+        *error = data->seq.name + ": decoded frames need " + std::to_string(bytes / (1 << 30)) +
+                 " GiB, limit 8 GiB; use --max-frames";
+        return false;
+      }
+    } else if (f.raw.size() != data->frame_size) {
+      *error = "frame '" + path + "' is " + std::to_string(f.raw.cols) + "x" +
+               std::to_string(f.raw.rows) + ", the first frame " +
+               std::to_string(data->frame_size.width) + "x" +
+               std::to_string(data->frame_size.height);
+      return false;
+    }
+    data->frames.push_back(std::move(f));
+  }
+  data->decode_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  return true;
+}
+
+// ---- progress ----------------------------------------------------------------------------------
+
+std::string formatDuration(double seconds) {
+  const long s = std::lround(std::max(0.0, seconds));
+  char buf[32];
+  if (s >= 3600) std::snprintf(buf, sizeof(buf), "%ldh%02ldm", s / 3600, (s / 60) % 60);
+  else std::snprintf(buf, sizeof(buf), "%ldm%02lds", s / 60, s % 60);
+  return buf;
+}
+
+/// A progress bar on stderr: redrawn in place on a terminal, one line per finished run otherwise.
+class Progress {
+ public:
+  Progress(long total, bool quiet)
+      : total_(std::max(1L, total)), quiet_(quiet), tty_(::isatty(STDERR_FILENO) != 0),
+        start_(Clock::now()) {}
+  void advance(long frames, const std::string& label) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    done_ += frames;
+    label_ = label;
+    if (quiet_ || !tty_) return;
+    const auto now = Clock::now();
+    if (now - last_draw_ < std::chrono::milliseconds(100) && done_ < total_) return;
+    last_draw_ = now;
+    draw(now);
+  }
+  void finished(const std::string& line) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (quiet_) return;
+    if (tty_) {
+      std::cerr << "\r\033[K" << line << "\n";
+      draw(Clock::now());
+    } else {
+      std::cerr << "[" << std::setw(3) << (100 * done_ / total_) << "%] " << line << "\n";
+    }
+  }
+  void close() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!quiet_ && tty_) std::cerr << "\n";
+  }
+  double elapsedSeconds() const {
+    return std::chrono::duration<double>(Clock::now() - start_).count();
+  }
+
+ private:
+  void draw(Clock::time_point now) {
+    const int width = 30;
+    const double frac = double(done_) / double(total_);
+    const int filled = int(frac * width);
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
+    std::cerr << "\r\033[K[" << std::string(size_t(filled), '#')
+              << std::string(size_t(width - filled), '-') << "] " << std::setw(3)
+              << int(100 * frac) << "% " << done_ << "/" << total_ << " frames  " << label_
+              << "  " << formatDuration(elapsed) << " elapsed, ~" << formatDuration(eta)
+              << " left" << std::flush;
+  }
+  const long total_;
+  const bool quiet_;
+  const bool tty_;
+  const Clock::time_point start_;
+  Clock::time_point last_draw_{};
+  long done_ = 0;
+  std::string label_;
+  std::mutex mutex_;
+};
+
+// ---- running -----------------------------------------------------------------------------------
+
+double msBetween(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+RunResult runTracker(const TrackerSpec& spec, const SequenceData& data, Progress* progress) {
+  RunResult r;
+  const size_t n = data.frames.size();
+  r.boxes.reserve(n);
+  r.ms.reserve(n);
+  r.lost.reserve(n);
+  const std::string label = data.seq.name + " / " + spec.name;
+  // OTB boxes are 1-based; the trackers work in 0-based pixels.
+  const double offset = 1.0;
+  const cv::Rect2d truth0 = data.seq.groundtruth.front();
+  cv::Rect2d box(truth0.x - offset, truth0.y - offset, truth0.width, truth0.height);
+
+  std::unique_ptr<BenchTracker> tracker = sht::bench::createTracker(spec);
+  auto t0 = Clock::now();
+  const bool ok = tracker->init(data.frames[0], box, &r.init_error);
+  auto t1 = Clock::now();
+  if (!ok) {
+    if (r.init_error.empty()) r.init_error = "init failed";
+    // No boxes at all: every frame scores as a missing box.
+    r.boxes.assign(n, cv::Rect2d(0, 0, 0, 0));
+    r.ms.assign(n, 0.0);
+    r.lost.assign(n, 1);
+    progress->advance(long(n), label);
+    return r;
+  }
+  r.boxes.push_back(truth0);  // frame 1 reports the init box itself, for every tracker
+  r.ms.push_back(msBetween(t0, t1));
+  r.lost.push_back(0);
+  r.total_ms = r.ms.back();
+  long pending = 1;
+  for (size_t f = 1; f < n; ++f) {
+    t0 = Clock::now();
+    const bool tracked = tracker->update(data.frames[f], &box);
+    t1 = Clock::now();
+    const double ms = msBetween(t0, t1);
+    if (!tracker->lastError().empty()) {
+      if (r.exceptions++ == 0) r.first_exception = tracker->lastError();
+    }
+    r.boxes.emplace_back(box.x + offset, box.y + offset, box.width, box.height);
+    r.ms.push_back(ms);
+    r.lost.push_back(tracked ? 0 : 1);
+    r.total_ms += ms;
+    const std::map<std::string, double>& stages = tracker->stageTimes();
+    if (!stages.empty()) {
+      for (const auto& kv : stages) r.stage_sum[kv.first] += kv.second;
+      ++r.stage_frames;
+    }
+    if (++pending >= 5 || f + 1 == n) {
+      progress->advance(pending, label);
+      pending = 0;
+    }
+  }
+  if (pending > 0) progress->advance(pending, label);
+  return r;
+}
+
+// ---- output helpers ----------------------------------------------------------------------------
+
+std::string fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(decimals);
+  s << v;
+  return s.str();
+}
+
+std::string readFirstMatch(const std::string& path, const std::string& key) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.compare(0, key.size(), key) == 0) {
+      std::string v = line.substr(line.find_first_of(":=") + 1);
+      v.erase(0, v.find_first_not_of(" \t\""));
+      while (!v.empty() && (v.back() == '"' || std::isspace(static_cast<unsigned char>(v.back())))) {
+        v.pop_back();
+      }
+      return v;
+    }
+  }
+  return "unknown";
+}
+
+std::string utcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[64];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%d %H:%M UTC", &tm);
+  return buf;
+}
+
+std::string loadAverage() {
+  std::ifstream in("/proc/loadavg");
+  double a = 0, b = 0, c = 0;
+  if (!(in >> a >> b >> c)) return "unknown";
+  return fixed(a, 2) + " " + fixed(b, 2) + " " + fixed(c, 2);
+}
+
+bool writeRawCsv(const fs::path& path, const RunResult& r) {
+  std::ofstream out(path);
+  if (!out) return false;
+  out << "frame,x,y,w,h,iou,centre_error,ms,lost\n";
+  for (size_t i = 0; i < r.boxes.size(); ++i) {
+    const cv::Rect2d& b = r.boxes[i];
+    const double o = i < r.scores.frame_iou.size() ? r.scores.frame_iou[i] : NAN;
+    const double e = i < r.scores.frame_centre_error.size() ? r.scores.frame_centre_error[i] : NAN;
+    out << i + 1 << "," << fixed(b.x, 2) << "," << fixed(b.y, 2) << "," << fixed(b.width, 2) << ","
+        << fixed(b.height, 2) << "," << (std::isfinite(o) ? fixed(o, 4) : "nan") << ","
+        << (std::isfinite(e) ? fixed(e, 2) : "nan") << "," << fixed(r.ms[i], 3) << ","
+        << int(r.lost[i]) << "\n";
+  }
+  return bool(out);
+}
+
+// Parameters of an SHT entry that differ from the defaults, as "name=value" text.
+std::string paramDiff(const sht::Params& p) {
+  const sht::Params defaults;
+  std::string out;
+  for (const sht::ParamInfo& info : sht::paramTable()) {
+    const std::string v = p.get(info.name);
+    if (v != defaults.get(info.name)) out += (out.empty() ? "" : ", ") + info.name + "=" + v;
+  }
+  return out.empty() ? "defaults" : out;
+}
+
+struct MetricColumn {
+  const char* title;
+  bool higher_is_better;
+  int decimals;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options opt = parseArgs(argc, argv);
+  const std::vector<TrackerSpec> specs = buildSpecs(opt);
+  std::vector<sht::Sequence> seqs = loadInputs(opt);
+
+  const fs::path out_dir(opt.output);
+  const fs::path plot_dir = out_dir / "benchmark";
+  const fs::path raw_dir = out_dir / "raw";
+  std::error_code ec;
+  fs::create_directories(plot_dir, ec);
+  fs::create_directories(raw_dir, ec);
+  if (!isDirectory(plot_dir.string()) || !isDirectory(raw_dir.string())) {
+    fail("cannot create output folders under '" + opt.output + "'", 1);
+  }
+
+  // Every tracker on the calling thread only: OpenCV's pool costs more than it gains on these
+  // image sizes (PLATFORM.md, pitfall 7) and one core per tracker keeps the comparison fair.
+  cv::setNumThreads(0);
+
+  long total_frames = 0;
+  for (const sht::Sequence& s : seqs) total_frames += long(s.frames.size());
+  Progress progress(total_frames * long(specs.size()), opt.quiet);
+  const std::string load_at_start = loadAverage();
+
+  // results[s][t]
+  std::vector<std::vector<RunResult>> results(seqs.size());
+  std::vector<cv::Size> frame_sizes(seqs.size());
+  std::vector<double> decode_ms(seqs.size(), 0.0);
+  for (size_t si = 0; si < seqs.size(); ++si) {
+    SequenceData data;
+    data.seq = seqs[si];
+    std::string error;
+    if (!decodeFrames(&data, &error)) fail(error, 1);
+    frame_sizes[si] = data.frame_size;
+    decode_ms[si] = data.decode_ms;
+    results[si].resize(specs.size());
+    std::atomic<size_t> next{0};
+    auto worker = [&]() {
+      for (size_t ti = next++; ti < specs.size(); ti = next++) {
+        RunResult r = runTracker(specs[ti], data, &progress);
+        r.scores = sht::scoreTrack(r.boxes, data.seq.groundtruth, data.frame_size);
+        std::ostringstream line;
+        line << data.seq.name << " / " << specs[ti].name << ": auc " << fixed(r.scores.auc, 3)
+             << ", " << fixed(r.total_ms / double(r.boxes.size()), 2) << " ms/frame";
+        if (!r.init_error.empty()) line << " (init failed: " << r.init_error << ")";
+        progress.finished(line.str());
+        results[si][ti] = std::move(r);
+      }
+    };
+    const int jobs = std::min<int>(opt.jobs, int(specs.size()));
+    if (jobs <= 1) {
+      worker();
+    } else {
+      std::vector<std::thread> pool;
+      for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+      for (std::thread& t : pool) t.join();
+    }
+    fs::create_directories(raw_dir / data.seq.name, ec);
+    for (size_t ti = 0; ti < specs.size(); ++ti) {
+      const fs::path p = raw_dir / data.seq.name / (specs[ti].name + ".csv");
+      if (!writeRawCsv(p, results[si][ti])) fail("cannot write '" + p.string() + "'", 1);
+    }
+  }
+  progress.close();
+  const double wall_s = progress.elapsedSeconds();
+
+  // ---- aggregate ----
+  const size_t ns = seqs.size(), nt = specs.size();
+  std::vector<sht::Scores> overall(nt);
+  std::vector<double> total_ms(nt, 0.0), overall_fps(nt, 0.0);
+  std::vector<long> frames_run(nt, 0), lost_frames(nt, 0), exceptions(nt, 0), init_failures(nt, 0);
+  for (size_t ti = 0; ti < nt; ++ti) {
+    std::vector<sht::Scores> per;
+    for (size_t si = 0; si < ns; ++si) {
+      const RunResult& r = results[si][ti];
+      per.push_back(r.scores);
+      total_ms[ti] += r.total_ms;
+      frames_run[ti] += long(r.boxes.size());
+      lost_frames[ti] += r.lostFrames();
+      exceptions[ti] += r.exceptions;
+      if (!r.init_error.empty()) ++init_failures[ti];
+    }
+    overall[ti] = sht::averageScores(per);
+    overall_fps[ti] = total_ms[ti] > 0 ? 1000.0 * double(frames_run[ti]) / total_ms[ti] : NAN;
+  }
+  auto fpsOf = [&](size_t si, size_t ti) {
+    const RunResult& r = results[si][ti];
+    return r.total_ms > 0 ? 1000.0 * double(r.boxes.size()) / r.total_ms : NAN;
+  };
+
+  // ---- results.csv ----
+  {
+    const fs::path p = plot_dir / "results.csv";
+    std::ofstream out(p);
+    out << "sequence,tracker,frames,mean_iou,auc,precision20,centre_error,fps,ms_per_frame,"
+           "lost_frames";
+    for (const char* k : kStageKeys) out << ",ms_" << k;
+    out << "\n";
+    auto row = [&](const std::string& seq, size_t ti, long frames, const sht::Scores& s,
+                   double fps, double ms, long lost, const std::map<std::string, double>& st,
+                   int st_frames) {
+      out << seq << "," << specs[ti].name << "," << frames << "," << fixed(s.mean_iou, 4) << ","
+          << fixed(s.auc, 4) << "," << fixed(s.precision20, 4) << ","
+          << fixed(s.mean_centre_error, 2) << "," << fixed(fps, 2) << "," << fixed(ms, 3) << ","
+          << lost;
+      for (const char* k : kStageKeys) {
+        auto it = st.find(k);
+        out << "," << (it != st.end() && st_frames > 0 ? fixed(it->second / st_frames, 3) : "");
+      }
+      out << "\n";
+    };
+    for (size_t si = 0; si < ns; ++si) {
+      for (size_t ti = 0; ti < nt; ++ti) {
+        const RunResult& r = results[si][ti];
+        row(seqs[si].name, ti, long(r.boxes.size()), r.scores, fpsOf(si, ti),
+            r.total_ms / double(r.boxes.size()), r.lostFrames(), r.stage_sum, r.stage_frames);
+      }
+    }
+    for (size_t ti = 0; ti < nt; ++ti) {
+      std::map<std::string, double> st;
+      int st_frames = 0;
+      for (size_t si = 0; si < ns; ++si) {
+        for (const auto& kv : results[si][ti].stage_sum) st[kv.first] += kv.second;
+        st_frames += results[si][ti].stage_frames;
+      }
+      row("ALL", ti, frames_run[ti], overall[ti], overall_fps[ti],
+          total_ms[ti] / double(std::max(1L, frames_run[ti])), lost_frames[ti], st, st_frames);
+    }
+    if (!out) fail("cannot write '" + p.string() + "'", 1);
+  }
+
+  // ---- plots (overall: per-sequence curves averaged, as the OTB toolkit does) ----
+  auto curvesFor = [&](bool success) {
+    std::vector<size_t> order(nt);
+    for (size_t i = 0; i < nt; ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      return success ? overall[a].auc > overall[b].auc
+                     : overall[a].precision20 > overall[b].precision20;
+    });
+    std::vector<sht::bench::Curve> curves;
+    for (size_t ti : order) {
+      sht::bench::Curve c;
+      const sht::Scores& s = overall[ti];
+      c.label = specs[ti].name + " [" + fixed(success ? s.auc : s.precision20, 3) + "]";
+      c.y = success ? s.success : s.precision;
+      for (size_t k = 0; k < c.y.size(); ++k) c.x.push_back(success ? 0.05 * double(k) : double(k));
+      c.colour_index = int(ti);
+      c.dashed = specs[ti].kind != TrackerKind::kSht;
+      c.thickness = specs[ti].name == "SHT" ? 3 : 2;
+      curves.push_back(c);
+    }
+    return curves;
+  };
+  const std::string seq_count = std::to_string(ns) + (ns == 1 ? " sequence" : " sequences");
+  {
+    sht::bench::PlotSpec spec;
+    spec.title = "Success plots of OPE (" + seq_count + ")";
+    spec.x_label = "Overlap threshold";
+    spec.y_label = "Success rate";
+    const cv::Mat img = sht::bench::drawPlot(spec, curvesFor(true));
+    if (!cv::imwrite((plot_dir / "success.png").string(), img)) fail("cannot write success.png", 1);
+  }
+  {
+    sht::bench::PlotSpec spec;
+    spec.title = "Precision plots of OPE (" + seq_count + ")";
+    spec.x_label = "Location error threshold (px)";
+    spec.y_label = "Precision";
+    spec.x_max = 50;
+    spec.x_step = 5;
+    spec.x_decimals = 0;
+    const cv::Mat img = sht::bench::drawPlot(spec, curvesFor(false));
+    if (!cv::imwrite((plot_dir / "precision.png").string(), img)) {
+      fail("cannot write precision.png", 1);
+    }
+  }
+
+  // ---- report ----
+  std::ostringstream md;
+  md << "# Benchmark: SHT beside OpenCV " << CV_VERSION << " trackers on OTB sequences\n\n";
+  md << "Generated by `sht_bench`";
+  if (!opt.note.empty()) md << " — " << opt.note;
+  md << ". Do not edit by hand: rerun the benchmark instead. Every figure below comes from one "
+        "run, in which every tracker saw the same decoded frames.\n\n";
+
+  md << "## Set-up\n\n";
+  md << "| | |\n|---|---|\n";
+  md << "| Date | " << utcNow() << " |\n";
+  md << "| CPU | " << readFirstMatch("/proc/cpuinfo", "model name") << ", "
+     << std::thread::hardware_concurrency() << " logical cores |\n";
+  md << "| Memory | " << fixed(std::atof(readFirstMatch("/proc/meminfo", "MemTotal").c_str()) /
+                                  (1024.0 * 1024.0), 1)
+     << " GiB |\n";
+  md << "| OS | " << readFirstMatch("/etc/os-release", "PRETTY_NAME") << " |\n";
+  md << "| Compiler | GCC " << __VERSION__ << ", " << SHT_BUILD_TYPE
+     << (SHT_NATIVE_BUILD ? ", -march=native" : ", no -march=native") << " |\n";
+  md << "| OpenCV | " << CV_VERSION << " |\n";
+  md << "| Threading | `cv::setNumThreads(0)` for every tracker: OpenCV runs everything on the "
+        "calling thread; "
+     << (opt.jobs <= 1 ? "one tracker at a time" : std::to_string(opt.jobs) +
+                                                       " trackers at a time on separate threads")
+     << ". Load average at start: " << load_at_start << " |\n";
+  md << "| Timing | `std::chrono::steady_clock` around each `init()` and `update()` call only; "
+        "all frames of a sequence are decoded before any tracker runs (decoding not timed). "
+        "FPS = frames / (init + update time), frame 1 included |\n";
+  md << "| Protocol | OTB one-pass evaluation: start from the first ground-truth box, no "
+        "re-initialisation. OTB boxes are 1-based: trackers get x − 1, y − 1 (OpenCV's "
+        "CSRT/KCF/MIL take it rounded to integers, MOSSE/MedianFlow as `Rect2d`), their boxes "
+        "get + 1 back before scoring. Frame 1 is scored with the init box for every tracker |\n";
+  md << "| Lost frames | When a tracker reports loss (OpenCV `update()` returns false, SHT "
+        "status `lost`) the box it leaves is recorded: OpenCV's trackers leave the previous box "
+        "untouched, SHT gives its estimate. An OpenCV exception counts as loss with the "
+        "previous box kept |\n";
+  md << "| Scoring | The same code for every tracker (`metrics.cpp`): IoU; success = fraction "
+        "of frames with IoU > t, t = 0, 0.05, …, 1, AUC = mean of those 21 values; precision "
+        "= fraction with centre error ≤ t px; centre = (x + (w − 1)/2, y + (h − 1)/2). "
+        "Overall scores and curves are the mean of the per-sequence ones (as the OTB toolkit "
+        "averages per-sequence curves); overall FPS = all frames / all tracking time |\n";
+  md << "| Wall time | " << formatDuration(wall_s) << " for the whole run |\n\n";
+
+  md << "Sequences:\n\n| Sequence | Frames | Size | Decoding (ms/frame, not timed) |\n"
+        "|---|---|---|---|\n";
+  for (size_t si = 0; si < ns; ++si) {
+    md << "| " << seqs[si].name << " | " << seqs[si].frames.size() << " | "
+       << frame_sizes[si].width << "×" << frame_sizes[si].height << " | "
+       << fixed(decode_ms[si] / double(seqs[si].frames.size()), 2) << " |\n";
+  }
+  md << "\nTrackers:\n\n| Name | What | Parameters |\n|---|---|---|\n";
+  for (const TrackerSpec& s : specs) {
+    md << "| " << s.name << " | " << s.description << " | "
+       << (s.kind == TrackerKind::kSht
+               ? (s.params_file.empty() ? std::string("defaults")
+                                        : "`" + s.params_file + "`: " + paramDiff(s.params))
+               : std::string("OpenCV defaults"))
+       << " |\n";
+  }
+
+  // Overall table.
+  md << "\n## Overall\n\n";
+  md << "| Tracker | mIoU | AUC | Prec@20 | CE (px) | FPS | ms/frame | Lost frames |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+  for (size_t ti = 0; ti < nt; ++ti) {
+    const sht::Scores& s = overall[ti];
+    md << "| " << specs[ti].name << " | " << fixed(s.mean_iou, 3) << " | " << fixed(s.auc, 3)
+       << " | " << fixed(s.precision20, 3) << " | " << fixed(s.mean_centre_error, 1) << " | "
+       << fixed(overall_fps[ti], 1) << " | "
+       << fixed(total_ms[ti] / double(std::max(1L, frames_run[ti])), 2) << " | "
+       << lost_frames[ti] << " / " << frames_run[ti];
+    if (exceptions[ti] > 0) md << " (" << exceptions[ti] << " exceptions)";
+    if (init_failures[ti] > 0) md << " (init failed on " << init_failures[ti] << ")";
+    md << " |\n";
+  }
+  md << "\nmIoU, AUC, Prec@20 and CE are means over the " << ns
+     << " sequences; FPS is over all frames.\n";
+
+  // Speed ratio SHT / CSRT.
+  size_t sht_i = nt, csrt_i = nt;
+  for (size_t ti = 0; ti < nt; ++ti) {
+    if (specs[ti].name == "SHT") sht_i = ti;
+    if (specs[ti].name == "CSRT") csrt_i = ti;
+  }
+  if (sht_i < nt && csrt_i < nt) {
+    md << "\n**Speed ratio SHT / CSRT (same run, same frames): "
+       << fixed(overall_fps[sht_i] / overall_fps[csrt_i], 2) << "** (SHT "
+       << fixed(overall_fps[sht_i], 1) << " FPS, CSRT " << fixed(overall_fps[csrt_i], 1)
+       << " FPS).\n";
+  }
+  md << "\n![Success plot](benchmark/success.png)\n\n![Precision plot](benchmark/precision.png)\n";
+  md << "\nLegend values: AUC of the success plot, precision at 20 px. Solid lines: SHT "
+        "entries; dashed: OpenCV.\n";
+
+  // Per-sequence tables: one per metric, rows = sequences, columns = trackers; best in bold.
+  md << "\n## Per sequence\n";
+  const MetricColumn metrics[] = {{"Success AUC", true, 3},
+                                  {"Mean IoU", true, 3},
+                                  {"Precision at 20 px", true, 3},
+                                  {"Mean centre error (px)", false, 1},
+                                  {"Frames per second", true, 1}};
+  for (int m = 0; m < 5; ++m) {
+    md << "\n### " << metrics[m].title << "\n\n| Sequence |";
+    for (const TrackerSpec& s : specs) md << " " << s.name << " |";
+    md << "\n|---|";
+    for (size_t ti = 0; ti < nt; ++ti) md << "---|";
+    md << "\n";
+    auto value = [&](size_t si, size_t ti) {  // si == ns: the overall row
+      const sht::Scores& s = si < ns ? results[si][ti].scores : overall[ti];
+      switch (m) {
+        case 0: return s.auc;
+        case 1: return s.mean_iou;
+        case 2: return s.precision20;
+        case 3: return s.mean_centre_error;
+        default: return si < ns ? fpsOf(si, ti) : overall_fps[ti];
+      }
+    };
+    for (size_t si = 0; si <= ns; ++si) {
+      double best = metrics[m].higher_is_better ? -1e300 : 1e300;
+      for (size_t ti = 0; ti < nt; ++ti) {
+        const double v = value(si, ti);
+        if (std::isfinite(v)) best = metrics[m].higher_is_better ? std::max(best, v) : std::min(best, v);
+      }
+      md << "| " << (si < ns ? seqs[si].name : (m == 4 ? std::string("**All frames**")
+                                                       : std::string("**Mean**")))
+         << " |";
+      for (size_t ti = 0; ti < nt; ++ti) {
+        const std::string text = fixed(value(si, ti), metrics[m].decimals);
+        const bool is_best = text == fixed(best, metrics[m].decimals);
+        md << " " << (is_best ? "**" + text + "**" : text) << " |";
+      }
+      md << "\n";
+    }
+  }
+
+  // SHT per-stage times.
+  std::vector<size_t> sht_entries;
+  for (size_t ti = 0; ti < nt; ++ti) {
+    if (specs[ti].kind == TrackerKind::kSht) sht_entries.push_back(ti);
+  }
+  if (!sht_entries.empty()) {
+    md << "\n## SHT per-stage times\n\n"
+          "Milliseconds per tracked frame (frames 2 onwards), from `TrackResult::timings_ms`; "
+          "`total` is the tracker's own total, `measured` the benchmark's clock around "
+          "`update()`.\n\n| Entry | Sequence |";
+    for (const char* k : kStageKeys) md << " " << k << " |";
+    md << " measured |\n|---|---|";
+    for (size_t k = 0; k <= sizeof(kStageKeys) / sizeof(kStageKeys[0]); ++k) md << "---|";
+    md << "\n";
+    for (size_t ti : sht_entries) {
+      std::map<std::string, double> all;
+      int all_frames = 0;
+      double all_update_ms = 0.0;
+      for (size_t si = 0; si <= ns; ++si) {
+        std::map<std::string, double> st;
+        int st_frames = 0;
+        double update_ms = 0.0;
+        if (si < ns) {
+          const RunResult& r = results[si][ti];
+          st = r.stage_sum;
+          st_frames = r.stage_frames;
+          update_ms = r.total_ms - (r.ms.empty() ? 0.0 : r.ms.front());
+          for (const auto& kv : st) all[kv.first] += kv.second;
+          all_frames += st_frames;
+          all_update_ms += update_ms;
+        } else {
+          st = all;
+          st_frames = all_frames;
+          update_ms = all_update_ms;
+        }
+        // Per-sequence rows only for the default entry; one overall row for each entry.
+        if (si < ns && specs[ti].name != "SHT") continue;
+        md << "| " << specs[ti].name << " | " << (si < ns ? seqs[si].name : "**All**") << " |";
+        for (const char* k : kStageKeys) {
+          auto it = st.find(k);
+          md << " " << (it != st.end() && st_frames > 0 ? fixed(it->second / st_frames, 2) : "–")
+             << " |";
+        }
+        md << " " << (st_frames > 0 ? fixed(update_ms / st_frames, 2) : "–") << " |\n";
+      }
+    }
+  }
+
+  md << "\n## Files\n\n"
+        "- `benchmark/success.png`, `benchmark/precision.png`: the plots above.\n"
+        "- `benchmark/results.csv`: every number of the tables, one row per sequence and "
+        "tracker (`ALL` rows: overall).\n"
+        "- `raw/<sequence>/<tracker>.csv` (in the output folder of the run): per frame the box "
+        "(OTB 1-based x, y, w, h), IoU, centre error, milliseconds and the loss flag.\n";
+
+  const fs::path report = out_dir / "BENCHMARK.md";
+  {
+    std::ofstream out(report);
+    out << md.str();
+    if (!out) fail("cannot write '" + report.string() + "'", 1);
+  }
+  std::cerr << "sht_bench: wrote " << report.string() << " in " << formatDuration(wall_s) << "\n";
+  return 0;
+}

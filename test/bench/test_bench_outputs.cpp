@@ -1,0 +1,201 @@
+// Runs the sht_bench binary on the first 10 frames of the bundled Bird2 with every built-in
+// tracker and one --params entry, and checks every output file and its contents; then a
+// two-target folder with :TARGET, and refusals of bad input.
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sht_tracker/metrics.hpp"
+#include "sht_tracker/sequence.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kBird2 = fs::path(SHT_TEST_DATA) / "sequences" / "Bird2";
+const std::vector<std::string> kEntries = {"SHT",        "SHT-NSGS", "CSRT",  "KCF",
+                                           "KCF-noloss", "MIL",      "MOSSE", "MedianFlow"};
+
+fs::path tempRoot() {
+  return fs::temp_directory_path() / ("sht_test_bench_" + std::to_string(::getpid()));
+}
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> readLines(const fs::path& p) {
+  std::vector<std::string> lines;
+  std::ifstream in(p);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string f; std::getline(ss, f, sep);) out.push_back(f);
+  return out;
+}
+
+// Runs sht_bench with `args`; returns the exit status, stderr in *err.
+int runBench(const std::string& args, std::string* err) {
+  const fs::path err_file = tempRoot() / "stderr.txt";
+  fs::create_directories(tempRoot());
+  const std::string cmd = std::string("'") + SHT_BENCH_BIN + "' " + args + " 2>'" +
+                          err_file.string() + "' >/dev/null";
+  const int status = std::system(cmd.c_str());
+  *err = readText(err_file);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+class BenchRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    fs::remove_all(tempRoot());
+    out_ = tempRoot() / "out";
+    std::string err;
+    status_ = runBench("--output '" + out_.string() + "' --max-frames 10 --params 'SHT-NSGS=" +
+                           std::string(SHT_CONFIG_DIR) + "/ablation_nsgs.yaml' --note 'gtest run' '" +
+                           kBird2.string() + "'",
+                       &err);
+    stderr_ = err;
+  }
+  static void TearDownTestSuite() { fs::remove_all(tempRoot()); }
+  static fs::path out_;
+  static int status_;
+  static std::string stderr_;
+};
+fs::path BenchRun::out_;
+int BenchRun::status_ = -1;
+std::string BenchRun::stderr_;
+
+}  // namespace
+
+TEST_F(BenchRun, ProducesEveryFile) {
+  ASSERT_EQ(status_, 0) << stderr_;
+  std::vector<fs::path> files = {"BENCHMARK.md", "benchmark/success.png",
+                                 "benchmark/precision.png", "benchmark/results.csv"};
+  for (const std::string& e : kEntries) files.push_back(fs::path("raw") / "Bird2" / (e + ".csv"));
+  for (const fs::path& f : files) {
+    ASSERT_TRUE(fs::exists(out_ / f)) << f;
+    EXPECT_GT(fs::file_size(out_ / f), 100u) << f;
+  }
+  // Progress lines went to stderr, one per finished run (not a terminal here).
+  EXPECT_NE(stderr_.find("[100%] Bird2 / MedianFlow"), std::string::npos) << stderr_;
+}
+
+TEST_F(BenchRun, RawResultsHoldEveryFrameScoredByTheSharedCode) {
+  ASSERT_EQ(status_, 0) << stderr_;
+  std::vector<cv::Rect2d> truth;
+  std::string error;
+  ASSERT_TRUE(sht::readGroundTruth((kBird2 / "groundtruth_rect.txt").string(), &truth, &error));
+  for (const std::string& e : kEntries) {
+    const std::vector<std::string> lines = readLines(out_ / "raw" / "Bird2" / (e + ".csv"));
+    ASSERT_EQ(lines.size(), 11u) << e;
+    EXPECT_EQ(lines[0], "frame,x,y,w,h,iou,centre_error,ms,lost");
+    for (size_t i = 1; i < lines.size(); ++i) {
+      const std::vector<std::string> f = split(lines[i], ',');
+      ASSERT_EQ(f.size(), 9u) << e << ": " << lines[i];
+      EXPECT_EQ(std::stoi(f[0]), int(i)) << e;
+      const cv::Rect2d box(std::stod(f[1]), std::stod(f[2]), std::stod(f[3]), std::stod(f[4]));
+      if (i == 1) {
+        EXPECT_EQ(box, truth[0]) << e << ": frame 1 must be the init box";
+      }
+      // Boxes are written with 2 decimals, IoU with 4 and centre error with 2.
+      EXPECT_NEAR(std::stod(f[5]), sht::iou(box, truth[i - 1]), 2e-4) << e << " frame " << i;
+      EXPECT_NEAR(std::stod(f[6]), sht::centreError(box, truth[i - 1]), 2e-2) << e << " frame " << i;
+      EXPECT_GE(std::stod(f[7]), 0.0) << e;
+      EXPECT_TRUE(f[8] == "0" || f[8] == "1") << e;
+    }
+  }
+}
+
+TEST_F(BenchRun, ResultsTableAndReportCoverEveryTracker) {
+  ASSERT_EQ(status_, 0) << stderr_;
+  const std::vector<std::string> rows = readLines(out_ / "benchmark" / "results.csv");
+  ASSERT_EQ(rows.size(), 1 + 2 * kEntries.size());  // header, Bird2 rows, ALL rows
+  EXPECT_EQ(rows[0].rfind("sequence,tracker,frames,mean_iou,auc,precision20,", 0), 0u);
+  for (size_t i = 0; i < kEntries.size(); ++i) {
+    EXPECT_EQ(rows[1 + i].rfind("Bird2," + kEntries[i] + ",10,", 0), 0u) << rows[1 + i];
+    EXPECT_EQ(rows[1 + kEntries.size() + i].rfind("ALL," + kEntries[i] + ",10,", 0), 0u);
+  }
+  const std::string report = readText(out_ / "BENCHMARK.md");
+  for (const char* needle :
+       {"| SHT-NSGS |", "| MedianFlow |", "| KCF-noloss |", "Speed ratio SHT / CSRT",
+        "## SHT per-stage times", "](benchmark/success.png)", "](benchmark/precision.png)",
+        "gtest run", "cv::setNumThreads(0)", "use_global_search=false", "| Bird2 | 10 | 720×400"}) {
+    EXPECT_NE(report.find(needle), std::string::npos) << needle;
+  }
+}
+
+TEST(BenchTargets, ColonPicksOneTargetOfAMultiTargetFolder) {
+  const fs::path seq = tempRoot() / "targets" / "Two";
+  fs::remove_all(seq);
+  fs::create_directories(seq / "img");
+  std::ofstream g1(seq / "groundtruth_rect.1.txt"), g2(seq / "groundtruth_rect.2.txt");
+  const std::vector<std::string> names = {"0001.jpg", "0002.jpg", "0003.jpg"};
+  for (const std::string& n : names) fs::copy_file(kBird2 / "img" / n, seq / "img" / n);
+  g1 << "82\t218\t69\t73\r\n86\t216\t69\t73\r\n90\t219\t69\t73";  // tabs, CRLF, no final newline
+  g2 << "300,100,50,50\n302,100,50,50\n304,100,50,50\n";
+  g1.close();
+  g2.close();
+  const fs::path out = tempRoot() / "targets_out";
+  std::string err;
+  ASSERT_EQ(runBench("--quiet --trackers MOSSE,KCF --output '" + out.string() + "' '" +
+                         seq.string() + ":2'",
+                     &err),
+            0)
+      << err;
+  EXPECT_TRUE(fs::exists(out / "raw" / "Two-2" / "MOSSE.csv"));
+  EXPECT_FALSE(fs::exists(out / "raw" / "Two-1"));
+  const std::vector<std::string> lines = readLines(out / "raw" / "Two-2" / "KCF.csv");
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[1].rfind("1,300.00,100.00,50.00,50.00,1.0000,", 0), 0u) << lines[1];
+  // Without :N every target runs.
+  ASSERT_EQ(runBench("--quiet --trackers MOSSE --output '" + out.string() + "' '" + seq.string() + "'",
+                     &err),
+            0)
+      << err;
+  EXPECT_TRUE(fs::exists(out / "raw" / "Two-1" / "MOSSE.csv"));
+  fs::remove_all(tempRoot());
+}
+
+TEST(BenchRefusals, BadInputIsRefusedWithAMessage) {
+  const std::string out = "--output '" + (tempRoot() / "bad").string() + "' ";
+  const std::string bird = " '" + kBird2.string() + "'";
+  struct Case {
+    std::string args;
+    std::string message;
+    int status;  // 2: bad command line, 1: bad data
+  };
+  const std::vector<Case> cases = {
+      {out + "'" + (tempRoot() / "no_such_sequence").string() + "'", "no frames", 1},
+      {out + "'" + kBird2.string() + ":3'", "target 3 asked, folder has 1", 1},
+      {out + "--trackers BOOSTING" + bird, "unknown tracker 'BOOSTING'", 2},
+      {out + "--params nofile" + bird, "is not NAME=FILE.yaml", 2},
+      {out + "--params X=/no/such.yaml" + bird, "cannot read parameter file '/no/such.yaml'", 2},
+      {out + "--params CSRT=" + std::string(SHT_CONFIG_DIR) + "/ablation_nsm.yaml" + bird,
+       "tracker name 'CSRT' given twice", 2},
+      {out + "--max-frames 1" + bird, "--max-frames 1: expected a whole number in [2,", 2},
+      {out + "--jobs 0" + bird, "--jobs 0: expected a whole number in [1, 16]", 2},
+      {out + "--trackers none" + bird, "no trackers to run", 2},
+      {"'" + kBird2.string() + "'", "give --output DIR", 2},
+  };
+  for (const Case& c : cases) {
+    std::string err;
+    EXPECT_EQ(runBench(c.args, &err), c.status) << c.args << "\n" << err;
+    EXPECT_NE(err.find(c.message), std::string::npos) << c.args << "\n" << err;
+  }
+  fs::remove_all(tempRoot());
+}
