@@ -3,6 +3,7 @@
 // β = F_β ŷ and α = F_α ŷ + g_α with F_α, F_β, g_α precomputed once (Remark 2).
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -12,20 +13,38 @@
 
 namespace sht {
 
+/// Output of refineCombination.
 struct RefinementResult {
-  Eigen::VectorXd alpha;     ///< α* (non-negative, sums to 1)
-  Eigen::VectorXd alpha_raw; ///< α(n) before clipping
-  int iterations = 0;
-  bool converged = false;
+  Eigen::VectorXd alpha;     ///< α* (non-negative, sums to 1); empty when M has no column
+  Eigen::VectorXd alpha_raw; ///< α(n) before clipping (α0 normalised when the solve failed)
+  Eigen::VectorXd beta;      ///< β(n) of the last iteration (PCA coefficients of ŷ)
+  int iterations = 0;        ///< iterations run
+  bool converged = false;    ///< ‖α(i+1) − α(i)‖∞ fell below refine_tolerance
+  /// How α* was obtained: "solved", "alpha0" (every α(n) ≤ 0, or the solve failed: α0
+  /// normalised) or "best" (α0 unusable too: all weight on candidate 0, the most likely one).
+  std::string source;
+  std::string error;         ///< why the input was rejected or the solve failed; empty if fine
 };
 
-/// M: d×Nl candidate patches, D: d×m dictionary (both centred the same way), alpha0: initial
-/// weights (normalised inside). Uses refine_kappa, refine_ridge, refine_max_iterations and
-/// refine_tolerance.
+/// Linear refinement of paper §V-B. M: d×Nl candidate patches, D: d×m dictionary (both centred
+/// the same way), alpha0: initial weights α(0) (normalised inside; non-finite or all ≤ 0 gives
+/// uniform weights). Uses refine_kappa (κ), refine_ridge (MᵀM += ridge·trace(MᵀM)/Nl·I, since
+/// candidates can coincide), refine_max_iterations and refine_tolerance.
+///
+/// The iteration of Algorithm 1 is run in the small dimensions: with C = DᵀM (m×Nl),
+/// F_β ŷ for ŷ = Mα equals (DᵀD + κI)⁻¹Cα and Mᵀŷ for ŷ = Dβ equals Cᵀβ, so each iteration
+/// costs O(m·Nl) and the d-vector ŷ is never formed; the set-up costs O(d·Nl·(Nl + m) + d·m²).
+/// After the loop, negative α are clipped to 0 and the rest renormalised; see
+/// RefinementResult::source for the fallbacks. Never throws; bad input (size mismatch,
+/// non-finite values) is reported in `error` and gives α0 normalised.
 RefinementResult refineCombination(const Eigen::MatrixXd& m, const Eigen::MatrixXd& d,
                                    const Eigen::VectorXd& alpha0, const Params& params);
 
-/// x̂ = Σ α_i x_i in state space.
+/// x̂ = Σ α_i x_i in state space. α is renormalised to sum 1 (uniform if it cannot be); rotation
+/// and skew are averaged as offsets from the first state's, wrapped to (−π, π], so states either
+/// side of ±π average correctly (the combination is otherwise linear: fine for the small spreads
+/// of the Nl best particles). Empty `states` gives a default state; an `alpha` of another size
+/// gives states[0].
 AffineState combineStates(const std::vector<AffineState>& states, const Eigen::VectorXd& alpha);
 
 }  // namespace sht

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <opencv2/ximgproc/slic.hpp>
 
 #include "sht_tracker/params.hpp"
 #include "sht_tracker/types.hpp"
@@ -16,45 +17,87 @@ namespace sht {
 constexpr int kHistogramBins = 5;                     ///< bins per channel, centres 0.1..0.9
 constexpr int kHistogramLength = 3 * kHistogramBins;  ///< H, S, V concatenated
 
-/// Soft histogram of eq. (hisbin): H_oj = Σ_i exp(−k_o (s_oi − c_oj)²) per channel o of the
-/// superpixels' mean HSV values (each in [0, 1]), concatenated H|S|V.
-Eigen::VectorXf softHsvHistogram(const std::vector<cv::Vec3f>& superpixel_hsv, double k_o);
+/// Hue is an angle: red sits at both ends of [0, 1]. The paper measures the hue distance to a
+/// bin centre linearly; this package measures it around the circle (min(|h−c|, 1−|h−c|)) by
+/// default so that the two halves of a red target fall in the same bins. See softHsvHistogram.
+constexpr bool kCircularHue = true;
 
-/// Cosine similarity ⟨a, b⟩/(‖a‖‖b‖); 0 when either is zero.
+/// Soft histogram of eq. (hisbin): H_oj = Σ_i exp(−k_o (s_oi − c_oj)²) per channel o of the
+/// superpixels' mean HSV values (each in [0, 1]), bin centres c_oj = 0.1, 0.3, .., 0.9,
+/// concatenated H|S|V (kHistogramLength values). With `circular_hue` the hue difference is
+/// taken around the circle; false gives the paper's linear distance. Non-finite colours are
+/// skipped; an empty list gives zeros.
+Eigen::VectorXf softHsvHistogram(const std::vector<cv::Vec3f>& superpixel_hsv, double k_o,
+                                 bool circular_hue = kCircularHue);
+
+/// Cosine similarity L_h = ⟨a, b⟩/(‖a‖‖b‖); 0 when either is zero, non-finite or the sizes differ.
 double cosineSimilarity(const Eigen::VectorXf& a, const Eigen::VectorXf& b);
 
-/// e_h = 1/(k_h + L_h).
+/// e_h = 1/(k_h + L_h). k_h > 0 (params validation) keeps it finite for L_h ∈ [0, 1].
 double histogramError(double similarity, double k_h);
 
+/// SLIC region size (superpixel side in pixels) that gives about `num_superpixels` regions on a
+/// `side`×`side` patch: round(sqrt(side²/N_h)), at least 2.
+int slicRegionSize(int side, int num_superpixels);
+
+/// Scores candidate states by the colour distribution of their superpixels (paper §V-A).
+/// Two segmentation variants (Params::superpixel_mode):
+///  - kPerPatch: SLIC on each candidate's warped colour patch (superpixel_patch_size side), as
+///    the paper does;
+///  - kUnion: SLIC once on the bounding rectangle of all candidate boxes, resized so that a
+///    candidate box spans about superpixel_patch_size pixels; each candidate then takes the
+///    parts of the superpixels that fall inside its (rotation-free) box.
+/// SLIC runs on the CIELAB image (OpenCV's recommendation); the colour of a superpixel is the
+/// mean BGR of its pixels converted to HSV, which avoids averaging the circular hue.
 class SuperpixelMatcher {
  public:
-  /// Starts H_t from the target patch of the first frame (CV_8UC3 BGR).
+  /// Starts H_t from the target patch of the first frame (CV_8UC3 BGR). A bad image or state
+  /// leaves the matcher uninitialised.
   void init(const cv::Mat& bgr, const AffineState& target, const Params& params);
   bool initialised() const { return template_.size() == kHistogramLength; }
 
-  /// Histograms (kHistogramLength × N) and errors e_h (N) of the candidate states.
+  /// Histograms (kHistogramLength × N) and errors e_h (N) of the candidate states. Before init,
+  /// or on a bad image (empty / not CV_8UC3), every histogram is zero and every error is
+  /// 1/k_h, so the histogram cue is neutral.
   void score(const cv::Mat& bgr, const std::vector<AffineState>& states, const Params& params,
              Eigen::MatrixXf* histograms, Eigen::VectorXf* errors);
 
-  /// H_t ← γ H_t + (1 − γ) H*.
+  /// H_t ← γ H_t + (1 − γ) H* (eq. htupdate, γ = template_rate). Ignores a histogram of the
+  /// wrong size or with non-finite values.
   void updateTemplate(const Eigen::VectorXf& best, const Params& params);
 
   const Eigen::VectorXf& histogramTemplate() const { return template_; }
-  /// Superpixel segmentation of the best-scored patch of the last score() call, drawn as a
-  /// CV_8UC3 image with contours (for display).
+  /// Superpixel segmentation of the best-scored patch (highest L_h) of the last score() call,
+  /// drawn as a CV_8UC3 image at segmentation resolution with the SLIC contours
+  /// (getLabelContourMask) in yellow, for display. Empty before the first score().
   const cv::Mat& lastSegmentation() const { return last_segmentation_; }
 
-  /// Mean HSV (each in [0,1]) of each SLIC superpixel of a BGR patch.
+  /// Mean HSV (each in [0,1]) of each SLIC superpixel of a BGR patch (CV_8UC3), segmented with
+  /// slicRegionSize(min(rows, cols), num_superpixels) and slic_iterations. `labels`, when given,
+  /// receives the CV_32S label image. An empty or non-CV_8UC3 patch gives an empty list.
   static std::vector<cv::Vec3f> superpixelColours(const cv::Mat& bgr_patch, const Params& params,
                                                   cv::Mat* labels = nullptr);
 
  private:
+  void scorePerPatch(const cv::Mat& bgr, const std::vector<AffineState>& states,
+                     const Params& params, Eigen::MatrixXf* histograms);
+  void scoreUnion(const cv::Mat& bgr, const std::vector<AffineState>& states,
+                  const Params& params, Eigen::MatrixXf* histograms);
+
   Eigen::VectorXf template_;
   cv::Mat last_segmentation_;
+  // Per-call buffers kept to avoid reallocation (the SLIC objects themselves cannot be reused:
+  // OpenCV binds each one to its image at construction).
+  cv::Mat stack_, lab_, labels_;
+  std::vector<cv::Ptr<cv::ximgproc::SuperpixelSLIC>> slic_;  // one per candidate (per-patch)
+  std::vector<cv::Rect> union_rects_;                        // candidate boxes, union coords
 };
 
 /// Joint likelihood of eq. (condce) with the ideal point e* = component-wise minimum:
-/// p ∝ exp(−μ1 (e1−e1*)/(max e1−e1*) − μ2 (e2−e2*)/(max e2−e2*)); a zero range contributes 0.
+/// p = exp(−μ1 (e1−e1*)/(max e1−e1*) − μ2 (e2−e2*)/(max e2−e2*)), μ2 = 1 − μ1 (μ1 clamped to
+/// [0, 1]); a zero range contributes 0. Minimum and maximum are taken over the finite entries;
+/// a non-finite entry counts as the worst value of its component (normalised error 1). Sizes
+/// that differ: e2 is ignored (μ2 term 0). The result is finite and in (0, 1].
 Eigen::VectorXf jointLikelihood(const Eigen::VectorXf& e1, const Eigen::VectorXf& e2, double mu1);
 
 }  // namespace sht

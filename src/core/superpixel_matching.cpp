@@ -1,14 +1,363 @@
-// PLACEHOLDER: replaced by the real implementation (issue 4).
+// Superpixel HSV histogram matching (paper §V-A) and the joint likelihood (eq. condce).
+//
+// Segmentation is OpenCV's SLIC (cv::ximgproc); this file only gathers colours per label.
+// Speed (the paper's slowest step, 0.40 s a frame in MATLAB): SLIC's cost here is dominated by
+// its iterations, about 26 µs per iteration for a 32×32 patch and 18 µs of set-up (measured with
+// cv::setNumThreads(0), OpenCV 4.6). The plain SLIC variant is the fastest of the three (SLICO
+// +20 %, MSLIC 2-6× and it adds superpixels), so it is the one used. Figures per frame for
+// Ns = 70 are in the stage report and docs; kUnion segments one small image instead of 70.
 #include "sht_tracker/superpixel_matching.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
+
+#include "sht_tracker/warp.hpp"
+
 namespace sht {
-Eigen::VectorXf softHsvHistogram(const std::vector<cv::Vec3f>&, double) { return Eigen::VectorXf::Zero(kHistogramLength); }
-double cosineSimilarity(const Eigen::VectorXf&, const Eigen::VectorXf&) { return 0.0; }
-double histogramError(double s, double k) { return 1.0 / (k + s); }
-void SuperpixelMatcher::init(const cv::Mat&, const AffineState&, const Params&) {}
-void SuperpixelMatcher::score(const cv::Mat&, const std::vector<AffineState>& states, const Params&, Eigen::MatrixXf* h, Eigen::VectorXf* e) {
-  *h = Eigen::MatrixXf::Zero(kHistogramLength, static_cast<int>(states.size())); *e = Eigen::VectorXf::Zero(static_cast<int>(states.size()));
+namespace {
+
+constexpr float kBinCentres[kHistogramBins] = {0.1f, 0.3f, 0.5f, 0.7f, 0.9f};  // c_oj
+// SLIC compactness for 8-bit CIELAB input (OpenCV's default ruler).
+constexpr float kSlicRuler = 10.0f;
+// Largest side of the resized union image (kUnion): bounds the cost when candidates spread far.
+constexpr int kMaxUnionSideFactor = 4;  // × superpixel_patch_size
+
+bool finiteState(const AffineState& s) {
+  return std::isfinite(s.cx) && std::isfinite(s.cy) && std::isfinite(s.rotation) &&
+         std::isfinite(s.scale) && std::isfinite(s.aspect) && std::isfinite(s.skew) &&
+         s.scale > 0.0 && s.aspect > 0.0;
 }
-void SuperpixelMatcher::updateTemplate(const Eigen::VectorXf&, const Params&) {}
-std::vector<cv::Vec3f> SuperpixelMatcher::superpixelColours(const cv::Mat&, const Params&, cv::Mat*) { return {}; }
-Eigen::VectorXf jointLikelihood(const Eigen::VectorXf& e1, const Eigen::VectorXf&, double) { return -e1; }
+
+// Sums of BGR and pixel counts per label over `rect` of (bgr, labels); appends the mean colour
+// (BGR in [0,1]) of every label with at least `min_count` pixels to `means` (all labels with
+// any pixel when none reaches it). Returns how many were appended.
+int appendLabelMeans(const cv::Mat& bgr, const cv::Mat& labels, const cv::Rect& rect,
+                     int num_labels, int min_count, std::vector<cv::Vec3d>* sums,
+                     std::vector<int>* counts, std::vector<cv::Vec3f>* means) {
+  sums->assign(static_cast<size_t>(num_labels), cv::Vec3d(0, 0, 0));
+  counts->assign(static_cast<size_t>(num_labels), 0);
+  for (int y = rect.y; y < rect.y + rect.height; ++y) {
+    const cv::Vec3b* c = bgr.ptr<cv::Vec3b>(y);
+    const int* l = labels.ptr<int>(y);
+    for (int x = rect.x; x < rect.x + rect.width; ++x) {
+      const int label = l[x];
+      if (label < 0 || label >= num_labels) continue;
+      (*sums)[static_cast<size_t>(label)] += cv::Vec3d(c[x][0], c[x][1], c[x][2]);
+      ++(*counts)[static_cast<size_t>(label)];
+    }
+  }
+  int best_count = 0;
+  for (int n : *counts) best_count = std::max(best_count, n);
+  const int threshold = std::max(1, std::min(min_count, best_count));
+  int appended = 0;
+  for (int label = 0; label < num_labels; ++label) {
+    const int n = (*counts)[static_cast<size_t>(label)];
+    if (n < threshold) continue;
+    const cv::Vec3d m = (*sums)[static_cast<size_t>(label)] * (1.0 / (255.0 * n));
+    means->emplace_back(static_cast<float>(m[0]), static_cast<float>(m[1]),
+                        static_cast<float>(m[2]));
+    ++appended;
+  }
+  return appended;
+}
+
+// In-place BGR in [0,1] → HSV in [0,1]. OpenCV's float conversion gives H in degrees [0, 360).
+void bgrToHsvUnit(std::vector<cv::Vec3f>* colours) {
+  if (colours->empty()) return;
+  cv::Mat m(1, static_cast<int>(colours->size()), CV_32FC3, colours->data());
+  cv::cvtColor(m, m, cv::COLOR_BGR2HSV);
+  for (cv::Vec3f& c : *colours) c[0] = std::min(std::max(c[0] / 360.0f, 0.0f), 1.0f);
+}
+
+// Draws the SLIC contours of `slic` (cropped to `rect` of its image) over the colour crop.
+void drawSegmentation(const cv::Mat& bgr_crop, const cv::ximgproc::SuperpixelSLIC& slic,
+                      const cv::Rect& rect, cv::Mat* out) {
+  cv::Mat mask;
+  slic.getLabelContourMask(mask, false);
+  bgr_crop.copyTo(*out);
+  out->setTo(cv::Scalar(0, 255, 255), mask(rect));
+}
+
+}  // namespace
+
+Eigen::VectorXf softHsvHistogram(const std::vector<cv::Vec3f>& superpixel_hsv, double k_o,
+                                 bool circular_hue) {
+  Eigen::VectorXf h = Eigen::VectorXf::Zero(kHistogramLength);
+  const float k = static_cast<float>(k_o);
+  for (const cv::Vec3f& s : superpixel_hsv) {
+    if (!(std::isfinite(s[0]) && std::isfinite(s[1]) && std::isfinite(s[2]))) continue;
+    for (int o = 0; o < 3; ++o) {
+      for (int j = 0; j < kHistogramBins; ++j) {
+        float diff = std::abs(s[o] - kBinCentres[j]);
+        // Hue (o = 0) is an angle scaled to [0, 1): its distance wraps around the circle.
+        if (o == 0 && circular_hue) diff = std::min(diff, 1.0f - diff);
+        h(o * kHistogramBins + j) += std::exp(-k * diff * diff);  // eq. (hisbin)
+      }
+    }
+  }
+  return h;
+}
+
+double cosineSimilarity(const Eigen::VectorXf& a, const Eigen::VectorXf& b) {
+  if (a.size() != b.size() || a.size() == 0) return 0.0;
+  const double na = a.cast<double>().norm(), nb = b.cast<double>().norm();
+  if (!(na > 0.0) || !(nb > 0.0) || !std::isfinite(na) || !std::isfinite(nb)) return 0.0;
+  const double c = a.cast<double>().dot(b.cast<double>()) / (na * nb);  // L_h
+  return std::isfinite(c) ? std::min(std::max(c, -1.0), 1.0) : 0.0;
+}
+
+double histogramError(double similarity, double k_h) { return 1.0 / (k_h + similarity); }
+
+int slicRegionSize(int side, int num_superpixels) {
+  const double area = static_cast<double>(side) * side;
+  const int region =
+      static_cast<int>(std::lround(std::sqrt(area / std::max(1, num_superpixels))));
+  return std::max(2, region);
+}
+
+std::vector<cv::Vec3f> SuperpixelMatcher::superpixelColours(const cv::Mat& bgr_patch,
+                                                            const Params& params,
+                                                            cv::Mat* labels) {
+  std::vector<cv::Vec3f> colours;
+  if (bgr_patch.empty() || bgr_patch.type() != CV_8UC3) return colours;
+  cv::Mat lab, lab_labels;
+  cv::cvtColor(bgr_patch, lab, cv::COLOR_BGR2Lab);
+  const int region =
+      slicRegionSize(std::min(bgr_patch.rows, bgr_patch.cols), params.num_superpixels);
+  cv::Ptr<cv::ximgproc::SuperpixelSLIC> slic =
+      cv::ximgproc::createSuperpixelSLIC(lab, cv::ximgproc::SLIC, region, kSlicRuler);
+  slic->iterate(std::max(1, params.slic_iterations));
+  slic->getLabels(lab_labels);
+  std::vector<cv::Vec3d> sums;
+  std::vector<int> counts;
+  appendLabelMeans(bgr_patch, lab_labels, cv::Rect(0, 0, bgr_patch.cols, bgr_patch.rows),
+                   slic->getNumberOfSuperpixels(), 1, &sums, &counts, &colours);
+  bgrToHsvUnit(&colours);
+  if (labels) *labels = lab_labels;
+  return colours;
+}
+
+void SuperpixelMatcher::init(const cv::Mat& bgr, const AffineState& target,
+                             const Params& params) {
+  template_.resize(0);
+  last_segmentation_.release();
+  if (bgr.empty() || bgr.type() != CV_8UC3 || !finiteState(target)) return;
+  Eigen::MatrixXf histograms;
+  Eigen::VectorXf errors;
+  score(bgr, {target}, params, &histograms, &errors);
+  // H_t starts from the init box; a zero histogram (no pixel in the image) leaves it unset.
+  if (histograms.cols() == 1 && histograms.col(0).norm() > 0.0f) template_ = histograms.col(0);
+}
+
+void SuperpixelMatcher::score(const cv::Mat& bgr, const std::vector<AffineState>& states,
+                              const Params& params, Eigen::MatrixXf* histograms,
+                              Eigen::VectorXf* errors) {
+  const int n = static_cast<int>(states.size());
+  histograms->setZero(kHistogramLength, n);
+  if (n > 0 && !bgr.empty() && bgr.type() == CV_8UC3) {
+    if (params.superpixel_mode == static_cast<int>(SuperpixelMode::kUnion)) {
+      scoreUnion(bgr, states, params, histograms);
+    } else {
+      scorePerPatch(bgr, states, params, histograms);
+    }
+  }
+  errors->resize(n);
+  int best = -1;
+  double best_similarity = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) {
+    const double similarity =
+        initialised() ? cosineSimilarity(histograms->col(k), template_) : 0.0;  // L_h
+    (*errors)(k) = static_cast<float>(histogramError(similarity, params.histogram_error_offset));
+    if (similarity > best_similarity && histograms->col(k).squaredNorm() > 0.0f) {
+      best_similarity = similarity;
+      best = k;
+    }
+  }
+  // Display image of the best-scored candidate.
+  if (best < 0) return;
+  if (params.superpixel_mode == static_cast<int>(SuperpixelMode::kUnion)) {
+    if (!slic_.empty() && static_cast<size_t>(best) < union_rects_.size() &&
+        union_rects_[static_cast<size_t>(best)].area() > 0) {
+      const cv::Rect r = union_rects_[static_cast<size_t>(best)];
+      drawSegmentation(stack_(r), *slic_[0], r, &last_segmentation_);
+    }
+  } else if (static_cast<size_t>(best) < slic_.size() && slic_[static_cast<size_t>(best)]) {
+    const int side = stack_.cols;
+    const cv::Rect r(0, 0, side, side);
+    drawSegmentation(stack_.rowRange(best * side, (best + 1) * side), *slic_[static_cast<size_t>(best)],
+                     r, &last_segmentation_);
+  }
+}
+
+void SuperpixelMatcher::scorePerPatch(const cv::Mat& bgr, const std::vector<AffineState>& states,
+                                      const Params& params, Eigen::MatrixXf* histograms) {
+  const int n = static_cast<int>(states.size());
+  const int side = std::max(8, params.superpixel_patch_size);
+  // Non-finite states are not sampled; their histogram stays zero (L_h = 0, worst e_h).
+  std::vector<AffineState> sampled(states);
+  std::vector<bool> valid(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    valid[static_cast<size_t>(k)] = finiteState(states[static_cast<size_t>(k)]);
+    if (!valid[static_cast<size_t>(k)]) sampled[static_cast<size_t>(k)] = AffineState();
+  }
+  sampleColourPatches(bgr, sampled, side, &stack_);  // (side·n) × side, CV_8UC3
+  cv::cvtColor(stack_, lab_, cv::COLOR_BGR2Lab);     // SLIC segments in CIELAB
+  labels_.create(side * n, side, CV_32S);
+  slic_.assign(static_cast<size_t>(n), nullptr);
+  const int region = slicRegionSize(side, params.num_superpixels);
+  const int iterations = std::max(1, params.slic_iterations);
+
+  std::vector<cv::Vec3f> colours;  // every patch's superpixel colours, patch after patch
+  std::vector<int> first(static_cast<size_t>(n) + 1, 0);
+  std::vector<cv::Vec3d> sums;
+  std::vector<int> counts;
+  for (int k = 0; k < n; ++k) {
+    first[static_cast<size_t>(k)] = static_cast<int>(colours.size());
+    if (!valid[static_cast<size_t>(k)]) continue;
+    const cv::Range rows(k * side, (k + 1) * side);
+    cv::Ptr<cv::ximgproc::SuperpixelSLIC> slic =
+        cv::ximgproc::createSuperpixelSLIC(lab_.rowRange(rows), cv::ximgproc::SLIC, region,
+                                           kSlicRuler);
+    slic->iterate(iterations);
+    cv::Mat patch_labels = labels_.rowRange(rows);
+    slic->getLabels(patch_labels);  // writes into labels_ (same size and type: no reallocation)
+    appendLabelMeans(stack_.rowRange(rows), patch_labels, cv::Rect(0, 0, side, side),
+                     slic->getNumberOfSuperpixels(), 1, &sums, &counts, &colours);
+    slic_[static_cast<size_t>(k)] = slic;
+  }
+  first[static_cast<size_t>(n)] = static_cast<int>(colours.size());
+  bgrToHsvUnit(&colours);  // one conversion for all patches
+  std::vector<cv::Vec3f> one;
+  for (int k = 0; k < n; ++k) {
+    one.assign(colours.begin() + first[static_cast<size_t>(k)],
+               colours.begin() + first[static_cast<size_t>(k) + 1]);
+    histograms->col(k) = softHsvHistogram(one, params.histogram_sharpness);
+  }
+}
+
+void SuperpixelMatcher::scoreUnion(const cv::Mat& bgr, const std::vector<AffineState>& states,
+                                   const Params& params, Eigen::MatrixXf* histograms) {
+  const int n = static_cast<int>(states.size());
+  const int side = std::max(8, params.superpixel_patch_size);
+  slic_.clear();
+  union_rects_.assign(static_cast<size_t>(n), cv::Rect());
+  // Rotation-free boxes of the candidates and their bounding rectangle, clipped to the image.
+  std::vector<cv::Rect2d> boxes(static_cast<size_t>(n));
+  cv::Rect2d bound;
+  double area_sum = 0.0;
+  int count = 0;
+  for (int k = 0; k < n; ++k) {
+    if (!finiteState(states[static_cast<size_t>(k)])) continue;
+    const cv::Rect2d b = stateBox(states[static_cast<size_t>(k)], params.template_size);
+    boxes[static_cast<size_t>(k)] = b;
+    bound = count == 0 ? b : (bound | b);
+    area_sum += b.area();
+    ++count;
+  }
+  if (count == 0) return;
+  const cv::Rect2d image_rect(0, 0, bgr.cols, bgr.rows);
+  const cv::Rect2d clipped = bound & image_rect;
+  const cv::Rect crop(cv::Point(static_cast<int>(std::floor(clipped.x)),
+                                static_cast<int>(std::floor(clipped.y))),
+                      cv::Point(static_cast<int>(std::ceil(clipped.x + clipped.width)),
+                                static_cast<int>(std::ceil(clipped.y + clipped.height))));
+  const cv::Rect crop_in = crop & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (crop_in.width < 1 || crop_in.height < 1) return;
+  // Scale so that a mean candidate box spans about side × side pixels, bounded for far spreads.
+  double f = side / std::sqrt(std::max(area_sum / count, 1.0));
+  const int max_side = kMaxUnionSideFactor * side;
+  f = std::min(f, max_side / static_cast<double>(std::max(crop_in.width, crop_in.height)));
+  const cv::Size size(std::max(1, static_cast<int>(std::lround(crop_in.width * f))),
+                      std::max(1, static_cast<int>(std::lround(crop_in.height * f))));
+  const double fx = size.width / static_cast<double>(crop_in.width);
+  const double fy = size.height / static_cast<double>(crop_in.height);
+  cv::resize(bgr(crop_in), stack_, size, 0, 0, f < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  cv::cvtColor(stack_, lab_, cv::COLOR_BGR2Lab);
+  const int region = slicRegionSize(side, params.num_superpixels);
+  cv::Ptr<cv::ximgproc::SuperpixelSLIC> slic =
+      cv::ximgproc::createSuperpixelSLIC(lab_, cv::ximgproc::SLIC, region, kSlicRuler);
+  slic->iterate(std::max(1, params.slic_iterations));
+  slic->getLabels(labels_);
+  slic_.push_back(slic);
+  const int num_labels = slic->getNumberOfSuperpixels();
+  // A superpixel counts for a candidate when at least a quarter of a nominal superpixel lies in
+  // its box (the share SLIC's connectivity step would absorb into a neighbour).
+  const int min_count = std::max(1, static_cast<int>(std::lround(0.25 * region * region)));
+
+  std::vector<cv::Vec3f> colours;
+  std::vector<int> first(static_cast<size_t>(n) + 1, 0);
+  std::vector<cv::Vec3d> sums;
+  std::vector<int> counts;
+  const cv::Rect all(0, 0, size.width, size.height);
+  for (int k = 0; k < n; ++k) {
+    first[static_cast<size_t>(k)] = static_cast<int>(colours.size());
+    if (!finiteState(states[static_cast<size_t>(k)])) continue;
+    const cv::Rect2d& b = boxes[static_cast<size_t>(k)];
+    const cv::Rect r =
+        cv::Rect(cv::Point(static_cast<int>(std::lround((b.x - crop_in.x) * fx)),
+                           static_cast<int>(std::lround((b.y - crop_in.y) * fy))),
+                 cv::Point(static_cast<int>(std::lround((b.x + b.width - crop_in.x) * fx)),
+                           static_cast<int>(std::lround((b.y + b.height - crop_in.y) * fy)))) &
+        all;
+    union_rects_[static_cast<size_t>(k)] = r;
+    if (r.area() <= 0) continue;
+    appendLabelMeans(stack_, labels_, r, num_labels, min_count, &sums, &counts, &colours);
+  }
+  first[static_cast<size_t>(n)] = static_cast<int>(colours.size());
+  bgrToHsvUnit(&colours);
+  std::vector<cv::Vec3f> one;
+  for (int k = 0; k < n; ++k) {
+    one.assign(colours.begin() + first[static_cast<size_t>(k)],
+               colours.begin() + first[static_cast<size_t>(k) + 1]);
+    histograms->col(k) = softHsvHistogram(one, params.histogram_sharpness);
+  }
+}
+
+void SuperpixelMatcher::updateTemplate(const Eigen::VectorXf& best, const Params& params) {
+  if (!initialised() || best.size() != kHistogramLength || !best.allFinite() ||
+      !(best.squaredNorm() > 0.0f)) {
+    return;
+  }
+  const float gamma = static_cast<float>(std::min(std::max(params.template_rate, 0.0), 1.0));
+  template_ = gamma * template_ + (1.0f - gamma) * best;  // eq. (htupdate)
+}
+
+Eigen::VectorXf jointLikelihood(const Eigen::VectorXf& e1, const Eigen::VectorXf& e2,
+                                double mu1) {
+  const int n = static_cast<int>(e1.size());
+  const double m1 = std::isfinite(mu1) ? std::min(std::max(mu1, 0.0), 1.0) : 0.5;
+  const double m2 = 1.0 - m1;  // μ1 + μ2 = 1
+  // Normalised distance to the ideal point e* of one component: (e − e*)/(max e − e*).
+  auto normalised = [n](const Eigen::VectorXf& e, Eigen::VectorXd* out) {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      if (std::isfinite(e(i))) {
+        lo = std::min(lo, static_cast<double>(e(i)));
+        hi = std::max(hi, static_cast<double>(e(i)));
+      }
+    }
+    out->setZero(n);
+    const double range = hi - lo;
+    for (int i = 0; i < n; ++i) {
+      if (!std::isfinite(e(i))) {
+        (*out)(i) = 1.0;  // non-finite: worst
+      } else if (range > 0.0 && std::isfinite(range)) {
+        (*out)(i) = (e(i) - lo) / range;
+      }  // zero range: contributes 0
+    }
+  };
+  Eigen::VectorXd d1, d2;
+  normalised(e1, &d1);
+  if (e2.size() == n) {
+    normalised(e2, &d2);
+  } else {
+    d2.setZero(n);
+  }
+  return (-(m1 * d1 + m2 * d2)).array().exp().cast<float>().matrix();  // eq. (condce)
+}
+
 }  // namespace sht
