@@ -30,8 +30,8 @@ struct PlotSpec {
   std::string y_label;
   double x_min = 0.0, x_max = 1.0, x_step = 0.1;  ///< tick spacing along x
   double y_min = 0.0, y_max = 1.0, y_step = 0.1;
-  int x_decimals = 1, y_decimals = 1;             ///< digits of the tick labels
-  cv::Size size{1000, 620};                       ///< canvas in pixels
+  int x_decimals = 1, y_decimals = 1;  ///< digits of the tick labels
+  cv::Size size{1000, 620};            ///< canvas in pixels
 };
 
 /// Draws the curves on a white canvas (CV_8UC3) with a grid, tick labels, axis titles and a

@@ -26,22 +26,22 @@ struct Frame {
 
 /// Which implementation an entry runs.
 enum class TrackerKind {
-  kSht,          ///< sht::Tracker with the entry's Params
-  kCsrt,         ///< cv::TrackerCSRT, default parameters
-  kKcf,          ///< cv::TrackerKCF, default parameters (detect_thresh 0.5)
-  kKcfNoLoss,    ///< cv::TrackerKCF with detect_thresh = lowest float: never reports loss
-  kMil,          ///< cv::TrackerMIL (video module), default parameters
-  kMosse,        ///< cv::legacy::TrackerMOSSE
-  kMedianFlow,   ///< cv::legacy::TrackerMedianFlow
+  kSht,         ///< sht::Tracker with the entry's Params
+  kCsrt,        ///< cv::TrackerCSRT, default parameters
+  kKcf,         ///< cv::TrackerKCF, default parameters (detect_thresh 0.5)
+  kKcfNoLoss,   ///< cv::TrackerKCF with detect_thresh = lowest float: never reports loss
+  kMil,         ///< cv::TrackerMIL (video module), default parameters
+  kMosse,       ///< cv::legacy::TrackerMOSSE
+  kMedianFlow,  ///< cv::legacy::TrackerMedianFlow
 };
 
 /// One tracker entry of a benchmark run.
 struct TrackerSpec {
-  std::string name;           ///< label in the report, plots and file names
+  std::string name;  ///< label in the report, plots and file names
   TrackerKind kind = TrackerKind::kSht;
-  Params params;              ///< SHT only
-  std::string params_file;    ///< SHT only: the YAML file the params came from ("" = defaults)
-  std::string description;    ///< one line for the report's tracker list
+  Params params;            ///< SHT only
+  std::string params_file;  ///< SHT only: the YAML file the params came from ("" = defaults)
+  std::string description;  ///< one line for the report's tracker list
 };
 
 /// Built-in entry names, in report order: SHT, CSRT, KCF, KCF-noloss, MIL, MOSSE, MedianFlow.

@@ -25,8 +25,8 @@ double iou(const cv::Rect2d& a, const cv::Rect2d& b);
 double centreError(const cv::Rect2d& a, const cv::Rect2d& b);
 
 struct Scores {
-  int frames = 0;            ///< frames scored (ground truth valid)
-  int missing = 0;           ///< scored frames where the tracker gave no valid box
+  int frames = 0;   ///< frames scored (ground truth valid)
+  int missing = 0;  ///< scored frames where the tracker gave no valid box
   double mean_iou = 0.0;
   double auc = 0.0;          ///< mean of the success curve over 21 thresholds 0, 0.05, .., 1
   double precision20 = 0.0;  ///< fraction of frames with centre error ≤ 20 px

@@ -57,7 +57,7 @@ void drawPolyline(cv::Mat* img, const std::vector<cv::Point2d>& pts, const cv::S
 cv::Scalar paletteColour(int index) {
   // Matplotlib's "tab10" palette, BGR.
   static const cv::Scalar palette[10] = {
-      {180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}, {189, 103, 148},
+      {180, 119, 31}, {14, 127, 255},  {44, 160, 44},   {40, 39, 214},  {189, 103, 148},
       {75, 86, 140},  {194, 119, 227}, {127, 127, 127}, {34, 189, 188}, {207, 190, 23}};
   const int n = 10;
   return palette[((index % n) + n) % n];
@@ -77,9 +77,9 @@ cv::Mat drawPlot(const PlotSpec& spec, const std::vector<Curve>& curves) {
   if (!axes_ok) return img;
 
   auto px = [&](double x, double y) {
-    return cv::Point2d(area.x + (x - spec.x_min) / (spec.x_max - spec.x_min) * area.width,
-                       area.y + area.height -
-                           (y - spec.y_min) / (spec.y_max - spec.y_min) * area.height);
+    return cv::Point2d(
+        area.x + (x - spec.x_min) / (spec.x_max - spec.x_min) * area.width,
+        area.y + area.height - (y - spec.y_min) / (spec.y_max - spec.y_min) * area.height);
   };
   // Grid and ticks (at most 100 per axis, so a tiny step cannot stall the drawing).
   const int nx = std::min(100, int(std::floor((spec.x_max - spec.x_min) / spec.x_step + 1e-9)));

@@ -105,7 +105,7 @@ class LegacyEntry : public BenchTracker {
 const std::map<std::string, double>& BenchTracker::stageTimes() const { return kNoStages; }
 
 const std::vector<std::string>& builtinTrackerNames() {
-  static const std::vector<std::string> names = {"SHT", "CSRT", "KCF", "KCF-noloss",
+  static const std::vector<std::string> names = {"SHT", "CSRT",  "KCF",       "KCF-noloss",
                                                  "MIL", "MOSSE", "MedianFlow"};
   return names;
 }
@@ -121,12 +121,14 @@ bool builtinTracker(const std::string& name, TrackerSpec* spec, std::string* err
     s.description = "cv::TrackerCSRT, default parameters";
   } else if (name == "KCF") {
     s.kind = TrackerKind::kKcf;
-    s.description = "cv::TrackerKCF, default parameters (detect_thresh 0.5: when the peak "
-                    "response is below, update() returns false and the box stays)";
+    s.description =
+        "cv::TrackerKCF, default parameters (detect_thresh 0.5: when the peak "
+        "response is below, update() returns false and the box stays)";
   } else if (name == "KCF-noloss") {
     s.kind = TrackerKind::kKcfNoLoss;
-    s.description = "cv::TrackerKCF, detect_thresh = lowest float (failure detection off: "
-                    "update() always succeeds)";
+    s.description =
+        "cv::TrackerKCF, detect_thresh = lowest float (failure detection off: "
+        "update() always succeeds)";
   } else if (name == "MIL") {
     s.kind = TrackerKind::kMil;
     s.description = "cv::TrackerMIL, default parameters";

@@ -62,7 +62,8 @@ const char* kUsage =
     "                  picks one, e.g. Jogging:1 for Jogging-1.\n"
     "  --output DIR    writes DIR/BENCHMARK.md, DIR/benchmark/{success,precision}.png,\n"
     "                  DIR/benchmark/results.csv and DIR/raw/<sequence>/<tracker>.csv\n"
-    "  --params N=F    adds an SHT entry called N with the parameters of YAML file F (name: value)\n"
+    "  --params N=F    adds an SHT entry called N with the parameters of YAML file F\n"
+    "                  (flat name: value map, e.g. use_global_search: false)\n"
     "  --trackers L    comma-separated built-in entries (default all: SHT,CSRT,KCF,KCF-noloss,\n"
     "                  MIL,MOSSE,MedianFlow; 'none' for only the --params entries)\n"
     "  --max-frames N  use at most the first N frames of each sequence (N >= 2)\n"
@@ -71,8 +72,8 @@ const char* kUsage =
     "  --quiet         no progress bar\n"
     "All frames of a sequence are decoded before any tracker runs; decoding is not timed.\n";
 
-const char* kStageKeys[] = {"l2rls", "saliency", "saliency_update", "superpixel", "refinement",
-                            "total"};
+const char* kStageKeys[] = {"l2rls",      "saliency",   "saliency_update",
+                            "superpixel", "refinement", "total"};
 
 // ---- inputs ------------------------------------------------------------------------------------
 
@@ -103,7 +104,7 @@ struct RunResult {
   std::string init_error;
   std::string first_exception;
   int exceptions = 0;
-  double total_ms = 0.0;          // init + every update
+  double total_ms = 0.0;  // init + every update
   std::map<std::string, double> stage_sum;
   int stage_frames = 0;
   sht::Scores scores;
@@ -151,13 +152,20 @@ Options parseArgs(int argc, char** argv) {
       }
       return int(v);
     };
-    if (a == "--output") o.output = next();
-    else if (a == "--params") o.param_entries.push_back(next());
-    else if (a == "--trackers") o.trackers = next();
-    else if (a == "--max-frames") o.max_frames = number(next(), 2, 1000000);
-    else if (a == "--jobs") o.jobs = number(next(), 1, 16);
-    else if (a == "--note") o.note = next();
-    else if (a == "--quiet") o.quiet = true;
+    if (a == "--output")
+      o.output = next();
+    else if (a == "--params")
+      o.param_entries.push_back(next());
+    else if (a == "--trackers")
+      o.trackers = next();
+    else if (a == "--max-frames")
+      o.max_frames = number(next(), 2, 1000000);
+    else if (a == "--jobs")
+      o.jobs = number(next(), 1, 16);
+    else if (a == "--note")
+      o.note = next();
+    else if (a == "--quiet")
+      o.quiet = true;
     else if (a == "--help" || a == "-h") {
       std::cout << kUsage;
       std::exit(0);
@@ -313,8 +321,10 @@ bool decodeFrames(SequenceData* data, std::string* error) {
 std::string formatDuration(double seconds) {
   const long s = std::lround(std::max(0.0, seconds));
   char buf[32];
-  if (s >= 3600) std::snprintf(buf, sizeof(buf), "%ldh%02ldm", s / 3600, (s / 60) % 60);
-  else std::snprintf(buf, sizeof(buf), "%ldm%02lds", s / 60, s % 60);
+  if (s >= 3600)
+    std::snprintf(buf, sizeof(buf), "%ldh%02ldm", s / 3600, (s / 60) % 60);
+  else
+    std::snprintf(buf, sizeof(buf), "%ldm%02lds", s / 60, s % 60);
   return buf;
 }
 
@@ -322,7 +332,9 @@ std::string formatDuration(double seconds) {
 class Progress {
  public:
   Progress(long total, bool quiet)
-      : total_(std::max(1L, total)), quiet_(quiet), tty_(::isatty(STDERR_FILENO) != 0),
+      : total_(std::max(1L, total)),
+        quiet_(quiet),
+        tty_(::isatty(STDERR_FILENO) != 0),
         start_(Clock::now()) {}
   void advance(long frames, const std::string& label) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -360,10 +372,10 @@ class Progress {
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     const double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
     std::cerr << "\r\033[K[" << std::string(size_t(filled), '#')
-              << std::string(size_t(width - filled), '-') << "] " << std::setw(3)
-              << int(100 * frac) << "% " << done_ << "/" << total_ << " frames  " << label_
-              << "  " << formatDuration(elapsed) << " elapsed, ~" << formatDuration(eta)
-              << " left" << std::flush;
+              << std::string(size_t(width - filled), '-') << "] " << std::setw(3) << int(100 * frac)
+              << "% " << done_ << "/" << total_ << " frames  " << label_ << "  "
+              << formatDuration(elapsed) << " elapsed, ~" << formatDuration(eta) << " left"
+              << std::flush;
   }
   const long total_;
   const bool quiet_;
@@ -455,7 +467,8 @@ std::string readFirstMatch(const std::string& path, const std::string& key) {
     if (line.compare(0, key.size(), key) == 0) {
       std::string v = line.substr(line.find_first_of(":=") + 1);
       v.erase(0, v.find_first_not_of(" \t\""));
-      while (!v.empty() && (v.back() == '"' || std::isspace(static_cast<unsigned char>(v.back())))) {
+      while (!v.empty() &&
+             (v.back() == '"' || std::isspace(static_cast<unsigned char>(v.back())))) {
         v.pop_back();
       }
       return v;
@@ -613,9 +626,8 @@ int main(int argc, char** argv) {
            "lost_frames";
     for (const char* k : kStageKeys) out << ",ms_" << k;
     out << "\n";
-    auto row = [&](const std::string& seq, size_t ti, long frames, const sht::Scores& s,
-                   double fps, double ms, long lost, const std::map<std::string, double>& st,
-                   int st_frames) {
+    auto row = [&](const std::string& seq, size_t ti, long frames, const sht::Scores& s, double fps,
+                   double ms, long lost, const std::map<std::string, double>& st, int st_frames) {
       out << seq << "," << specs[ti].name << "," << frames << "," << fixed(s.mean_iou, 4) << ","
           << fixed(s.auc, 4) << "," << fixed(s.precision20, 4) << ","
           << fixed(s.mean_centre_error, 2) << "," << fixed(fps, 2) << "," << fixed(ms, 3) << ","
@@ -699,60 +711,64 @@ int main(int argc, char** argv) {
   md << ". Do not edit by hand: rerun the benchmark instead. Every figure below comes from one "
         "run, in which every tracker saw the same decoded frames.\n\n";
 
-  md << "## Set-up\n\n";
-  md << "| | |\n|---|---|\n";
-  md << "| Date | " << utcNow() << " |\n";
-  md << "| CPU | " << readFirstMatch("/proc/cpuinfo", "model name") << ", "
-     << std::thread::hardware_concurrency() << " logical cores |\n";
-  md << "| Memory | " << fixed(std::atof(readFirstMatch("/proc/meminfo", "MemTotal").c_str()) /
-                                  (1024.0 * 1024.0), 1)
-     << " GiB |\n";
-  md << "| OS | " << readFirstMatch("/etc/os-release", "PRETTY_NAME") << " |\n";
-  md << "| Compiler | GCC " << __VERSION__ << ", " << SHT_BUILD_TYPE
-     << (SHT_NATIVE_BUILD ? ", -march=native" : ", no -march=native") << " |\n";
-  md << "| OpenCV | " << CV_VERSION << " |\n";
-  md << "| Threading | `cv::setNumThreads(0)` for every tracker: OpenCV runs everything on the "
-        "calling thread; "
-     << (opt.jobs <= 1 ? "one tracker at a time" : std::to_string(opt.jobs) +
-                                                       " trackers at a time on separate threads")
-     << ". Load average at start: " << load_at_start << " |\n";
-  md << "| Timing | `std::chrono::steady_clock` around each `init()` and `update()` call only; "
-        "all frames of a sequence are decoded before any tracker runs (decoding not timed). "
-        "FPS = frames / (init + update time), frame 1 included |\n";
-  md << "| Protocol | OTB one-pass evaluation: start from the first ground-truth box, no "
-        "re-initialisation. OTB boxes are 1-based: trackers get x − 1, y − 1 (OpenCV's "
-        "CSRT/KCF/MIL take it rounded to integers, MOSSE/MedianFlow as `Rect2d`), their boxes "
-        "get + 1 back before scoring. Frame 1 is scored with the init box for every tracker |\n";
-  md << "| Lost frames | When a tracker reports loss (OpenCV `update()` returns false, SHT "
-        "status `lost`) the box it leaves is recorded: OpenCV's trackers leave the previous box "
-        "untouched, SHT gives its estimate. An OpenCV exception counts as loss with the "
-        "previous box kept |\n";
-  md << "| Scoring | The same code for every tracker (`metrics.cpp`): IoU; success = fraction "
-        "of frames with IoU > t, t = 0, 0.05, …, 1, AUC = mean of those 21 values; precision "
-        "= fraction with centre error ≤ t px; centre = (x + (w − 1)/2, y + (h − 1)/2). "
-        "Overall scores and curves are the mean of the per-sequence ones (as the OTB toolkit "
-        "averages per-sequence curves); overall FPS = all frames / all tracking time |\n";
-  md << "| Wall time | " << formatDuration(wall_s) << " for the whole run |\n\n";
+  // Machine, settings, sequences and trackers (written after the overall results).
+  auto writeSetup = [&](std::ostream& md) {
+    md << "\n## Set-up\n\n";
+    md << "| | |\n|---|---|\n";
+    md << "| Date | " << utcNow() << " |\n";
+    md << "| CPU | " << readFirstMatch("/proc/cpuinfo", "model name") << ", "
+       << std::thread::hardware_concurrency() << " logical cores |\n";
+    md << "| Memory | "
+       << fixed(std::atof(readFirstMatch("/proc/meminfo", "MemTotal").c_str()) / (1024.0 * 1024.0),
+                1)
+       << " GiB |\n";
+    md << "| OS | " << readFirstMatch("/etc/os-release", "PRETTY_NAME") << " |\n";
+    md << "| Compiler | GCC " << __VERSION__ << ", " << SHT_BUILD_TYPE
+       << (SHT_NATIVE_BUILD ? ", -march=native" : ", no -march=native") << " |\n";
+    md << "| OpenCV | " << CV_VERSION << " |\n";
+    md << "| Threading | `cv::setNumThreads(0)` for every tracker: OpenCV runs everything on the "
+          "calling thread; "
+       << (opt.jobs <= 1 ? "one tracker at a time"
+                         : std::to_string(opt.jobs) + " trackers at a time on separate threads")
+       << ". Load average at start: " << load_at_start << " |\n";
+    md << "| Timing | `std::chrono::steady_clock` around each `init()` and `update()` call only; "
+          "all frames of a sequence are decoded before any tracker runs (decoding not timed). "
+          "FPS = frames / (init + update time), frame 1 included |\n";
+    md << "| Protocol | OTB one-pass evaluation: start from the first ground-truth box, no "
+          "re-initialisation. OTB boxes are 1-based: trackers get x − 1, y − 1 (OpenCV's "
+          "CSRT/KCF/MIL take it rounded to integers, MOSSE/MedianFlow as `Rect2d`), their boxes "
+          "get + 1 back before scoring. Frame 1 is scored with the init box for every tracker |\n";
+    md << "| Lost frames | When a tracker reports loss (OpenCV `update()` returns false, SHT "
+          "status `lost`) the box it leaves is recorded: OpenCV's trackers leave the previous box "
+          "untouched, SHT gives its estimate. An OpenCV exception counts as loss with the "
+          "previous box kept |\n";
+    md << "| Scoring | The same code for every tracker (`metrics.cpp`): IoU; success = fraction "
+          "of frames with IoU > t, t = 0, 0.05, …, 1, AUC = mean of those 21 values; precision "
+          "= fraction with centre error ≤ t px; centre = (x + (w − 1)/2, y + (h − 1)/2). "
+          "Overall scores and curves are the mean of the per-sequence ones (as the OTB toolkit "
+          "averages per-sequence curves); overall FPS = all frames / all tracking time |\n";
+    md << "| Wall time | " << formatDuration(wall_s) << " for the whole run |\n\n";
 
-  md << "Sequences:\n\n| Sequence | Frames | Size | Decoding (ms/frame, not timed) |\n"
-        "|---|---|---|---|\n";
-  for (size_t si = 0; si < ns; ++si) {
-    md << "| " << seqs[si].name << " | " << seqs[si].frames.size() << " | "
-       << frame_sizes[si].width << "×" << frame_sizes[si].height << " | "
-       << fixed(decode_ms[si] / double(seqs[si].frames.size()), 2) << " |\n";
-  }
-  md << "\nTrackers:\n\n| Name | What | Parameters |\n|---|---|---|\n";
-  for (const TrackerSpec& s : specs) {
-    md << "| " << s.name << " | " << s.description << " | "
-       << (s.kind == TrackerKind::kSht
-               ? (s.params_file.empty() ? std::string("defaults")
-                                        : "`" + s.params_file + "`: " + paramDiff(s.params))
-               : std::string("OpenCV defaults"))
-       << " |\n";
-  }
+    md << "Sequences:\n\n| Sequence | Frames | Size | Decoding (ms/frame, not timed) |\n"
+          "|---|---|---|---|\n";
+    for (size_t si = 0; si < ns; ++si) {
+      md << "| " << seqs[si].name << " | " << seqs[si].frames.size() << " | "
+         << frame_sizes[si].width << "×" << frame_sizes[si].height << " | "
+         << fixed(decode_ms[si] / double(seqs[si].frames.size()), 2) << " |\n";
+    }
+    md << "\nTrackers:\n\n| Name | What | Parameters |\n|---|---|---|\n";
+    for (const TrackerSpec& s : specs) {
+      md << "| " << s.name << " | " << s.description << " | "
+         << (s.kind == TrackerKind::kSht
+                 ? (s.params_file.empty() ? std::string("defaults")
+                                          : "`" + s.params_file + "`: " + paramDiff(s.params))
+                 : std::string("OpenCV defaults"))
+         << " |\n";
+    }
+  };
 
   // Overall table.
-  md << "\n## Overall\n\n";
+  md << "## Overall\n\n";
   md << "| Tracker | mIoU | AUC | Prec@20 | CE (px) | FPS | ms/frame | Lost frames |\n"
         "|---|---|---|---|---|---|---|---|\n";
   for (size_t ti = 0; ti < nt; ++ti) {
@@ -760,14 +776,14 @@ int main(int argc, char** argv) {
     md << "| " << specs[ti].name << " | " << fixed(s.mean_iou, 3) << " | " << fixed(s.auc, 3)
        << " | " << fixed(s.precision20, 3) << " | " << fixed(s.mean_centre_error, 1) << " | "
        << fixed(overall_fps[ti], 1) << " | "
-       << fixed(total_ms[ti] / double(std::max(1L, frames_run[ti])), 2) << " | "
-       << lost_frames[ti] << " / " << frames_run[ti];
+       << fixed(total_ms[ti] / double(std::max(1L, frames_run[ti])), 2) << " | " << lost_frames[ti]
+       << " / " << frames_run[ti];
     if (exceptions[ti] > 0) md << " (" << exceptions[ti] << " exceptions)";
     if (init_failures[ti] > 0) md << " (init failed on " << init_failures[ti] << ")";
     md << " |\n";
   }
-  md << "\nmIoU, AUC, Prec@20 and CE are means over the " << ns
-     << " sequences; FPS is over all frames.\n";
+  md << "\nmIoU, AUC, Prec@20 and CE are means over the " << seq_count
+     << "; FPS is over all frames.\n";
 
   // Speed ratio SHT / CSRT.
   size_t sht_i = nt, csrt_i = nt;
@@ -784,6 +800,7 @@ int main(int argc, char** argv) {
   md << "\n![Success plot](benchmark/success.png)\n\n![Precision plot](benchmark/precision.png)\n";
   md << "\nLegend values: AUC of the success plot, precision at 20 px. Solid lines: SHT "
         "entries; dashed: OpenCV.\n";
+  writeSetup(md);
 
   // Per-sequence tables: one per metric, rows = sequences, columns = trackers; best in bold.
   md << "\n## Per sequence\n";
@@ -801,21 +818,28 @@ int main(int argc, char** argv) {
     auto value = [&](size_t si, size_t ti) {  // si == ns: the overall row
       const sht::Scores& s = si < ns ? results[si][ti].scores : overall[ti];
       switch (m) {
-        case 0: return s.auc;
-        case 1: return s.mean_iou;
-        case 2: return s.precision20;
-        case 3: return s.mean_centre_error;
-        default: return si < ns ? fpsOf(si, ti) : overall_fps[ti];
+        case 0:
+          return s.auc;
+        case 1:
+          return s.mean_iou;
+        case 2:
+          return s.precision20;
+        case 3:
+          return s.mean_centre_error;
+        default:
+          return si < ns ? fpsOf(si, ti) : overall_fps[ti];
       }
     };
     for (size_t si = 0; si <= ns; ++si) {
       double best = metrics[m].higher_is_better ? -1e300 : 1e300;
       for (size_t ti = 0; ti < nt; ++ti) {
         const double v = value(si, ti);
-        if (std::isfinite(v)) best = metrics[m].higher_is_better ? std::max(best, v) : std::min(best, v);
+        if (std::isfinite(v))
+          best = metrics[m].higher_is_better ? std::max(best, v) : std::min(best, v);
       }
-      md << "| " << (si < ns ? seqs[si].name : (m == 4 ? std::string("**All frames**")
-                                                       : std::string("**Mean**")))
+      md << "| "
+         << (si < ns ? seqs[si].name
+                     : (m == 4 ? std::string("**All frames**") : std::string("**Mean**")))
          << " |";
       for (size_t ti = 0; ti < nt; ++ti) {
         const std::string text = fixed(value(si, ti), metrics[m].decimals);
@@ -833,9 +857,11 @@ int main(int argc, char** argv) {
   }
   if (!sht_entries.empty()) {
     md << "\n## SHT per-stage times\n\n"
-          "Milliseconds per tracked frame (frames 2 onwards), from `TrackResult::timings_ms`; "
-          "`total` is the tracker's own total, `measured` the benchmark's clock around "
-          "`update()`.\n\n| Entry | Sequence |";
+          "Milliseconds per tracked frame (frames 2 onwards), from `TrackResult::timings_ms`: "
+          "the mean over all tracked frames, a stage that did not run on a frame counting 0 "
+          "(`saliency_update` runs only when w_S is re-learnt). `total` is the tracker's own "
+          "total, `measured` the benchmark's clock around `update()`. Per sequence for `SHT`, "
+          "over all frames for every SHT entry.\n\n| Entry | Sequence |";
     for (const char* k : kStageKeys) md << " " << k << " |";
     md << " measured |\n|---|---|";
     for (size_t k = 0; k <= sizeof(kStageKeys) / sizeof(kStageKeys[0]); ++k) md << "---|";

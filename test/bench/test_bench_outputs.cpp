@@ -52,8 +52,8 @@ std::vector<std::string> split(const std::string& s, char sep) {
 int runBench(const std::string& args, std::string* err) {
   const fs::path err_file = tempRoot() / "stderr.txt";
   fs::create_directories(tempRoot());
-  const std::string cmd = std::string("'") + SHT_BENCH_BIN + "' " + args + " 2>'" +
-                          err_file.string() + "' >/dev/null";
+  const std::string cmd =
+      std::string("'") + SHT_BENCH_BIN + "' " + args + " 2>'" + err_file.string() + "' >/dev/null";
   const int status = std::system(cmd.c_str());
   *err = readText(err_file);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -65,9 +65,9 @@ class BenchRun : public ::testing::Test {
     fs::remove_all(tempRoot());
     out_ = tempRoot() / "out";
     std::string err;
-    status_ = runBench("--output '" + out_.string() + "' --max-frames 10 --params 'SHT-NSGS=" +
-                           std::string(SHT_CONFIG_DIR) + "/ablation_nsgs.yaml' --note 'gtest run' '" +
-                           kBird2.string() + "'",
+    status_ = runBench("--output '" + out_.string() +
+                           "' --max-frames 10 --params 'SHT-NSGS=" + std::string(SHT_CONFIG_DIR) +
+                           "/ablation_nsgs.yaml' --note 'gtest run' '" + kBird2.string() + "'",
                        &err);
     stderr_ = err;
   }
@@ -84,8 +84,8 @@ std::string BenchRun::stderr_;
 
 TEST_F(BenchRun, ProducesEveryFile) {
   ASSERT_EQ(status_, 0) << stderr_;
-  std::vector<fs::path> files = {"BENCHMARK.md", "benchmark/success.png",
-                                 "benchmark/precision.png", "benchmark/results.csv"};
+  std::vector<fs::path> files = {"BENCHMARK.md", "benchmark/success.png", "benchmark/precision.png",
+                                 "benchmark/results.csv"};
   for (const std::string& e : kEntries) files.push_back(fs::path("raw") / "Bird2" / (e + ".csv"));
   for (const fs::path& f : files) {
     ASSERT_TRUE(fs::exists(out_ / f)) << f;
@@ -114,7 +114,8 @@ TEST_F(BenchRun, RawResultsHoldEveryFrameScoredByTheSharedCode) {
       }
       // Boxes are written with 2 decimals, IoU with 4 and centre error with 2.
       EXPECT_NEAR(std::stod(f[5]), sht::iou(box, truth[i - 1]), 2e-4) << e << " frame " << i;
-      EXPECT_NEAR(std::stod(f[6]), sht::centreError(box, truth[i - 1]), 2e-2) << e << " frame " << i;
+      EXPECT_NEAR(std::stod(f[6]), sht::centreError(box, truth[i - 1]), 2e-2)
+          << e << " frame " << i;
       EXPECT_GE(std::stod(f[7]), 0.0) << e;
       EXPECT_TRUE(f[8] == "0" || f[8] == "1") << e;
     }
@@ -163,9 +164,10 @@ TEST(BenchTargets, ColonPicksOneTargetOfAMultiTargetFolder) {
   ASSERT_EQ(lines.size(), 4u);
   EXPECT_EQ(lines[1].rfind("1,300.00,100.00,50.00,50.00,1.0000,", 0), 0u) << lines[1];
   // Without :N every target runs.
-  ASSERT_EQ(runBench("--quiet --trackers MOSSE --output '" + out.string() + "' '" + seq.string() + "'",
-                     &err),
-            0)
+  ASSERT_EQ(
+      runBench("--quiet --trackers MOSSE --output '" + out.string() + "' '" + seq.string() + "'",
+               &err),
+      0)
       << err;
   EXPECT_TRUE(fs::exists(out / "raw" / "Two-1" / "MOSSE.csv"));
   fs::remove_all(tempRoot());

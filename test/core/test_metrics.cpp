@@ -71,7 +71,7 @@ TEST(Metrics, InvalidTruthIsSkippedAndMissingBoxFailsEveryThreshold) {
   std::vector<cv::Rect2d> truth = kTruth, track = kTrack;
   truth.push_back({std::nan(""), 0, 0, 0});  // frame 4: target absent → not scored
   track.push_back({1, 1, 10, 10});
-  truth.push_back({1, 1, 10, 10});           // frame 5: tracker gave no box
+  truth.push_back({1, 1, 10, 10});  // frame 5: tracker gave no box
   track.push_back({0, 0, 0, 0});
   const sht::Scores s = sht::scoreTrack(track, truth, cv::Size(30, 40));
   EXPECT_EQ(s.frames, 4);
@@ -100,8 +100,8 @@ TEST(Metrics, ScoresOnlyTheCommonLengthAndEmptyInputIsZero) {
 }
 
 TEST(Metrics, AverageScoresAveragesCurvesPerSequence) {
-  const sht::Scores a = sht::scoreTrack(kTrack, kTruth);   // AUC 3/7
-  const sht::Scores b = sht::scoreTrack(kTruth, kTruth);   // perfect: success 1 except t = 1
+  const sht::Scores a = sht::scoreTrack(kTrack, kTruth);  // AUC 3/7
+  const sht::Scores b = sht::scoreTrack(kTruth, kTruth);  // perfect: success 1 except t = 1
   const sht::Scores m = sht::averageScores({a, b});
   EXPECT_EQ(m.frames, 6);
   EXPECT_NEAR(m.auc, (3.0 / 7.0 + 20.0 / 21.0) / 2.0, 1e-12);
@@ -127,17 +127,18 @@ void expectTwoBoxes(const std::string& text) {
 }  // namespace
 
 TEST(GroundTruthParser, AcceptsEveryDelimiterAndLineEnding) {
-  expectTwoBoxes("82,218,69,73\n86.5,216,69,73.25\n");         // comma, LF (Bird2)
+  expectTwoBoxes("82,218,69,73\n86.5,216,69,73.25\n");            // comma, LF (Bird2)
   expectTwoBoxes("82\t218\t69\t73\r\n86.5\t216\t69\t73.25\r\n");  // tab, CRLF (Girl, Dog)
-  expectTwoBoxes("82\t218\t69\t73\n86.5\t216\t69\t73.25");       // tab, no final newline (Jogging)
-  expectTwoBoxes("82 218 69 73\n86.5 216 69 73.25\n");          // space
-  expectTwoBoxes("82, 218, 69, 73\r\n86.5 ,216 ,69 ,73.25");     // comma + space, CRLF, no final
-  expectTwoBoxes("82;218;69;73\n86.5;216;69;73.25\n\n\r\n");     // semicolon, trailing blank lines
-  expectTwoBoxes("82,218,69,73,extra\n86.5,216,69,73.25,0\n");   // fields after the 4th ignored
+  expectTwoBoxes("82\t218\t69\t73\n86.5\t216\t69\t73.25");        // tab, no final newline (Jogging)
+  expectTwoBoxes("82 218 69 73\n86.5 216 69 73.25\n");            // space
+  expectTwoBoxes("82, 218, 69, 73\r\n86.5 ,216 ,69 ,73.25");      // comma + space, CRLF, no final
+  expectTwoBoxes("82;218;69;73\n86.5;216;69;73.25\n\n\r\n");      // semicolon, trailing blank lines
+  expectTwoBoxes("82,218,69,73,extra\n86.5,216,69,73.25,0\n");    // fields after the 4th ignored
 }
 
 TEST(GroundTruthParser, KeepsFrameNumbersOnBadAndBlankLines) {
-  const std::vector<cv::Rect2d> b = sht::parseGroundTruth("1,2,3,4\nNaN,NaN,NaN,NaN\n\nx,2,3,4\n1,2,3\n5,6,7,8\n");
+  const std::vector<cv::Rect2d> b =
+      sht::parseGroundTruth("1,2,3,4\nNaN,NaN,NaN,NaN\n\nx,2,3,4\n1,2,3\n5,6,7,8\n");
   ASSERT_EQ(b.size(), 6u);
   EXPECT_EQ(b[0], cv::Rect2d(1, 2, 3, 4));
   for (size_t i = 1; i <= 4; ++i) EXPECT_TRUE(std::isnan(b[i].x)) << i;  // NaN, blank, x, 3 fields
