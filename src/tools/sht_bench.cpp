@@ -99,12 +99,14 @@ struct SequenceData {
 /// One tracker on one sequence.
 struct RunResult {
   std::vector<cv::Rect2d> boxes;  // OTB convention (1-based), one per frame
-  std::vector<double> ms;         // frame 0: init; then update
+  std::vector<double> ms;         // wall clock; frame 0: init; then update
+  std::vector<double> cpu_ms;     // CPU time of the calling thread, same calls
   std::vector<char> lost;         // the tracker reported loss on this frame
   std::string init_error;
   std::string first_exception;
   int exceptions = 0;
   double total_ms = 0.0;  // init + every update
+  double total_cpu_ms = 0.0;
   std::map<std::string, double> stage_sum;
   int stage_frames = 0;
   sht::Scores scores;
@@ -393,6 +395,14 @@ double msBetween(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
+/// CPU time consumed by the calling thread, ms. Every tracker runs on one thread
+/// (cv::setNumThreads(0)), so this is its compute time without the time other processes took.
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
+
 RunResult runTracker(const TrackerSpec& spec, const SequenceData& data, Progress* progress) {
   RunResult r;
   const size_t n = data.frames.size();
@@ -405,36 +415,48 @@ RunResult runTracker(const TrackerSpec& spec, const SequenceData& data, Progress
   const cv::Rect2d truth0 = data.seq.groundtruth.front();
   cv::Rect2d box(truth0.x - offset, truth0.y - offset, truth0.width, truth0.height);
 
+  // OpenCV code may draw from the thread's cv::theRNG(): start every run from OpenCV's default
+  // state so that results cannot depend on the run order or on --jobs.
+  cv::theRNG() = cv::RNG();
   std::unique_ptr<BenchTracker> tracker = sht::bench::createTracker(spec);
+  double c0 = threadCpuMs();
   auto t0 = Clock::now();
   const bool ok = tracker->init(data.frames[0], box, &r.init_error);
   auto t1 = Clock::now();
+  double c1 = threadCpuMs();
   if (!ok) {
     if (r.init_error.empty()) r.init_error = "init failed";
     // No boxes at all: every frame scores as a missing box.
     r.boxes.assign(n, cv::Rect2d(0, 0, 0, 0));
     r.ms.assign(n, 0.0);
+    r.cpu_ms.assign(n, 0.0);
     r.lost.assign(n, 1);
     progress->advance(long(n), label);
     return r;
   }
   r.boxes.push_back(truth0);  // frame 1 reports the init box itself, for every tracker
   r.ms.push_back(msBetween(t0, t1));
+  r.cpu_ms.push_back(c1 - c0);
   r.lost.push_back(0);
   r.total_ms = r.ms.back();
+  r.total_cpu_ms = r.cpu_ms.back();
   long pending = 1;
   for (size_t f = 1; f < n; ++f) {
+    c0 = threadCpuMs();
     t0 = Clock::now();
     const bool tracked = tracker->update(data.frames[f], &box);
     t1 = Clock::now();
+    c1 = threadCpuMs();
     const double ms = msBetween(t0, t1);
     if (!tracker->lastError().empty()) {
       if (r.exceptions++ == 0) r.first_exception = tracker->lastError();
     }
     r.boxes.emplace_back(box.x + offset, box.y + offset, box.width, box.height);
     r.ms.push_back(ms);
+    r.cpu_ms.push_back(c1 - c0);
     r.lost.push_back(tracked ? 0 : 1);
     r.total_ms += ms;
+    r.total_cpu_ms += c1 - c0;
     const std::map<std::string, double>& stages = tracker->stageTimes();
     if (!stages.empty()) {
       for (const auto& kv : stages) r.stage_sum[kv.first] += kv.second;
@@ -496,7 +518,7 @@ std::string loadAverage() {
 bool writeRawCsv(const fs::path& path, const RunResult& r) {
   std::ofstream out(path);
   if (!out) return false;
-  out << "frame,x,y,w,h,iou,centre_error,ms,lost\n";
+  out << "frame,x,y,w,h,iou,centre_error,ms,cpu_ms,lost\n";
   for (size_t i = 0; i < r.boxes.size(); ++i) {
     const cv::Rect2d& b = r.boxes[i];
     const double o = i < r.scores.frame_iou.size() ? r.scores.frame_iou[i] : NAN;
@@ -504,7 +526,7 @@ bool writeRawCsv(const fs::path& path, const RunResult& r) {
     out << i + 1 << "," << fixed(b.x, 2) << "," << fixed(b.y, 2) << "," << fixed(b.width, 2) << ","
         << fixed(b.height, 2) << "," << (std::isfinite(o) ? fixed(o, 4) : "nan") << ","
         << (std::isfinite(e) ? fixed(e, 2) : "nan") << "," << fixed(r.ms[i], 3) << ","
-        << int(r.lost[i]) << "\n";
+        << fixed(r.cpu_ms[i], 3) << "," << int(r.lost[i]) << "\n";
   }
   return bool(out);
 }
@@ -597,7 +619,7 @@ int main(int argc, char** argv) {
   // ---- aggregate ----
   const size_t ns = seqs.size(), nt = specs.size();
   std::vector<sht::Scores> overall(nt);
-  std::vector<double> total_ms(nt, 0.0), overall_fps(nt, 0.0);
+  std::vector<double> total_ms(nt, 0.0), total_cpu_ms(nt, 0.0), overall_fps(nt, 0.0);
   std::vector<long> frames_run(nt, 0), lost_frames(nt, 0), exceptions(nt, 0), init_failures(nt, 0);
   for (size_t ti = 0; ti < nt; ++ti) {
     std::vector<sht::Scores> per;
@@ -605,6 +627,7 @@ int main(int argc, char** argv) {
       const RunResult& r = results[si][ti];
       per.push_back(r.scores);
       total_ms[ti] += r.total_ms;
+      total_cpu_ms[ti] += r.total_cpu_ms;
       frames_run[ti] += long(r.boxes.size());
       lost_frames[ti] += r.lostFrames();
       exceptions[ti] += r.exceptions;
@@ -623,15 +646,16 @@ int main(int argc, char** argv) {
     const fs::path p = plot_dir / "results.csv";
     std::ofstream out(p);
     out << "sequence,tracker,frames,mean_iou,auc,precision20,centre_error,fps,ms_per_frame,"
-           "lost_frames";
+           "cpu_ms_per_frame,lost_frames";
     for (const char* k : kStageKeys) out << ",ms_" << k;
     out << "\n";
     auto row = [&](const std::string& seq, size_t ti, long frames, const sht::Scores& s, double fps,
-                   double ms, long lost, const std::map<std::string, double>& st, int st_frames) {
+                   double ms, double cpu_ms, long lost, const std::map<std::string, double>& st,
+                   int st_frames) {
       out << seq << "," << specs[ti].name << "," << frames << "," << fixed(s.mean_iou, 4) << ","
           << fixed(s.auc, 4) << "," << fixed(s.precision20, 4) << ","
           << fixed(s.mean_centre_error, 2) << "," << fixed(fps, 2) << "," << fixed(ms, 3) << ","
-          << lost;
+          << fixed(cpu_ms, 3) << "," << lost;
       for (const char* k : kStageKeys) {
         auto it = st.find(k);
         out << "," << (it != st.end() && st_frames > 0 ? fixed(it->second / st_frames, 3) : "");
@@ -642,7 +666,8 @@ int main(int argc, char** argv) {
       for (size_t ti = 0; ti < nt; ++ti) {
         const RunResult& r = results[si][ti];
         row(seqs[si].name, ti, long(r.boxes.size()), r.scores, fpsOf(si, ti),
-            r.total_ms / double(r.boxes.size()), r.lostFrames(), r.stage_sum, r.stage_frames);
+            r.total_ms / double(r.boxes.size()), r.total_cpu_ms / double(r.boxes.size()),
+            r.lostFrames(), r.stage_sum, r.stage_frames);
       }
     }
     for (size_t ti = 0; ti < nt; ++ti) {
@@ -653,7 +678,8 @@ int main(int argc, char** argv) {
         st_frames += results[si][ti].stage_frames;
       }
       row("ALL", ti, frames_run[ti], overall[ti], overall_fps[ti],
-          total_ms[ti] / double(std::max(1L, frames_run[ti])), lost_frames[ti], st, st_frames);
+          total_ms[ti] / double(std::max(1L, frames_run[ti])),
+          total_cpu_ms[ti] / double(std::max(1L, frames_run[ti])), lost_frames[ti], st, st_frames);
     }
     if (!out) fail("cannot write '" + p.string() + "'", 1);
   }
@@ -733,7 +759,8 @@ int main(int argc, char** argv) {
        << ". Load average at start: " << load_at_start << " |\n";
     md << "| Timing | `std::chrono::steady_clock` around each `init()` and `update()` call only; "
           "all frames of a sequence are decoded before any tracker runs (decoding not timed). "
-          "FPS = frames / (init + update time), frame 1 included |\n";
+          "FPS = frames / (init + update time), frame 1 included. CPU time: "
+          "`CLOCK_THREAD_CPUTIME_ID` of the tracker's thread around the same calls |\n";
     md << "| Protocol | OTB one-pass evaluation: start from the first ground-truth box, no "
           "re-initialisation. OTB boxes are 1-based: trackers get x − 1, y − 1 (OpenCV's "
           "CSRT/KCF/MIL take it rounded to integers, MOSSE/MedianFlow as `Rect2d`), their boxes "
@@ -769,21 +796,23 @@ int main(int argc, char** argv) {
 
   // Overall table.
   md << "## Overall\n\n";
-  md << "| Tracker | mIoU | AUC | Prec@20 | CE (px) | FPS | ms/frame | Lost frames |\n"
-        "|---|---|---|---|---|---|---|---|\n";
+  md << "| Tracker | mIoU | AUC | Prec@20 | CE (px) | FPS | ms/frame | CPU ms/frame | Lost frames "
+        "|\n|---|---|---|---|---|---|---|---|---|\n";
   for (size_t ti = 0; ti < nt; ++ti) {
     const sht::Scores& s = overall[ti];
     md << "| " << specs[ti].name << " | " << fixed(s.mean_iou, 3) << " | " << fixed(s.auc, 3)
        << " | " << fixed(s.precision20, 3) << " | " << fixed(s.mean_centre_error, 1) << " | "
        << fixed(overall_fps[ti], 1) << " | "
-       << fixed(total_ms[ti] / double(std::max(1L, frames_run[ti])), 2) << " | " << lost_frames[ti]
-       << " / " << frames_run[ti];
+       << fixed(total_ms[ti] / double(std::max(1L, frames_run[ti])), 2) << " | "
+       << fixed(total_cpu_ms[ti] / double(std::max(1L, frames_run[ti])), 2) << " | "
+       << lost_frames[ti] << " / " << frames_run[ti];
     if (exceptions[ti] > 0) md << " (" << exceptions[ti] << " exceptions)";
     if (init_failures[ti] > 0) md << " (init failed on " << init_failures[ti] << ")";
     md << " |\n";
   }
   md << "\nmIoU, AUC, Prec@20 and CE are means over the " << seq_count
-     << "; FPS is over all frames.\n";
+     << "; FPS and ms/frame (wall clock) and CPU ms/frame (CPU time of the tracker's thread, "
+        "insensitive to other load on the machine) are over all frames.\n";
 
   // Speed ratio SHT / CSRT.
   size_t sht_i = nt, csrt_i = nt;
@@ -792,10 +821,17 @@ int main(int argc, char** argv) {
     if (specs[ti].name == "CSRT") csrt_i = ti;
   }
   if (sht_i < nt && csrt_i < nt) {
+    const double cpu_ratio = total_cpu_ms[sht_i] > 0 && frames_run[csrt_i] > 0
+                                 ? (total_cpu_ms[csrt_i] / double(frames_run[csrt_i])) /
+                                       (total_cpu_ms[sht_i] / double(frames_run[sht_i]))
+                                 : NAN;
     md << "\n**Speed ratio SHT / CSRT (same run, same frames): "
-       << fixed(overall_fps[sht_i] / overall_fps[csrt_i], 2) << "** (SHT "
+       << fixed(overall_fps[sht_i] / overall_fps[csrt_i], 2) << "** in frames per second (SHT "
        << fixed(overall_fps[sht_i], 1) << " FPS, CSRT " << fixed(overall_fps[csrt_i], 1)
-       << " FPS).\n";
+       << " FPS); " << fixed(cpu_ratio, 2) << " in CPU time per frame (SHT "
+       << fixed(total_cpu_ms[sht_i] / double(frames_run[sht_i]), 2) << " ms, CSRT "
+       << fixed(total_cpu_ms[csrt_i] / double(frames_run[csrt_i]), 2)
+       << " ms). Above 1: SHT is faster.\n";
   }
   md << "\n![Success plot](benchmark/success.png)\n\n![Precision plot](benchmark/precision.png)\n";
   md << "\nLegend values: AUC of the success plot, precision at 20 px. Solid lines: SHT "
@@ -808,8 +844,10 @@ int main(int argc, char** argv) {
                                   {"Mean IoU", true, 3},
                                   {"Precision at 20 px", true, 3},
                                   {"Mean centre error (px)", false, 1},
-                                  {"Frames per second", true, 1}};
-  for (int m = 0; m < 5; ++m) {
+                                  {"Frames per second (wall clock)", true, 1},
+                                  {"CPU milliseconds per frame", false, 2}};
+  const int num_metrics = int(sizeof(metrics) / sizeof(metrics[0]));
+  for (int m = 0; m < num_metrics; ++m) {
     md << "\n### " << metrics[m].title << "\n\n| Sequence |";
     for (const TrackerSpec& s : specs) md << " " << s.name << " |";
     md << "\n|---|";
@@ -826,8 +864,14 @@ int main(int argc, char** argv) {
           return s.precision20;
         case 3:
           return s.mean_centre_error;
-        default:
+        case 4:
           return si < ns ? fpsOf(si, ti) : overall_fps[ti];
+        default: {
+          const double cpu = si < ns ? results[si][ti].total_cpu_ms : total_cpu_ms[ti];
+          const double frames =
+              si < ns ? double(results[si][ti].boxes.size()) : double(frames_run[ti]);
+          return frames > 0 ? cpu / frames : NAN;
+        }
       }
     };
     for (size_t si = 0; si <= ns; ++si) {
@@ -839,7 +883,7 @@ int main(int argc, char** argv) {
       }
       md << "| "
          << (si < ns ? seqs[si].name
-                     : (m == 4 ? std::string("**All frames**") : std::string("**Mean**")))
+                     : (m >= 4 ? std::string("**All frames**") : std::string("**Mean**")))
          << " |";
       for (size_t ti = 0; ti < nt; ++ti) {
         const std::string text = fixed(value(si, ti), metrics[m].decimals);
@@ -905,7 +949,8 @@ int main(int argc, char** argv) {
         "- `benchmark/results.csv`: every number of the tables, one row per sequence and "
         "tracker (`ALL` rows: overall).\n"
         "- `raw/<sequence>/<tracker>.csv` (in the output folder of the run): per frame the box "
-        "(OTB 1-based x, y, w, h), IoU, centre error, milliseconds and the loss flag.\n";
+        "(OTB 1-based x, y, w, h), IoU, centre error, wall-clock and CPU milliseconds and the "
+        "loss flag.\n";
 
   const fs::path report = out_dir / "BENCHMARK.md";
   {

@@ -103,10 +103,10 @@ TEST_F(BenchRun, RawResultsHoldEveryFrameScoredByTheSharedCode) {
   for (const std::string& e : kEntries) {
     const std::vector<std::string> lines = readLines(out_ / "raw" / "Bird2" / (e + ".csv"));
     ASSERT_EQ(lines.size(), 11u) << e;
-    EXPECT_EQ(lines[0], "frame,x,y,w,h,iou,centre_error,ms,lost");
+    EXPECT_EQ(lines[0], "frame,x,y,w,h,iou,centre_error,ms,cpu_ms,lost");
     for (size_t i = 1; i < lines.size(); ++i) {
       const std::vector<std::string> f = split(lines[i], ',');
-      ASSERT_EQ(f.size(), 9u) << e << ": " << lines[i];
+      ASSERT_EQ(f.size(), 10u) << e << ": " << lines[i];
       EXPECT_EQ(std::stoi(f[0]), int(i)) << e;
       const cv::Rect2d box(std::stod(f[1]), std::stod(f[2]), std::stod(f[3]), std::stod(f[4]));
       if (i == 1) {
@@ -117,7 +117,8 @@ TEST_F(BenchRun, RawResultsHoldEveryFrameScoredByTheSharedCode) {
       EXPECT_NEAR(std::stod(f[6]), sht::centreError(box, truth[i - 1]), 2e-2)
           << e << " frame " << i;
       EXPECT_GE(std::stod(f[7]), 0.0) << e;
-      EXPECT_TRUE(f[8] == "0" || f[8] == "1") << e;
+      EXPECT_GE(std::stod(f[8]), 0.0) << e;
+      EXPECT_TRUE(f[9] == "0" || f[9] == "1") << e;
     }
   }
 }
