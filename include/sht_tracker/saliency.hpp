@@ -14,48 +14,97 @@
 
 namespace sht {
 
+/// How every one of the 19 maps is normalised before the regression.
+enum class MapNormalisation : int {
+  kZScore = 0,  ///< zero mean, unit variance (default; a constant map becomes all zero)
+  kMinMax = 1,  ///< [0, 1] (a constant map becomes all zero)
+};
+
+/// Saliency-guided global search. Map columns of features(), in order (paper F_FM):
+/// 0 high-pass residual, 1..12 steerable subbands (scale 0 orientations 0..3, scale 1, scale 2),
+/// 13 F_R, 14 F_G, 15 F_B, 16 F_Y, 17 F_I, 18 F_SK.
 class SaliencySearch {
  public:
   static constexpr int kNumMaps = 19;  ///< 13 steerable subbands, R, G, B, Y, I, skin
+  static constexpr int kFirstColourMap = 13;  ///< index of F_R
+  static constexpr int kIntensityMap = 17;    ///< index of F_I
+  static constexpr int kSkinMap = 18;         ///< index of F_SK
 
-  /// Computes the 19 normalised maps of a frame (CV_8UC3 BGR or CV_8UC1 grey) resized to
-  /// saliency_size × saliency_size. Grey frames give all-zero colour and skin maps.
+  /// Computes the 19 normalised maps of a frame (CV_8UC3 BGR, CV_8UC4 BGRA or CV_8UC1 grey;
+  /// 16-bit is scaled to 8) resized to saliency_size × saliency_size (aspect not kept).
+  /// Grey frames give all-zero colour and skin maps (F_I is the grey level). Throws
+  /// std::invalid_argument, naming the value, on an empty frame or another type.
   void computeFeatures(const cv::Mat& frame, const Params& params);
 
   /// Ridge regression w_S = (FᵀF + λS I)⁻¹ FᵀX_b* with X_b* = 1 inside the box of `target`
   /// (image coordinates of a frame of `frame_size`), on the maps of the last computeFeatures.
+  /// The box is the warped template quadrilateral (rotation and skew included); a map pixel is
+  /// inside when its centre is. Leaves the weights unchanged when there are no maps or the box
+  /// covers no map pixel. Throws std::invalid_argument on a non-positive frame or template size.
   void learnWeights(const AffineState& target, int template_size, cv::Size frame_size,
                     const Params& params);
+  /// The regression itself with an arbitrary target map (side² values, row-major pixels):
+  /// w_S = (FᵀF + λ I)⁻¹ Fᵀ target, solved by LDLT in double precision. Throws
+  /// std::invalid_argument when the target length does not match the maps or λ < 0.
+  void learnWeightsFromTarget(const Eigen::VectorXf& target, double lambda);
   bool hasWeights() const { return has_weights_; }
 
-  /// Weighted map S', distance prior around `last` (exp(−δs·Dis/maxDis)), binarisation at
-  /// δb·max, 8-connected regions of area ≥ σs; returns their centres in image coordinates,
-  /// largest region first, at most max_candidates.
+  /// Weighted map S' = F w_S, distance prior around `last` (C = exp(−δs·Dis/maxDis)),
+  /// S^c = C ⊙ S', binarisation at δb·max(S^c) (nothing when max ≤ 0), 8-connected regions of
+  /// area ≥ σs; returns their centroids in image coordinates of a frame of `frame_size`,
+  /// largest region first (ties: top-most first), at most max_candidates. Empty without
+  /// weights or maps.
   std::vector<cv::Point2d> findCandidates(const AffineState& last, cv::Size frame_size,
                                           const Params& params);
 
-  /// The distance prior C(p_c) on the map grid (1 at p_c, decreasing with distance).
+  /// The distance prior C(p_c) = exp(−δs·Dis(p, p_c)/max_p Dis(p, p_c)) on the map grid
+  /// (CV_32F; 1 at p_c, decreasing with distance, exp(−δs) at the farthest pixel).
+  /// `centre` is in map pixel coordinates.
   static cv::Mat distancePrior(cv::Size map_size, cv::Point2d centre, double delta_s);
 
-  /// Feature matrix F (pixels × 19) of the last computeFeatures.
+  /// Image coordinates (frame of `frame_size`) → map coordinates, and back; pixel centres are
+  /// integers in both (the convention of cv::resize).
+  cv::Point2d imageToMap(cv::Point2d p, cv::Size frame_size) const;
+  cv::Point2d mapToImage(cv::Point2d p, cv::Size frame_size) const;
+
+  /// Feature matrix F (side² × 19, one normalised map per column) of the last computeFeatures.
   const Eigen::MatrixXf& features() const { return features_; }
   /// Learnt weights w_S (19).
   const Eigen::VectorXf& weights() const { return weights_; }
-  /// Direct access for tests and tools: set the maps (pixels × 19) and the map side.
+  /// Direct access for tests and tools: set the maps (side² × 19, used as given) and the side.
+  /// Throws std::invalid_argument when the shape does not match.
   void setFeatures(const Eigen::MatrixXf& features, int side);
+  /// Direct access for tests and tools: set w_S (19 values).
+  void setWeights(const Eigen::VectorXf& weights);
+  /// Map normalisation used by computeFeatures (default z-score, see saliency.cpp).
+  void setNormalisation(MapNormalisation normalisation) { normalisation_ = normalisation; }
+  MapNormalisation normalisation() const { return normalisation_; }
+  /// Side of the maps (0 before the first computeFeatures / setFeatures).
+  int side() const { return side_; }
   /// The penalised saliency map S^c (CV_32F, side²) and its binarisation (CV_8U 0/255) of the
   /// last findCandidates.
   const cv::Mat& saliencyMap() const { return saliency_map_; }
   const cv::Mat& binaryMap() const { return binary_map_; }
 
  private:
+  void prepare(int side);
+  void computeColourMaps(const cv::Mat& small, bool colour);
+  void computeSubbandMaps(const cv::Mat& grey);
+  void normaliseMaps();
+  static void fillDistancePrior(cv::Mat* prior, cv::Point2d centre, double delta_s);
+
   int side_ = 0;
+  MapNormalisation normalisation_ = MapNormalisation::kZScore;
   SteerablePyramid pyramid_;
-  Eigen::MatrixXf features_;  // side²×19, row-major pixel order
+  Eigen::MatrixXf features_;  // side²×19, row-major pixel order in each column
   Eigen::VectorXf weights_ = Eigen::VectorXf::Zero(kNumMaps);
   bool has_weights_ = false;
   cv::Mat saliency_map_;
   cv::Mat binary_map_;
+  // Per-frame workspaces, reused so that a steady stream of frames does not allocate.
+  cv::Mat small_, small_bgr_, grey8_, grey_;
+  std::vector<cv::Mat> bands_;
+  cv::Mat prior_, labels_, stats_, centroids_;
 };
 
 }  // namespace sht

@@ -185,3 +185,325 @@ TEST(SteerablePyramid, RejectsBadArguments) {
   EXPECT_THROW(pyramid.decompose(cv::Mat::zeros(63, 64, CV_32F), &bands), std::invalid_argument);
   EXPECT_THROW(pyramid.decompose(cv::Mat::zeros(64, 64, CV_8U), &bands), std::invalid_argument);
 }
+
+// ---------------------------------------------------------------- saliency search ------------
+
+namespace {
+
+// A plain frame with one filled disc.
+cv::Mat discFrame(cv::Size size, cv::Scalar background, cv::Scalar disc, cv::Point2d centre,
+                  double radius, int type = CV_8UC3) {
+  cv::Mat frame(size, type, background);
+  // Sub-pixel centre via the shift argument of cv::circle (4 fractional bits).
+  cv::circle(frame, cv::Point(static_cast<int>(std::lround(centre.x * 16)),
+                              static_cast<int>(std::lround(centre.y * 16))),
+             static_cast<int>(std::lround(radius * 16)), disc, cv::FILLED, cv::LINE_AA, 4);
+  return frame;
+}
+
+sht::AffineState boxState(cv::Point2d centre, double width, double height, int template_size) {
+  sht::AffineState s;
+  s.cx = centre.x;
+  s.cy = centre.y;
+  s.scale = width / template_size;
+  s.aspect = height / width;
+  return s;
+}
+
+Eigen::MatrixXf randomMaps(int pixels, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  Eigen::MatrixXf f(pixels, sht::SaliencySearch::kNumMaps);
+  for (Eigen::Index i = 0; i < f.size(); ++i) f.data()[i] = normal(rng);
+  return f;
+}
+
+}  // namespace
+
+TEST(SaliencySearch, RidgeRecoversKnownCombination) {
+  const int side = 60;
+  sht::SaliencySearch search;
+  search.setFeatures(randomMaps(side * side, 21), side);
+  Eigen::VectorXf w_true(sht::SaliencySearch::kNumMaps);
+  for (int i = 0; i < w_true.size(); ++i) w_true(i) = 0.1f * (i - 9);
+  const Eigen::VectorXf target = search.features() * w_true;
+  search.learnWeightsFromTarget(target, 1e-6);
+  ASSERT_TRUE(search.hasWeights());
+  EXPECT_LT((search.weights() - w_true).cwiseAbs().maxCoeff(), 1e-4);
+  // A large λ shrinks the weights towards 0: the ridge term is really there.
+  search.learnWeightsFromTarget(target, 1e6);
+  EXPECT_LT(search.weights().norm(), 0.5 * w_true.norm());
+}
+
+TEST(SaliencySearch, RidgeKeepsAllZeroMapsWellPosed) {
+  // Grey frames give all-zero colour maps: FᵀF is singular there, λS keeps the solve finite and
+  // those weights at exactly 0.
+  const int side = 40;
+  Eigen::MatrixXf f = randomMaps(side * side, 4);
+  for (int k = 13; k < 19; ++k) {
+    if (k != sht::SaliencySearch::kIntensityMap) f.col(k).setZero();
+  }
+  sht::SaliencySearch search;
+  search.setFeatures(f, side);
+  Eigen::VectorXf w_true = Eigen::VectorXf::Zero(19);
+  w_true(2) = 1.0f;
+  w_true(sht::SaliencySearch::kIntensityMap) = -0.5f;
+  search.learnWeightsFromTarget(search.features() * w_true, 0.05);
+  ASSERT_TRUE(search.weights().allFinite());
+  for (int k = 13; k < 19; ++k) {
+    if (k != sht::SaliencySearch::kIntensityMap) {
+      EXPECT_EQ(search.weights()(k), 0.0f);
+    }
+  }
+  EXPECT_NEAR(search.weights()(2), 1.0f, 1e-3);
+  EXPECT_NEAR(search.weights()(sht::SaliencySearch::kIntensityMap), -0.5f, 1e-3);
+}
+
+TEST(SaliencySearch, LearnWeightsUsesTheBoxInMapCoordinates) {
+  // Map 5 is exactly the indicator of the box (a 320×240 frame seen through a 100² map), the
+  // others are noise: the box regression must put its weight on map 5.
+  const int side = 100;
+  const cv::Size frame(320, 240);
+  const int t = 32;
+  // Box: x ∈ [64, 128) image pixels → map pixels whose centre maps inside.
+  const sht::AffineState target = boxState(cv::Point2d(95.5, 119.5), 64, 48, t);
+  sht::SaliencySearch search;
+  Eigen::MatrixXf f = 0.01f * randomMaps(side * side, 8);
+  f.col(5).setZero();
+  int inside = 0;
+  for (int y = 0; y < side; ++y) {
+    for (int x = 0; x < side; ++x) {
+      const double ix = (x + 0.5) * frame.width / side - 0.5;
+      const double iy = (y + 0.5) * frame.height / side - 0.5;
+      if (ix >= 63.5 && ix <= 127.5 && iy >= 95.5 && iy <= 143.5) {
+        f(y * side + x, 5) = 1.0f;
+        ++inside;
+      }
+    }
+  }
+  ASSERT_GT(inside, 100);
+  search.setFeatures(f, side);
+  sht::Params params;
+  params.saliency_lambda = 1e-6;
+  search.learnWeights(target, t, frame, params);
+  ASSERT_TRUE(search.hasWeights());
+  EXPECT_NEAR(search.weights()(5), 1.0f, 1e-3);
+  for (int k = 0; k < 19; ++k) {
+    if (k != 5) {
+      EXPECT_LT(std::abs(search.weights()(k)), 1e-3f) << "map " << k;
+    }
+  }
+}
+
+TEST(SaliencySearch, LearnWeightsIgnoresBoxesOutsideTheMap) {
+  sht::SaliencySearch search;
+  search.setFeatures(randomMaps(50 * 50, 2), 50);
+  sht::Params params;
+  search.learnWeights(boxState(cv::Point2d(-500, -500), 20, 20, 32), 32, cv::Size(100, 100),
+                      params);
+  EXPECT_FALSE(search.hasWeights());
+  EXPECT_TRUE(search.findCandidates(sht::AffineState(), cv::Size(100, 100), params).empty());
+  EXPECT_THROW(search.learnWeights(sht::AffineState(), 0, cv::Size(100, 100), params),
+               std::invalid_argument);
+  EXPECT_THROW(search.learnWeightsFromTarget(Eigen::VectorXf::Zero(10), 0.05),
+               std::invalid_argument);
+  EXPECT_THROW(search.setFeatures(randomMaps(50 * 50, 2), 49), std::invalid_argument);
+}
+
+TEST(SaliencySearch, DistancePriorDecreasesWithDistanceAndPenalty) {
+  const cv::Size size(200, 200);
+  const cv::Point2d centre(60, 140);
+  const cv::Mat c2 = sht::SaliencySearch::distancePrior(size, centre, 2.0);
+  const cv::Mat c5 = sht::SaliencySearch::distancePrior(size, centre, 5.0);
+  ASSERT_EQ(c2.size(), size);
+  ASSERT_EQ(c2.type(), CV_32F);
+  EXPECT_FLOAT_EQ(c2.at<float>(140, 60), 1.0f);
+  double lo = 0.0, hi = 0.0;
+  cv::minMaxLoc(c2, &lo, &hi);
+  EXPECT_FLOAT_EQ(static_cast<float>(hi), 1.0f);
+  EXPECT_NEAR(lo, std::exp(-2.0), 1e-6);  // farthest pixel: corner (199, 0)
+  EXPECT_NEAR(c2.at<float>(0, 199), std::exp(-2.0), 1e-6);
+  // Monotone along rays from the centre, and never stronger for the smaller δs.
+  for (const cv::Point2i dir : {cv::Point2i(1, 0), cv::Point2i(0, -1), cv::Point2i(1, -1),
+                                cv::Point2i(-1, 1)}) {
+    float previous = 2.0f;
+    for (int step = 0;; ++step) {
+      const int x = 60 + dir.x * step, y = 140 + dir.y * step;
+      if (x < 0 || y < 0 || x >= 200 || y >= 200) break;
+      const float value = c2.at<float>(y, x);
+      EXPECT_LT(value, previous);
+      previous = value;
+      if (step > 0) {
+        EXPECT_LT(c5.at<float>(y, x), value);
+      }
+    }
+  }
+  // δs = 0: no penalty.
+  const cv::Mat c0 = sht::SaliencySearch::distancePrior(size, centre, 0.0);
+  EXPECT_EQ(cv::countNonZero(c0 != 1.0f), 0);
+}
+
+TEST(SaliencySearch, RegionsLargestFirstInImageCoordinates) {
+  // A hand-made saliency map in map 0 (weight 1): a big square, a smaller disc and a speck
+  // below σs. Frame 400×300 seen through a 100² map.
+  const int side = 100;
+  const cv::Size frame(400, 300);
+  cv::Mat map = cv::Mat::zeros(side, side, CV_32F);
+  map(cv::Rect(10, 10, 20, 20)).setTo(1.0f);             // area 400, centroid (19.5, 19.5)
+  cv::circle(map, cv::Point(70, 60), 6, 0.9, cv::FILLED);  // area ~113, centroid (70, 60)
+  map.at<float>(90, 10) = 1.0f;                           // area 1 < σs
+  Eigen::MatrixXf f = Eigen::MatrixXf::Zero(side * side, 19);
+  std::copy(map.ptr<float>(), map.ptr<float>() + side * side, f.col(0).data());
+  sht::SaliencySearch search;
+  search.setFeatures(f, side);
+  Eigen::VectorXf w = Eigen::VectorXf::Zero(19);
+  w(0) = 1.0f;
+  search.setWeights(w);
+  sht::Params params;
+  params.distance_penalty = 0.0;
+  params.binarize_threshold = 0.5;
+  params.min_region_area = 20;
+  params.max_candidates = 8;
+  const std::vector<cv::Point2d> c = search.findCandidates(sht::AffineState(), frame, params);
+  ASSERT_EQ(c.size(), 2u);
+  // Map (19.5, 19.5) → image ((19.5 + 0.5)·4 − 0.5, (19.5 + 0.5)·3 − 0.5).
+  EXPECT_NEAR(c[0].x, 79.5, 1e-9);
+  EXPECT_NEAR(c[0].y, 59.5, 1e-9);
+  EXPECT_NEAR(c[1].x, 70.5 * 4 - 0.5, 1e-6);
+  EXPECT_NEAR(c[1].y, 60.5 * 3 - 0.5, 1e-6);
+  ASSERT_EQ(search.binaryMap().type(), CV_8U);
+  EXPECT_EQ(search.binaryMap().at<uchar>(20, 20), 255);
+  EXPECT_EQ(search.binaryMap().at<uchar>(50, 50), 0);
+  EXPECT_EQ(search.saliencyMap().type(), CV_32F);
+  // At most max_candidates, largest kept.
+  params.max_candidates = 1;
+  const std::vector<cv::Point2d> one = search.findCandidates(sht::AffineState(), frame, params);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_NEAR(one[0].x, 79.5, 1e-9);
+  // A strong prior around the disc suppresses the square (threshold relative to the max).
+  params.max_candidates = 8;
+  params.distance_penalty = 8.0;
+  sht::AffineState last;
+  last.cx = 70.5 * 4 - 0.5;
+  last.cy = 60.5 * 3 - 0.5;
+  const std::vector<cv::Point2d> near = search.findCandidates(last, frame, params);
+  ASSERT_EQ(near.size(), 1u);
+  EXPECT_NEAR(near[0].x, last.cx, 1e-6);
+  // An all-negative map gives no candidate.
+  search.setWeights(-w);
+  EXPECT_TRUE(search.findCandidates(last, frame, params).empty());
+  EXPECT_EQ(cv::countNonZero(search.binaryMap()), 0);
+}
+
+TEST(SaliencySearch, FindsMovedSkinDiscInColourFrame) {
+  // Weights learnt on a frame with a skin-coloured disc; the disc then jumps far away.
+  const cv::Size size(320, 240);
+  const cv::Scalar background(90, 140, 60);  // BGR: green-grey
+  const cv::Scalar skin(120, 150, 215);       // BGR of a light skin tone
+  const double radius = 18.0;
+  const int t = 32;
+  sht::Params params;
+  sht::SaliencySearch search;
+  const cv::Point2d first(80.0, 70.0);
+  search.computeFeatures(discFrame(size, background, skin, first, radius), params);
+  search.learnWeights(boxState(first, 2 * radius, 2 * radius, t), t, size, params);
+  ASSERT_TRUE(search.hasWeights());
+  // The skin map carries the target and gets a positive weight.
+  EXPECT_GT(search.weights()(sht::SaliencySearch::kSkinMap), 0.0f);
+  const cv::Point2d second(231.3, 168.6);
+  search.computeFeatures(discFrame(size, background, skin, second, radius), params);
+  const std::vector<cv::Point2d> c =
+      search.findCandidates(boxState(first, 2 * radius, 2 * radius, t), size, params);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_NEAR(c[0].x, second.x, 2.0);
+  EXPECT_NEAR(c[0].y, second.y, 2.0);
+}
+
+TEST(SaliencySearch, GreyFramesWork) {
+  // Grey frames: the colour and skin maps are zero, the intensity map and the subbands carry
+  // the target. The uniform disc gives a flat-topped S'; the distance prior tilts it towards
+  // the last centre, which moves the region's centroid by up to ~2 px that way (with δs = 0
+  // the centroid is within 0.5 px), hence the 3 px tolerance here.
+  const cv::Size size(300, 200);
+  const int t = 32;
+  sht::Params params;
+  sht::SaliencySearch search;
+  const cv::Point2d first(70.0, 60.0), second(210.4, 140.7);
+  const double radius = 15.0;
+  search.computeFeatures(
+      discFrame(size, cv::Scalar(40), cv::Scalar(220), first, radius, CV_8UC1), params);
+  const Eigen::MatrixXf& f = search.features();
+  ASSERT_EQ(f.rows(), params.saliency_size * params.saliency_size);
+  for (int k = sht::SaliencySearch::kFirstColourMap; k < 19; ++k) {
+    if (k == sht::SaliencySearch::kIntensityMap) {
+      EXPECT_GT(f.col(k).cwiseAbs().maxCoeff(), 0.5f);
+    } else {
+      EXPECT_EQ(f.col(k).cwiseAbs().maxCoeff(), 0.0f) << "map " << k;
+    }
+  }
+  search.learnWeights(boxState(first, 2 * radius, 2 * radius, t), t, size, params);
+  ASSERT_TRUE(search.hasWeights());
+  ASSERT_TRUE(search.weights().allFinite());
+  search.computeFeatures(
+      discFrame(size, cv::Scalar(40), cv::Scalar(220), second, radius, CV_8UC1), params);
+  const std::vector<cv::Point2d> c =
+      search.findCandidates(boxState(first, 2 * radius, 2 * radius, t), size, params);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_NEAR(c[0].x, second.x, 3.0);
+  EXPECT_NEAR(c[0].y, second.y, 3.0);
+  params.distance_penalty = 0.0;
+  const std::vector<cv::Point2d> flat =
+      search.findCandidates(boxState(first, 2 * radius, 2 * radius, t), size, params);
+  ASSERT_EQ(flat.size(), 1u);
+  EXPECT_NEAR(flat[0].x, second.x, 1.0);
+  EXPECT_NEAR(flat[0].y, second.y, 1.0);
+}
+
+TEST(SaliencySearch, FeaturesAreNormalised) {
+  sht::Params params;
+  params.saliency_size = 64;
+  sht::SaliencySearch search;
+  cv::Mat frame(120, 160, CV_8UC3);
+  cv::RNG rng(9);
+  rng.fill(frame, cv::RNG::UNIFORM, 0, 256);
+  search.computeFeatures(frame, params);
+  const Eigen::MatrixXf& f = search.features();
+  ASSERT_EQ(f.rows(), 64 * 64);
+  ASSERT_EQ(f.cols(), 19);
+  for (int k = 0; k < 19; ++k) {
+    const double mean = f.col(k).cast<double>().mean();
+    const double var = (f.col(k).cast<double>().array() - mean).square().mean();
+    EXPECT_NEAR(mean, 0.0, 1e-4) << "map " << k;
+    EXPECT_NEAR(var, 1.0, 1e-3) << "map " << k;
+  }
+  search.setNormalisation(sht::MapNormalisation::kMinMax);
+  search.computeFeatures(frame, params);
+  for (int k = 0; k < 19; ++k) {
+    EXPECT_NEAR(search.features().col(k).minCoeff(), 0.0f, 1e-6) << "map " << k;
+    EXPECT_NEAR(search.features().col(k).maxCoeff(), 1.0f, 1e-6) << "map " << k;
+  }
+  // 16-bit and 4-channel frames are accepted; bad ones are rejected with an exception.
+  cv::Mat frame16;
+  frame.convertTo(frame16, CV_16U, 257.0);
+  EXPECT_NO_THROW(search.computeFeatures(frame16, params));
+  cv::Mat bgra;
+  cv::cvtColor(frame, bgra, cv::COLOR_BGR2BGRA);
+  EXPECT_NO_THROW(search.computeFeatures(bgra, params));
+  EXPECT_THROW(search.computeFeatures(cv::Mat(), params), std::invalid_argument);
+  EXPECT_THROW(search.computeFeatures(cv::Mat(10, 10, CV_32FC3), params), std::invalid_argument);
+}
+
+TEST(SaliencySearch, SkinMapPeaksOnSkinChromaticity) {
+  // The published mean chromaticity (r, g) = (0.4349, 0.3020) must give F_SK's maximum.
+  sht::Params params;
+  params.saliency_size = 32;
+  cv::Mat frame(32, 64, CV_8UC3, cv::Scalar(200, 200, 200));  // grey: r = g = 1/3
+  // Skin patch: R:G:B = 0.4349 : 0.3020 : 0.2631 at sum 600/255.
+  frame(cv::Rect(32, 0, 32, 32)).setTo(cv::Scalar(0.2631 * 600, 0.3020 * 600, 0.4349 * 600));
+  sht::SaliencySearch search;
+  search.setNormalisation(sht::MapNormalisation::kMinMax);
+  search.computeFeatures(frame, params);
+  const Eigen::VectorXf sk = search.features().col(sht::SaliencySearch::kSkinMap);
+  EXPECT_NEAR(sk(10 * 32 + 28), 1.0f, 1e-6);  // skin half (map x ≥ 16)
+  EXPECT_NEAR(sk(10 * 32 + 3), 0.0f, 1e-6);   // grey half
+}
