@@ -1,1 +1,71 @@
-# The nodelet, the standalone node, launch checks and rostests.
+# The nodelet, the standalone node, launch checks and rostests (after the core and catkin_package).
+
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
+
+# Message/config conversions, frame buffer and debug drawing: no node handles, so the ROS-layer
+# unit tests link them without a master.
+add_library(sht_tracker_ros STATIC
+  src/ros/conversions.cpp
+  src/ros/config_conversion.cpp
+  src/ros/frame_buffer.cpp
+  src/ros/overlay.cpp)
+target_link_libraries(sht_tracker_ros PUBLIC sht_tracker_core ${catkin_LIBRARIES})
+set_target_properties(sht_tracker_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_dependencies(sht_tracker_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
+
+# The nodelet plugin (nodelet_plugins.xml names lib/libsht_tracker_nodelet).
+add_library(sht_tracker_nodelet SHARED src/ros/tracker_nodelet.cpp)
+target_link_libraries(sht_tracker_nodelet PRIVATE sht_tracker_ros)
+set_target_properties(sht_tracker_nodelet PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_LIB_DESTINATION})
+
+# The standalone node: loads the nodelet into a process of its own.
+add_executable(sht_tracker_node src/ros/tracker_node.cpp)
+target_link_libraries(sht_tracker_node ${catkin_LIBRARIES})
+set_target_properties(sht_tracker_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
+add_dependencies(sht_tracker_node sht_tracker_nodelet)
+
+# Prints the parameter table for scripts/gen_tracker_cfg.py (cfg/Tracker.cfg, default.yaml).
+add_executable(sht_param_table src/ros/param_table_main.cpp)
+target_link_libraries(sht_param_table sht_tracker_core)
+set_target_properties(sht_param_table PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
+
+# Scores a recorded track like sht_track does (used by scripts/demo.sh).
+add_executable(sht_score src/ros/score_track_main.cpp)
+target_link_libraries(sht_score sht_tools_common)
+set_target_properties(sht_score PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
+
+# The core is a shared library the nodelet and the exported package need at run time.
+install(TARGETS sht_tracker_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(TARGETS sht_tracker_nodelet
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS sht_tracker_node sht_param_table sht_score
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY test/data/bags DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test/data)
+catkin_install_python(PROGRAMS scripts/make_bag.py scripts/bag_player.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# ---- tests ----------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  # ROS-layer unit tests: plain gtests run by ctest, like the core's (no master needed).
+  if(NOT TARGET GTest::gtest)
+    find_package(GTest REQUIRED)
+  endif()
+  function(sht_ros_test name)
+    add_executable(${name} ${ARGN})
+    target_link_libraries(${name} sht_tracker_ros sht_tools_common GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE SHT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+    add_test(NAME ${name} COMMAND ${name}
+             --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/ros/${name}.xml)
+  endfunction()
+  sht_ros_test(test_ros_config test/ros/test_ros_config.cpp)
+  sht_ros_test(test_ros_conversions test/ros/test_ros_conversions.cpp)
+endif()

@@ -1,0 +1,53 @@
+// The short buffer of recent frames that lets a stamped init start on the frame it was drawn on.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+
+#include <ros/time.h>
+#include <sensor_msgs/CompressedImage.h>
+#include <sensor_msgs/Image.h>
+#include <std_msgs/Header.h>
+
+namespace sht_tracker {
+
+/// One received frame: exactly one of `image` and `compressed` is set. Holding the message
+/// pointer costs no copy; frames are decoded only when processed.
+struct BufferedFrame {
+  uint64_t index = 0;  ///< arrival order, from 1
+  std_msgs::Header header;
+  sensor_msgs::ImageConstPtr image;
+  sensor_msgs::CompressedImageConstPtr compressed;
+  ros::WallTime arrival;  ///< wall clock at receipt
+};
+
+/// Keeps the last `capacity` frames in arrival order.
+class FrameBuffer {
+ public:
+  /// Where a stamp falls relative to the buffered frames.
+  enum class Match {
+    kEmpty,  ///< no frames
+    kFound,  ///< `position` is the frame with the nearest stamp
+    kOlder,  ///< older than every frame (beyond tolerance); `position` = 0, the oldest
+    kNewer,  ///< newer than every frame (beyond tolerance): belongs to a frame still to come
+  };
+
+  explicit FrameBuffer(size_t capacity = 10) : capacity_(capacity < 1 ? 1 : capacity) {}
+
+  /// Appends a frame, dropping the oldest beyond the capacity.
+  void push(const BufferedFrame& frame);
+  /// Locates `stamp`. The tolerance beyond the first and last stamps is half the mean frame
+  /// interval of the buffer (0 with a single frame), so a stamp a little off still matches.
+  Match find(const ros::Time& stamp, size_t* position) const;
+
+  const std::deque<BufferedFrame>& frames() const { return frames_; }
+  size_t capacity() const { return capacity_; }
+  void clear() { frames_.clear(); }
+
+ private:
+  size_t capacity_;
+  std::deque<BufferedFrame> frames_;
+};
+
+}  // namespace sht_tracker

@@ -1,0 +1,42 @@
+# One result of sht_tracker/TrackerNodelet for each processed frame (topic ~track).
+std_msgs/Header header          # the image's header (stamp and frame_id)
+
+uint8 STATUS_NO_TARGET=0        # not initialised, stopped (~stop), or stopped by a frame of a new size
+uint8 STATUS_TRACKING=1         # confident
+uint8 STATUS_LOW_CONFIDENCE=2   # estimate published but doubtful (confidence < low_confidence_threshold)
+uint8 STATUS_LOST=3             # confidence < lost_threshold; the models are not updated
+uint8 status
+
+uint8 SEARCH_LOCAL_ONLY=0         # global search off: local search around the last estimate
+uint8 SEARCH_ACCEPT_CANDIDATE=1   # saliency candidate accepted, local search skipped
+uint8 SEARCH_LOCAL_AT_CANDIDATE=2 # local search centred on the best saliency candidate
+uint8 SEARCH_LOCAL_AT_LAST=3      # local search centred on the last estimate
+uint8 SEARCH_NONE=255             # no search ran: init frame, no target or rejected frame
+uint8 search_case
+
+uint32 track_id                 # 1 at the first init, +1 at every re-init; 0 before any
+bool init_frame                 # true: this frame initialised track_id (state = the init box)
+string error                    # empty when the frame was tracked; else why it was rejected
+                                # (status and state then hold the last estimate)
+string init_error               # non-empty: an init request was rejected (why); tracking went on as before
+
+float64 confidence              # calibrated L2-RLS confidence of the estimate, in [0, 1]
+float64 best_candidate_confidence  # θ* of the saliency candidates (0 if none)
+float64 occlusion_ratio         # fraction of the estimate's pixels marked occluded
+
+AffineState state               # the estimate
+geometry_msgs/Point[4] corners  # warped template corners TL, TR, BR, BL (z = 0), pixels
+BoundingBox box                 # the state's axis-aligned box (centre, scale·T × scale·aspect·T),
+                                # not clipped: what the sequence runner scores
+sensor_msgs/RegionOfInterest roi  # box clipped to the image, whole pixels (width 0: outside)
+AffineState[] candidates        # saliency candidates of this frame (global search)
+
+string[] stage_names            # per-stage core timings of this frame ...
+float64[] stage_ms              # ... in milliseconds ("total" = whole core call)
+float64 processing_ms           # wall time in the nodelet: decode + track + publish
+float64 queue_ms                # wall time from the frame's arrival to the start of its processing
+
+uint32 frames_received          # counters since start-up
+uint32 frames_processed
+uint32 frames_dropped           # arrived while another was processed and replaced by a newer one
+uint32 frames_rejected          # bad encoding, empty, wrong size, undecodable

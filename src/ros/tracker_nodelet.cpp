@@ -1,0 +1,564 @@
+// sht_tracker/TrackerNodelet: the ROS interface of the SHT core (sht::Tracker).
+//
+// Subscribes   image (image_transport) or, with ~compressed:=true, <image>/compressed
+//              (sensor_msgs/CompressedImage, decoded here: Debian ships no compressed plugin)
+//              ~init      geometry_msgs/PolygonStamped: 2 points = box corners, 4 = quadrilateral
+//              ~init_roi  sensor_msgs/RegionOfInterest, applied to the next frame
+// Publishes    ~track     sht_tracker/TrackedObject, one per processed frame
+//              ~polygon   geometry_msgs/PolygonStamped, the tracked quadrilateral (when tracking)
+//              ~debug/saliency (mono8), ~debug/superpixels, ~debug/overlay (bgr8): computed only
+//              while subscribed
+// Service      ~stop      std_srvs/Empty: stops tracking (status NO_TARGET until the next init)
+// Parameters   every core parameter (cfg/Tracker.cfg, dynamic_reconfigure; start-up values from
+//              the private namespace, e.g. config/default.yaml), plus
+//              ~compressed (bool, false), ~debug_images (bool, true: advertise the debug
+//              topics; false: never compute them), ~frame_buffer_size (int, 10 frames kept for stamped
+//              inits), ~opencv_threads (int, 0 = no OpenCV thread pool, -1 = leave OpenCV's
+//              setting; process-wide), ~image_transport (image_transport's transport hint)
+//
+// Threads: the subscription callbacks only store message pointers; one worker thread decodes
+// and tracks. A frame that arrives while another is processed waits in a single slot; a newer
+// arrival replaces it and the replaced frame counts as dropped (TrackedObject.frames_dropped),
+// so the queue never grows. The worker copies the parameter set under the lock at the start of
+// each frame, so changes apply between frames.
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <cv_bridge/cv_bridge.h>
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/PolygonStamped.h>
+#include <image_transport/image_transport.h>
+#include <nodelet/nodelet.h>
+#include <opencv2/core/utility.hpp>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/CompressedImage.h>
+#include <sensor_msgs/RegionOfInterest.h>
+#include <std_srvs/Empty.h>
+
+#include "sht_tracker/TrackedObject.h"
+#include "sht_tracker/TrackerConfig.h"
+#include "sht_tracker/ros/config_conversion.hpp"
+#include "sht_tracker/ros/conversions.hpp"
+#include "sht_tracker/ros/frame_buffer.hpp"
+#include "sht_tracker/ros/overlay.hpp"
+#include "sht_tracker/tracker.hpp"
+#include "sht_tracker/warp.hpp"
+
+namespace sht_tracker {
+
+namespace {
+
+constexpr double kThrottle = 2.0;   // seconds between repeats of a per-frame message
+constexpr uint32_t kQueueSize = 5;  // callbacks only store pointers, so this never fills
+
+// An init request as received; decoded against the template size in force at init time.
+struct InitRequest {
+  ros::Time stamp;  // zero: the next frame
+  bool from_roi = false;
+  geometry_msgs::Polygon polygon;
+  sensor_msgs::RegionOfInterest roi;
+};
+
+}  // namespace
+
+class TrackerNodelet : public nodelet::Nodelet {
+ public:
+  ~TrackerNodelet() override;
+
+ private:
+  void onInit() override;
+
+  // ---- callbacks (nodelet threads): store and return ----
+  void imageCallback(const sensor_msgs::ImageConstPtr& msg);
+  void compressedCallback(const sensor_msgs::CompressedImageConstPtr& msg);
+  void enqueue(BufferedFrame frame);
+  void initCallback(const geometry_msgs::PolygonStampedConstPtr& msg);
+  void roiCallback(const sensor_msgs::RegionOfInterestConstPtr& msg);
+  void requestInit(const InitRequest& request);
+  bool stopCallback(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
+  void reconfigureCallback(TrackerConfig& config, uint32_t level);
+  void warnUnknownParameters();
+
+  // ---- worker thread ----
+  void workerLoop();
+  // A buffered stamped init is due: true and the frames from its frame to the newest.
+  bool takeBufferedInit(InitRequest* request, std::vector<BufferedFrame>* frames);
+  void process(const BufferedFrame& frame, const InitRequest* init, bool* init_consumed);
+  bool decode(const BufferedFrame& frame, cv::Mat* image, std::string* error) const;
+  sht::TrackResult lastEstimate() const;
+  void publish(const BufferedFrame& frame, const cv::Mat& image, const sht::TrackResult& result,
+               bool updated, ros::WallTime start, TrackedObject* msg);
+
+  ros::NodeHandle nh_, pnh_;
+  std::unique_ptr<image_transport::ImageTransport> it_, private_it_;
+  image_transport::Subscriber image_sub_;
+  ros::Subscriber compressed_sub_, init_sub_, roi_sub_;
+  ros::Publisher track_pub_, polygon_pub_;
+  image_transport::Publisher saliency_pub_, superpixel_pub_, overlay_pub_;
+  ros::ServiceServer stop_srv_;
+  bool debug_images_ = true;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<TrackerConfig>> reconfigure_server_;
+
+  // Shared between callbacks and the worker, under mutex_.
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool running_ = false;
+  FrameBuffer buffer_;
+  std::optional<BufferedFrame> latest_;  // the single waiting slot
+  std::optional<InitRequest> pending_init_;
+  std::string pending_init_error_;       // reported with the next published frame
+  bool stop_requested_ = false;
+  sht::Params params_;                   // last valid set from dynamic_reconfigure
+  bool params_changed_ = false;
+  uint64_t next_index_ = 1;
+  uint64_t last_processed_index_ = 0;
+  uint32_t frames_received_ = 0, frames_dropped_ = 0;
+
+  // Worker-only state.
+  std::thread worker_;
+  sht::Tracker tracker_;
+  sht::TrackStatus last_status_ = sht::TrackStatus::kNoTarget;
+  uint32_t track_id_ = 0;
+  uint32_t frames_processed_ = 0, frames_rejected_ = 0;
+};
+
+TrackerNodelet::~TrackerNodelet() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    running_ = false;
+  }
+  wake_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+void TrackerNodelet::onInit() {
+  nh_ = getNodeHandle();
+  pnh_ = getPrivateNodeHandle();
+
+  int buffer_size = 10, opencv_threads = 0;
+  bool compressed = false;
+  pnh_.param("debug_images", debug_images_, debug_images_);
+  pnh_.param("frame_buffer_size", buffer_size, buffer_size);
+  pnh_.param("opencv_threads", opencv_threads, opencv_threads);
+  pnh_.param("compressed", compressed, compressed);
+  if (buffer_size < 1 || buffer_size > 1000) {
+    NODELET_ERROR("~frame_buffer_size = %d is outside [1, 1000]; using 10", buffer_size);
+    buffer_size = 10;
+  }
+  buffer_ = FrameBuffer(size_t(buffer_size));
+  // The tracker has its own thread; OpenCV's pool costs more than it gains on its small patches
+  // (PLATFORM.md, 7) and would compete with the other nodes for the cores.
+  if (opencv_threads >= 0) cv::setNumThreads(opencv_threads);
+  warnUnknownParameters();
+
+  // Start-up parameters: dynamic_reconfigure reads every cfg value from the private namespace
+  // and calls reconfigureCallback once, which validates and stores them.
+  reconfigure_server_ =
+      std::make_unique<dynamic_reconfigure::Server<TrackerConfig>>(reconfigure_mutex_, pnh_);
+  reconfigure_server_->setCallback(
+      [this](TrackerConfig& config, uint32_t level) { reconfigureCallback(config, level); });
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string error;
+    if (!tracker_.setParams(params_, &error)) NODELET_ERROR("parameters rejected: %s", error.c_str());
+    params_changed_ = false;
+    running_ = true;
+  }
+  worker_ = std::thread(&TrackerNodelet::workerLoop, this);
+
+  it_ = std::make_unique<image_transport::ImageTransport>(nh_);
+  private_it_ = std::make_unique<image_transport::ImageTransport>(pnh_);
+  track_pub_ = pnh_.advertise<TrackedObject>("track", 10);
+  polygon_pub_ = pnh_.advertise<geometry_msgs::PolygonStamped>("polygon", 10);
+  if (debug_images_) {
+    saliency_pub_ = private_it_->advertise("debug/saliency", 1);
+    superpixel_pub_ = private_it_->advertise("debug/superpixels", 1);
+    overlay_pub_ = private_it_->advertise("debug/overlay", 1);
+  }
+  stop_srv_ = pnh_.advertiseService("stop", &TrackerNodelet::stopCallback, this);
+  init_sub_ = pnh_.subscribe("init", 5, &TrackerNodelet::initCallback, this);
+  roi_sub_ = pnh_.subscribe("init_roi", 5, &TrackerNodelet::roiCallback, this);
+
+  if (compressed) {
+    // Same naming as image_transport: the compressed topic hangs below the resolved base topic,
+    // so one remapping of "image" serves both modes.
+    const std::string topic = nh_.resolveName("image") + "/compressed";
+    compressed_sub_ = nh_.subscribe(topic, kQueueSize, &TrackerNodelet::compressedCallback, this,
+                                    ros::TransportHints().tcpNoDelay());
+    NODELET_INFO("tracking sensor_msgs/CompressedImage on %s", topic.c_str());
+  } else {
+    image_sub_ = it_->subscribe("image", kQueueSize, &TrackerNodelet::imageCallback, this,
+                                image_transport::TransportHints("raw", ros::TransportHints().tcpNoDelay(), pnh_));
+    NODELET_INFO("tracking sensor_msgs/Image on %s (transport %s)", image_sub_.getTopic().c_str(),
+                 image_sub_.getTransport().c_str());
+  }
+}
+
+void TrackerNodelet::warnUnknownParameters() {
+  std::set<std::string> known = {"compressed", "debug_images", "frame_buffer_size",
+                                 "opencv_threads", "image_transport"};
+  for (const sht::ParamInfo& info : sht::paramTable()) known.insert(info.name);
+  std::vector<std::string> names;
+  if (!ros::param::getParamNames(names)) return;
+  const std::string prefix = pnh_.getNamespace() + "/";
+  for (const std::string& n : names) {
+    if (n.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = n.substr(prefix.size());
+    if (rest.find('/') != std::string::npos) continue;  // sub-namespaces belong to others
+    if (!known.count(rest)) {
+      NODELET_WARN("unknown parameter %s ignored (the tracker's parameters are listed in "
+                   "cfg/Tracker.cfg)", n.c_str());
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Callbacks
+
+void TrackerNodelet::imageCallback(const sensor_msgs::ImageConstPtr& msg) {
+  BufferedFrame f;
+  f.header = msg->header;
+  f.image = msg;
+  enqueue(std::move(f));
+}
+
+void TrackerNodelet::compressedCallback(const sensor_msgs::CompressedImageConstPtr& msg) {
+  BufferedFrame f;
+  f.header = msg->header;
+  f.compressed = msg;
+  enqueue(std::move(f));
+}
+
+void TrackerNodelet::enqueue(BufferedFrame frame) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    frame.index = next_index_++;
+    frame.arrival = ros::WallTime::now();
+    ++frames_received_;
+    buffer_.push(frame);
+    if (latest_) ++frames_dropped_;  // the waiting frame was never processed
+    latest_ = std::move(frame);
+  }
+  wake_.notify_one();
+}
+
+void TrackerNodelet::initCallback(const geometry_msgs::PolygonStampedConstPtr& msg) {
+  InitRequest r;
+  r.stamp = msg->header.stamp;
+  r.polygon = msg->polygon;
+  requestInit(r);
+}
+
+void TrackerNodelet::roiCallback(const sensor_msgs::RegionOfInterestConstPtr& msg) {
+  InitRequest r;
+  r.from_roi = true;
+  r.roi = *msg;
+  requestInit(r);
+}
+
+void TrackerNodelet::requestInit(const InitRequest& request) {
+  // Validate now so that a bad request is reported even if no frame follows; decode again at
+  // init time against the template size in force then.
+  InitTarget target;
+  std::string error;
+  int template_size = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    template_size = params_.template_size;
+  }
+  const bool ok = request.from_roi
+                      ? roiToInit(request.roi, &target, &error)
+                      : polygonToInit(request.polygon, template_size, &target, &error);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (ok) {
+      pending_init_ = request;  // a newer request replaces an unapplied one
+    } else {
+      pending_init_error_ = error;
+    }
+  }
+  if (!ok) {
+    NODELET_ERROR("init rejected: %s", error.c_str());
+  } else {
+    NODELET_INFO("init received (%s, stamp %.6f)", request.from_roi ? "region of interest"
+                 : request.polygon.points.size() == 2 ? "box" : "quadrilateral",
+                 request.stamp.toSec());
+  }
+  wake_.notify_one();
+}
+
+bool TrackerNodelet::stopCallback(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_requested_ = true;
+    pending_init_.reset();
+  }
+  wake_.notify_one();
+  NODELET_INFO("stop requested: tracking ends (send a new init to start again)");
+  return true;
+}
+
+void TrackerNodelet::reconfigureCallback(TrackerConfig& config, uint32_t level) {
+  sht::Params previous;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    previous = params_;
+  }
+  sht::Params next = previous;
+  std::string error;
+  if (!configToParams(config, &next, &error)) NODELET_ERROR("%s", error.c_str());
+  const std::vector<std::string> problems = next.validate();
+  if (!problems.empty()) {
+    std::ostringstream os;
+    for (size_t i = 0; i < problems.size(); ++i) os << (i ? "; " : "") << problems[i];
+    NODELET_ERROR("parameter change rejected, the previous values stay in force: %s",
+                  os.str().c_str());
+    paramsToConfig(previous, &config, &error);  // clients see the values in force
+    return;
+  }
+  std::ostringstream changed;
+  for (const std::string& name : changedParams(previous, next)) {
+    for (const sht::ParamInfo& info : sht::paramTable()) {
+      if (info.name != name) continue;
+      changed << " " << name << "=" << next.get(name)
+              << (info.needs_reinit ? " (applies at the next init)" : "");
+    }
+  }
+  if (!changed.str().empty()) NODELET_INFO("parameters changed (level 0x%x):%s", level, changed.str().c_str());
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    params_ = next;
+    params_changed_ = true;
+  }
+  wake_.notify_one();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Worker
+
+void TrackerNodelet::workerLoop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true) {
+    wake_.wait(lock, [this] {
+      size_t pos = 0;
+      const bool buffered_init = pending_init_ && !pending_init_->stamp.isZero() &&
+                                 buffer_.find(pending_init_->stamp, &pos) != FrameBuffer::Match::kNewer &&
+                                 !buffer_.frames().empty();
+      return !running_ || stop_requested_ || params_changed_ || buffered_init || latest_;
+    });
+    if (!running_) return;
+    if (params_changed_) {
+      const sht::Params p = params_;
+      params_changed_ = false;
+      lock.unlock();
+      std::string error;
+      if (!tracker_.setParams(p, &error)) NODELET_ERROR("parameters rejected: %s", error.c_str());
+      lock.lock();
+      continue;
+    }
+    if (stop_requested_) {
+      stop_requested_ = false;
+      lock.unlock();
+      tracker_.stop();
+      last_status_ = sht::TrackStatus::kNoTarget;
+      lock.lock();
+      continue;
+    }
+    InitRequest request;
+    std::vector<BufferedFrame> frames;
+    if (takeBufferedInit(&request, &frames)) {
+      lock.unlock();
+      // Init on the frame the box was drawn on, then catch up to the newest frame.
+      bool consumed = false;
+      process(frames.front(), &request, &consumed);
+      for (size_t i = 1; i < frames.size(); ++i) process(frames[i], nullptr, nullptr);
+      lock.lock();
+      if (!consumed && !pending_init_) {
+        pending_init_ = request;  // the frame was unreadable: try the next one
+        pending_init_->stamp = ros::Time();
+      }
+      last_processed_index_ = std::max(last_processed_index_, frames.back().index);
+      continue;
+    }
+    if (!latest_) continue;
+    const BufferedFrame frame = *latest_;
+    latest_.reset();
+    if (frame.index <= last_processed_index_) continue;  // already done by a catch-up
+    std::optional<InitRequest> init;
+    if (pending_init_) {
+      init = pending_init_;  // stamp zero or newer than every buffered frame: this frame
+      pending_init_.reset();
+    }
+    lock.unlock();
+    bool consumed = false;
+    process(frame, init ? &*init : nullptr, &consumed);
+    lock.lock();
+    last_processed_index_ = std::max(last_processed_index_, frame.index);
+    if (init && !consumed && !pending_init_) pending_init_ = init;
+  }
+}
+
+bool TrackerNodelet::takeBufferedInit(InitRequest* request, std::vector<BufferedFrame>* frames) {
+  if (!pending_init_ || pending_init_->stamp.isZero()) return false;
+  size_t pos = 0;
+  const FrameBuffer::Match m = buffer_.find(pending_init_->stamp, &pos);
+  if (m == FrameBuffer::Match::kNewer || m == FrameBuffer::Match::kEmpty) return false;
+  if (m == FrameBuffer::Match::kOlder) {
+    NODELET_WARN("init stamp %.6f is older than the %zu buffered frames (oldest %.6f); starting "
+                 "on the oldest (raise ~frame_buffer_size to keep more)",
+                 pending_init_->stamp.toSec(), buffer_.frames().size(),
+                 buffer_.frames().front().header.stamp.toSec());
+  }
+  *request = *pending_init_;
+  pending_init_.reset();
+  frames->assign(buffer_.frames().begin() + long(pos), buffer_.frames().end());
+  if (latest_ && latest_->index <= frames->back().index) latest_.reset();
+  return true;
+}
+
+bool TrackerNodelet::decode(const BufferedFrame& frame, cv::Mat* image, std::string* error) const {
+  if (frame.compressed) return compressedToMat(*frame.compressed, image, error);
+  if (frame.image) return imageToMat(*frame.image, image, error);
+  *error = "no image";
+  return false;
+}
+
+sht::TrackResult TrackerNodelet::lastEstimate() const {
+  sht::TrackResult r;
+  r.status = tracker_.tracking() ? last_status_ : sht::TrackStatus::kNoTarget;
+  if (tracker_.tracking()) {
+    r.state = tracker_.state();
+    r.corners = sht::stateCorners(r.state, tracker_.params().template_size);
+    r.box = sht::stateBox(r.state, tracker_.params().template_size);
+  }
+  return r;
+}
+
+void TrackerNodelet::process(const BufferedFrame& frame, const InitRequest* init,
+                             bool* init_consumed) {
+  const ros::WallTime start = ros::WallTime::now();
+  TrackedObject msg;
+  msg.header = frame.header;
+  msg.queue_ms = (start - frame.arrival).toSec() * 1e3;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    msg.init_error.swap(pending_init_error_);
+  }
+
+  cv::Mat image;
+  std::string error;
+  sht::TrackResult result;
+  bool updated = false;  // update() ran on this frame (the debug maps belong to it)
+  if (!decode(frame, &image, &error)) {
+    ++frames_rejected_;
+    msg.error = error;
+    NODELET_ERROR_THROTTLE(kThrottle, "frame rejected: %s", error.c_str());
+    result = lastEstimate();
+  } else {
+    if (init != nullptr) {
+      if (init_consumed) *init_consumed = true;
+      InitTarget target;
+      bool ok = init->from_roi
+                    ? roiToInit(init->roi, &target, &error)
+                    : polygonToInit(init->polygon, tracker_.pendingParams().template_size, &target,
+                                    &error);
+      if (ok) {
+        sht::TrackResult r =
+            target.has_state ? tracker_.init(image, target.state) : tracker_.init(image, target.box);
+        ok = r.ok;
+        if (ok) {
+          result = std::move(r);
+          ++track_id_;
+          msg.init_frame = true;
+          NODELET_INFO("tracking started (track %u) on the frame of %.6f: box %.1f %.1f %.1f %.1f",
+                       track_id_, frame.header.stamp.toSec(), result.box.x, result.box.y,
+                       result.box.width, result.box.height);
+        } else {
+          error = r.error;
+        }
+      }
+      if (!ok) {
+        msg.init_error = error;  // tracking goes on with the previous target, if any
+        NODELET_ERROR("init rejected: %s", error.c_str());
+      }
+    }
+    if (!msg.init_frame) {
+      if (tracker_.tracking()) {
+        result = tracker_.update(image);
+        if (result.ok) {
+          updated = true;
+        } else {
+          // e.g. a frame of a new size: the core stops tracking (status kNoTarget) and says why
+          ++frames_rejected_;
+          msg.error = result.error;
+          NODELET_ERROR_THROTTLE(kThrottle, "frame rejected: %s", result.error.c_str());
+        }
+      } else {
+        result = sht::TrackResult();
+      }
+    }
+  }
+  if (!tracker_.tracking()) result.status = sht::TrackStatus::kNoTarget;
+  last_status_ = result.status;
+  ++frames_processed_;
+  publish(frame, image, result, updated, start, &msg);
+}
+
+void TrackerNodelet::publish(const BufferedFrame& frame, const cv::Mat& image,
+                             const sht::TrackResult& result, bool updated, ros::WallTime start,
+                             TrackedObject* msg) {
+  const bool has_estimate = result.status != sht::TrackStatus::kNoTarget;
+  const cv::Size size = image.empty() ? tracker_.frameSize() : image.size();
+  fillTrackedObject(result, size, has_estimate, msg);
+  if (!updated) msg->search_case = TrackedObject::SEARCH_NONE;
+  msg->track_id = track_id_;
+  msg->frames_processed = frames_processed_;
+  msg->frames_rejected = frames_rejected_;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    msg->frames_received = frames_received_;
+    msg->frames_dropped = frames_dropped_;
+  }
+
+  if (has_estimate && polygon_pub_.getNumSubscribers() > 0) {
+    geometry_msgs::PolygonStamped poly;
+    poly.header = frame.header;
+    for (const auto& c : msg->corners) {
+      geometry_msgs::Point32 p;
+      p.x = float(c.x);
+      p.y = float(c.y);
+      poly.polygon.points.push_back(p);
+    }
+    polygon_pub_.publish(poly);
+  }
+  // Debug images only while someone listens: each costs a copy and drawing.
+  if (!image.empty() && overlay_pub_.getNumSubscribers() > 0) {
+    overlay_pub_.publish(
+        cv_bridge::CvImage(frame.header, "bgr8", drawOverlay(image, result, has_estimate))
+            .toImageMsg());
+  }
+  if (updated && saliency_pub_.getNumSubscribers() > 0) {
+    const cv::Mat s = saliencyToMono8(tracker_.saliencyMap(), size);
+    if (!s.empty()) saliency_pub_.publish(cv_bridge::CvImage(frame.header, "mono8", s).toImageMsg());
+  }
+  if (updated && superpixel_pub_.getNumSubscribers() > 0) {
+    const cv::Mat s = superpixelsToBgr8(tracker_.superpixelImage());
+    if (!s.empty()) {
+      superpixel_pub_.publish(cv_bridge::CvImage(frame.header, "bgr8", s).toImageMsg());
+    }
+  }
+  msg->processing_ms = (ros::WallTime::now() - start).toSec() * 1e3;
+  track_pub_.publish(*msg);
+}
+
+}  // namespace sht_tracker
+
+PLUGINLIB_EXPORT_CLASS(sht_tracker::TrackerNodelet, nodelet::Nodelet)
