@@ -64,6 +64,8 @@ class SteerablePyramid {
   std::vector<cv::Size> level_sizes_;  // grid of each scale (level 0: the image size)
   std::vector<int> band_level_;        // grid level each band is computed on
   std::vector<cv::Mat> masks_;         // one complex CV_32FC2 mask per band, dft layout, ×1/N
+  std::vector<cv::Mat> real_masks_;    // level-0 bands: the real CV_32F part of the mask ...
+  std::vector<cv::Vec2f> mask_factors_;  // ... and the constant complex factor (−i)^order
   cv::Mat spectrum_;                   // workspace: dft of the image
   std::vector<cv::Mat> cropped_;       // workspace: cropped spectrum of each level ≥ 1
   std::vector<cv::Mat> products_;      // workspace per level: spectrum ⊙ mask

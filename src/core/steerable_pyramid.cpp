@@ -60,6 +60,23 @@ void embedSpectrum(const cv::Mat& src, cv::Mat* dst) {
   add(cv::Rect(px, py, qx, qy), cv::Rect(w - qx, h - qy, qx, qy));
 }
 
+// product = factor · mask ⊙ spectrum, with a real mask and a complex constant factor.
+void multiplyRealMask(const cv::Mat& spectrum, const cv::Mat& mask, cv::Vec2f factor,
+                      cv::Mat* product) {
+  product->create(spectrum.size(), CV_32FC2);
+  const float fr = factor[0], fi = factor[1];
+  for (int y = 0; y < spectrum.rows; ++y) {
+    const float* x = spectrum.ptr<float>(y);
+    const float* m = mask.ptr<float>(y);
+    float* out = product->ptr<float>(y);
+    for (int i = 0; i < spectrum.cols; ++i) {
+      const float re = x[2 * i], im = x[2 * i + 1];
+      out[2 * i] = m[i] * (fr * re - fi * im);
+      out[2 * i + 1] = m[i] * (fr * im + fi * re);
+    }
+  }
+}
+
 }  // namespace
 
 void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
@@ -109,6 +126,8 @@ void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
   const double inv_n = 1.0 / (static_cast<double>(size.width) * size.height);
 
   masks_.assign(static_cast<size_t>(nbands), cv::Mat());
+  real_masks_.assign(static_cast<size_t>(nbands), cv::Mat());
+  mask_factors_.assign(static_cast<size_t>(nbands), cv::Vec2f(1.0f, 0.0f));
   for (int b = 0; b < nbands; ++b) {
     const int level = band_level_[static_cast<size_t>(b)];
     const cv::Size grid = level_sizes_[static_cast<size_t>(level)];
@@ -121,10 +140,14 @@ void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
     const int orientation = oriented ? (b - 1) % orientations : 0;
     const double theta_k = kPi * orientation / orientations;
     cv::Mat mask(grid, CV_32FC2);
+    // Level 0 (no alignment phase) also keeps the real factor for multiplyRealMask.
+    cv::Mat real_mask;
+    if (level == 0) real_mask.create(grid, CV_32F);
     for (int iy = 0; iy < grid.height; ++iy) {
       const int v = signedIndex(iy, grid.height);
       const double fy = 2.0 * v / size.height;  // 1 = Nyquist
       cv::Vec2f* row = mask.ptr<cv::Vec2f>(iy);
+      float* real_row = level == 0 ? real_mask.ptr<float>(iy) : nullptr;
       for (int ix = 0; ix < grid.width; ++ix) {
         const int u = signedIndex(ix, grid.width);
         const double fx = 2.0 * u / size.width;
@@ -149,9 +172,15 @@ void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
         const double value = inv_n * radial * angular;
         row[ix] = cv::Vec2f(static_cast<float>(value * std::cos(phase)),
                             static_cast<float>(value * std::sin(phase)));
+        if (level == 0) real_row[ix] = static_cast<float>(value);
       }
     }
     masks_[static_cast<size_t>(b)] = mask;
+    real_masks_[static_cast<size_t>(b)] = real_mask;
+    mask_factors_[static_cast<size_t>(b)] =
+        oriented ? cv::Vec2f(static_cast<float>(std::cos(order_phase)),
+                             static_cast<float>(std::sin(order_phase)))
+                 : cv::Vec2f(1.0f, 0.0f);
   }
   cropped_.assign(static_cast<size_t>(scales), cv::Mat());
   products_.assign(static_cast<size_t>(scales), cv::Mat());
@@ -184,7 +213,14 @@ void SteerablePyramid::decompose(const cv::Mat& image, std::vector<cv::Mat>* ban
     const int level = band_level_[static_cast<size_t>(b)];
     const cv::Mat& source = level == 0 ? spectrum_ : cropped_[static_cast<size_t>(level)];
     cv::Mat& product = products_[static_cast<size_t>(level)];
-    cv::mulSpectrums(source, masks_[static_cast<size_t>(b)], product, 0);
+    if (level == 0) {
+      // Full-size grid: the mask is real up to the constant (−i)^order (no alignment phase),
+      // so a real multiply by a constant rotation is enough (cheaper than mulSpectrums).
+      multiplyRealMask(source, real_masks_[static_cast<size_t>(b)],
+                       mask_factors_[static_cast<size_t>(b)], &product);
+    } else {
+      cv::mulSpectrums(source, masks_[static_cast<size_t>(b)], product, 0);
+    }
     // The masks carry the 1/N of the inverse transform, so no DFT_SCALE here.
     cv::dft(product, (*bands)[static_cast<size_t>(b)], cv::DFT_INVERSE | cv::DFT_REAL_OUTPUT);
   }
