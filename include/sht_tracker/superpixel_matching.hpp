@@ -25,10 +25,13 @@ constexpr bool kCircularHue = true;
 /// Soft histogram of eq. (hisbin): H_oj = Σ_i exp(−k_o (s_oi − c_oj)²) per channel o of the
 /// superpixels' mean HSV values (each in [0, 1]), bin centres c_oj = 0.1, 0.3, .., 0.9,
 /// concatenated H|S|V (kHistogramLength values). With `circular_hue` the hue difference is
-/// taken around the circle; false gives the paper's linear distance. Non-finite colours are
-/// skipped; an empty list gives zeros.
+/// taken around the circle; false gives the paper's linear distance. `weights` (same length as
+/// the colours, else ignored) scales each superpixel's term: H_oj = Σ_i w_i exp(..) (kUnion uses
+/// it for superpixels clipped by a box). Non-finite colours and weights ≤ 0 are skipped; an
+/// empty list gives zeros.
 Eigen::VectorXf softHsvHistogram(const std::vector<cv::Vec3f>& superpixel_hsv, double k_o,
-                                 bool circular_hue = kCircularHue);
+                                 bool circular_hue = kCircularHue,
+                                 const std::vector<float>* weights = nullptr);
 
 /// Cosine similarity L_h = ⟨a, b⟩/(‖a‖‖b‖); 0 when either is zero, non-finite or the sizes differ.
 double cosineSimilarity(const Eigen::VectorXf& a, const Eigen::VectorXf& b);
@@ -46,7 +49,8 @@ int slicRegionSize(int side, int num_superpixels);
 ///    the paper does;
 ///  - kUnion: SLIC once on the bounding rectangle of all candidate boxes, resized so that a
 ///    candidate box spans about superpixel_patch_size pixels; each candidate then takes the
-///    parts of the superpixels that fall inside its (rotation-free) box.
+///    parts of the superpixels that fall inside its (rotation-free) box, each weighted by its
+///    pixel count there relative to a nominal superpixel (capped at 1).
 /// SLIC runs on the CIELAB image (OpenCV's recommendation); the colour of a superpixel is the
 /// mean BGR of its pixels converted to HSV, which avoids averaging the circular hue.
 class SuperpixelMatcher {

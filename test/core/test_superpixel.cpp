@@ -99,6 +99,20 @@ TEST(SoftHistogram, CircularHueWrapsAround) {
   EXPECT_LT((h0 - h1).norm(), 1e-6);
 }
 
+TEST(SoftHistogram, WeightsScaleEachSuperpixel) {
+  const cv::Vec3f a(0.2f, 0.4f, 0.6f), b(0.8f, 0.1f, 0.3f);
+  const std::vector<float> w = {0.5f, 2.0f};
+  const Eigen::VectorXf h = sht::softHsvHistogram({a, b}, 10.0, true, &w);
+  const Eigen::VectorXf expected =
+      0.5f * sht::softHsvHistogram({a}, 10.0, true) + 2.0f * sht::softHsvHistogram({b}, 10.0, true);
+  EXPECT_LT((h - expected).norm(), 1e-5);
+  const std::vector<float> wrong_size = {3.0f};
+  EXPECT_LT((sht::softHsvHistogram({a, b}, 10.0, true, &wrong_size) -
+             sht::softHsvHistogram({a, b}, 10.0, true)).norm(), 1e-6);
+  const std::vector<float> zero_and_nan = {0.0f, std::nanf("")};
+  EXPECT_EQ(sht::softHsvHistogram({a, b}, 10.0, true, &zero_and_nan).squaredNorm(), 0.0f);
+}
+
 TEST(SoftHistogram, EmptyAndNonFiniteColours) {
   EXPECT_EQ(sht::softHsvHistogram({}, 10.0).squaredNorm(), 0.0f);
   const Eigen::VectorXf h = sht::softHsvHistogram(
