@@ -19,7 +19,8 @@ struct L2RlsScores {
   Eigen::VectorXf confidence;       ///< exp(−error / σ_L), in (0, 1]
 };
 
-/// The appearance model. Patches are T·T grey vectors in [0, 1].
+/// The appearance model. Patches are T·T grey vectors in [0, 1]. Not thread-safe: one model,
+/// one thread (evaluate() reuses internal scratch memory).
 class L2RlsModel {
  public:
   /// Starts a model from the first target patch (mean = patch, no basis yet).
@@ -37,10 +38,13 @@ class L2RlsModel {
   /// Returns the occlusion ratio of the patch.
   double addTrackedPatch(const Eigen::VectorXf& patch, const Params& params);
 
-  /// Direct (unstructured) solve of (DᵀD + λI)⁻¹Dᵀ(y − μ) with D = [U, B]: reference for tests.
-  Eigen::VectorXf solveDirect(const Eigen::VectorXf& patch, double lambda) const;
+  /// Direct (unstructured) solve of (DᵀD + Λ)⁻¹Dᵀ(y − μ) with D = [U, B], Λ = diag(λ on the
+  /// PCA coefficients, λe on the square ones): reference for tests.
+  Eigen::VectorXf solveDirect(const Eigen::VectorXf& patch, double lambda,
+                              double square_lambda) const;
   /// The structured solve for one patch, returning [c; a] in the same layout as solveDirect.
-  Eigen::VectorXf solveFast(const Eigen::VectorXf& patch, double lambda) const;
+  Eigen::VectorXf solveFast(const Eigen::VectorXf& patch, double lambda,
+                            double square_lambda) const;
 
   /// The square-template matrix B (d × (T/2)²), 1 on each 2×2 block.
   Eigen::MatrixXf squareTemplates() const;
@@ -53,8 +57,8 @@ class L2RlsModel {
 
  private:
   void refreshDictionary();
-  // ((1+λ)I − WᵀW/(4+λ))⁻¹, the k×k Schur complement left after eliminating a.
-  Eigen::MatrixXf schurInverse(double lambda) const;
+  // ((1+λ)I − WᵀW/(4+λe))⁻¹, the k×k Schur complement left after eliminating a.
+  Eigen::MatrixXf schurInverse(double lambda, double square_lambda) const;
   // Block sums Bᵀ·X of the columns of X (d × N) into (T/2)² × N.
   void blockSums(const Eigen::MatrixXf& x, Eigen::MatrixXf* out) const;
 
@@ -66,6 +70,12 @@ class L2RlsModel {
   Eigen::VectorXf mean_;       // μ
   Eigen::MatrixXf w_;          // W = BᵀU, blocks×k
   std::vector<Eigen::VectorXf> pending_;
+  // Scratch matrices of a fixed chunk size reused from call to call: evaluate() on 600 patches
+  // would otherwise allocate (and page-fault in) several MiB every frame. Not reentrant.
+  struct Workspace {
+    Eigen::MatrixXf centred, bty, rhs, coef_c, coef_a, recon;
+  };
+  mutable Workspace ws_;
 };
 
 }  // namespace sht

@@ -15,4 +15,8 @@ namespace sht {
 std::vector<AffineState> drawParticles(const AffineState& centre, const Params& params,
                                        std::mt19937_64* rng);
 
+/// −log of the transition prior N(x; centre, diag(σ²)) up to a constant: ½Σ z² over the six
+/// parameters (log scale and log aspect for s and a); parameters with σ = 0 are left out.
+double transitionCost(const AffineState& state, const AffineState& centre, const Params& params);
+
 }  // namespace sht

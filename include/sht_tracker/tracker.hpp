@@ -77,6 +77,8 @@ class Tracker {
   cv::Mat bgr_;   // CV_8UC3
   cv::Mat grey8_; // CV_8UC1 (for the saliency maps of grey frames)
   bool colour_ = false;
+  cv::Mat map_buffer_;        // sampling grid, reused every frame
+  Eigen::MatrixXf patches_;   // the particles' patches, reused every frame
 };
 
 }  // namespace sht

@@ -29,9 +29,10 @@ cv::Rect2d stateBox(const AffineState& state, int template_size);
 
 /// Bilinear samples of a single-channel CV_32F image at the T×T grid of each state, one column
 /// per state (column-major T·T vector, row by row of the patch). Out-of-image samples replicate
-/// the border. Uses one cv::remap call for the whole batch.
+/// the border. Uses one cv::remap call for the whole batch, written straight into `patches`;
+/// `map_buffer` (optional) keeps the sampling grid's memory from frame to frame.
 void samplePatches(const cv::Mat& grey, const std::vector<AffineState>& states, int template_size,
-                   Eigen::MatrixXf* patches);
+                   Eigen::MatrixXf* patches, cv::Mat* map_buffer = nullptr);
 
 /// Colour patches (CV_8UC3, T×T each, stacked vertically into one image) for the states.
 void sampleColourPatches(const cv::Mat& bgr, const std::vector<AffineState>& states,

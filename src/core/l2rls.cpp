@@ -1,5 +1,6 @@
 #include "sht_tracker/l2rls.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Cholesky>
@@ -24,10 +25,10 @@ void L2RlsModel::refreshDictionary() {
   blockSums(basis_, &w_);
 }
 
-Eigen::MatrixXf L2RlsModel::schurInverse(double lambda) const {
+Eigen::MatrixXf L2RlsModel::schurInverse(double lambda, double square_lambda) const {
   const int k = static_cast<int>(basis_.cols());
   Eigen::MatrixXd s = (1.0 + lambda) * Eigen::MatrixXd::Identity(k, k) -
-                      (w_.transpose() * w_).cast<double>() / (4.0 + lambda);
+                      (w_.transpose() * w_).cast<double>() / (4.0 + square_lambda);
   return s.ldlt().solve(Eigen::MatrixXd::Identity(k, k)).cast<float>();
 }
 
@@ -61,28 +62,10 @@ void L2RlsModel::evaluate(const Eigen::MatrixXf& patches, const Params& params,
   const int n = static_cast<int>(patches.cols());
   const int k = static_cast<int>(basis_.cols());
   const int half = side_ / 2;
-  const float lam = static_cast<float>(params.lambda);
-  const float inv4 = 1.0f / (4.0f + lam);
-
-  // Centred patches y − μ.
-  Eigen::MatrixXf centred = patches.colwise() - mean_;
-  Eigen::MatrixXf bty;
-  blockSums(centred, &bty);  // Bᵀ(y − μ)
-
-  // Normal equations [(1+λ)I  Wᵀ; W  (4+λ)I][c; a] = [Uᵀy; Bᵀy]; eliminate a:
-  // c = S⁻¹(Uᵀy − WᵀBᵀy/(4+λ)),  a = (Bᵀy − W c)/(4+λ).
-  Eigen::MatrixXf coef_a;
-  Eigen::MatrixXf recon;  // U c, d×N
-  if (k > 0) {
-    const Eigen::MatrixXf sinv = schurInverse(params.lambda);
-    Eigen::MatrixXf rhs = basis_.transpose() * centred;
-    rhs.noalias() -= (w_.transpose() * bty) * inv4;
-    const Eigen::MatrixXf c = sinv * rhs;
-    coef_a = (bty - w_ * c) * inv4;
-    recon.noalias() = basis_ * c;
-  } else {
-    coef_a = bty * inv4;
-  }
+  const float inv4 = static_cast<float>(1.0 / (4.0 + params.square_lambda));
+  const Eigen::MatrixXf sinv =
+      k > 0 ? schurInverse(params.lambda, params.square_lambda) : Eigen::MatrixXf();
+  const Eigen::MatrixXf w_scaled = w_ * inv4;
 
   scores->error.resize(n);
   scores->reconstruction.resize(n);
@@ -91,35 +74,75 @@ void L2RlsModel::evaluate(const Eigen::MatrixXf& patches, const Params& params,
   if (occlusion) occlusion->resize(dim_, n);
   const float tau = static_cast<float>(params.occlusion_threshold);
   const double inv_d = 1.0 / dim_;
-  for (int p = 0; p < n; ++p) {
-    const float* y = centred.col(p).data();
-    const float* u = k > 0 ? recon.col(p).data() : nullptr;
-    const float* a = coef_a.col(p).data();
-    double r2 = 0.0;
-    double e1 = 0.0;
-    int occluded = 0;
-    for (int i = 0; i < side_; ++i) {
-      const float* arow = a + (i / 2) * half;
-      for (int j = 0; j < side_; ++j) {
-        const int idx = i * side_ + j;
-        const float e = arow[j / 2];
-        const float fitted = u ? u[idx] + e : e;
-        const float r = y[idx] - fitted;
-        const float ae = std::fabs(e);
-        if (ae >= tau) {
-          ++occluded;  // residual zeroed where the square templates claim the pixel
-        } else {
-          r2 += static_cast<double>(r) * r;
-        }
-        e1 += ae;
-        if (occlusion) (*occlusion)(idx, p) = e;
-      }
+
+  // Patches are coded in chunks of kChunk columns: the scratch matrices stay a fixed size (no
+  // per-frame allocation) and small enough for the cache.
+  constexpr int kChunk = 64;
+  Workspace& w = ws_;
+  if (w.centred.rows() != dim_ || w.centred.cols() != kChunk) {
+    w.centred.resize(dim_, kChunk);
+    w.recon.resize(dim_, kChunk);
+  }
+  for (int start = 0; start < n; start += kChunk) {
+    const int m = std::min(kChunk, n - start);
+    auto centred = w.centred.leftCols(m);
+    centred.noalias() = patches.middleCols(start, m).colwise() - mean_;  // y − μ
+    blockSums(w.centred, &w.bty);  // Bᵀ(y − μ) (only the first m columns are used)
+
+    // Normal equations [(1+λ)I  Wᵀ; W  (4+λe)I][c; a] = [Uᵀy; Bᵀy]; eliminate a (BᵀB = 4I):
+    // c = S⁻¹(Uᵀy − WᵀBᵀy/(4+λe)),  a = (Bᵀy − W c)/(4+λe),  S = (1+λ)I − WᵀW/(4+λe).
+    auto bty = w.bty.leftCols(m);
+    w.coef_a.resize(blocks_, kChunk);
+    auto coef_a = w.coef_a.leftCols(m);
+    coef_a.noalias() = bty * inv4;
+    auto recon = w.recon.leftCols(m);
+    if (k > 0) {
+      w.rhs.resize(k, kChunk);
+      w.coef_c.resize(k, kChunk);
+      auto rhs = w.rhs.leftCols(m);
+      auto c = w.coef_c.leftCols(m);
+      rhs.noalias() = basis_.transpose() * centred;
+      rhs.noalias() -= w_scaled.transpose() * bty;
+      c.noalias() = sinv * rhs;
+      coef_a.noalias() -= w_scaled * c;
+      recon.noalias() = basis_ * c;  // U c
+    } else {
+      recon.setZero();
     }
-    const double err = (r2 + params.occlusion_penalty * e1) * inv_d;
-    scores->error(p) = static_cast<float>(err);
-    scores->reconstruction(p) = static_cast<float>(r2 * inv_d);
-    scores->occlusion_ratio(p) = static_cast<float>(occluded * inv_d);
-    scores->confidence(p) = static_cast<float>(std::exp(-err / params.likelihood_scale));
+
+    for (int q = 0; q < m; ++q) {
+      const int p = start + q;
+      const float* y = centred.col(q).data();
+      const float* u = recon.col(q).data();
+      const float* a = coef_a.col(q).data();
+      float* occ = occlusion ? occlusion->col(p).data() : nullptr;
+      double r2 = 0.0;
+      double e1 = 0.0;
+      int occluded = 0;
+      for (int i = 0; i < side_; ++i) {
+        const float* arow = a + (i / 2) * half;
+        const int row = i * side_;
+        float r2_row = 0.0f, e1_row = 0.0f;
+        for (int j = 0; j < side_; ++j) {
+          const float e = arow[j / 2];  // e = B a: the block's coefficient on each of its pixels
+          const float r = y[row + j] - u[row + j] - e;
+          const float ae = std::fabs(e);
+          // The residual is zeroed where the square templates claim the pixel (occluded).
+          const bool occluded_pixel = ae >= tau;
+          occluded += occluded_pixel;
+          r2_row += occluded_pixel ? 0.0f : r * r;
+          e1_row += ae;
+          if (occ) occ[row + j] = e;
+        }
+        r2 += r2_row;
+        e1 += e1_row;
+      }
+      const double err = (r2 + params.occlusion_penalty * e1) * inv_d;
+      scores->error(p) = static_cast<float>(err);
+      scores->reconstruction(p) = static_cast<float>(r2 * inv_d);
+      scores->occlusion_ratio(p) = static_cast<float>(occluded * inv_d);
+      scores->confidence(p) = static_cast<float>(std::exp(-err / params.likelihood_scale));
+    }
   }
 }
 
@@ -151,27 +174,31 @@ double L2RlsModel::addTrackedPatch(const Eigen::VectorXf& patch, const Params& p
   return ratio;
 }
 
-Eigen::VectorXf L2RlsModel::solveDirect(const Eigen::VectorXf& patch, double lambda) const {
+Eigen::VectorXf L2RlsModel::solveDirect(const Eigen::VectorXf& patch, double lambda,
+                                        double square_lambda) const {
   const int k = static_cast<int>(basis_.cols());
   Eigen::MatrixXd d(dim_, k + blocks_);
   d.leftCols(k) = basis_.cast<double>();
   d.rightCols(blocks_) = squareTemplates().cast<double>();
   const Eigen::VectorXd y = (patch - mean_).cast<double>();
-  const Eigen::MatrixXd a =
-      d.transpose() * d + lambda * Eigen::MatrixXd::Identity(k + blocks_, k + blocks_);
+  Eigen::VectorXd ridge(k + blocks_);
+  ridge.head(k).setConstant(lambda);
+  ridge.tail(blocks_).setConstant(square_lambda);
+  const Eigen::MatrixXd a = d.transpose() * d + Eigen::MatrixXd(ridge.asDiagonal());
   return a.ldlt().solve(d.transpose() * y).cast<float>();
 }
 
-Eigen::VectorXf L2RlsModel::solveFast(const Eigen::VectorXf& patch, double lambda) const {
+Eigen::VectorXf L2RlsModel::solveFast(const Eigen::VectorXf& patch, double lambda,
+                                      double square_lambda) const {
   const int k = static_cast<int>(basis_.cols());
-  const float inv4 = static_cast<float>(1.0 / (4.0 + lambda));
+  const float inv4 = static_cast<float>(1.0 / (4.0 + square_lambda));
   const Eigen::MatrixXf centred = patch - mean_;
   Eigen::MatrixXf bty;
   blockSums(centred, &bty);
   Eigen::VectorXf out(k + blocks_);
   if (k > 0) {
     const Eigen::VectorXf c =
-        schurInverse(lambda) * (basis_.transpose() * centred - w_.transpose() * bty * inv4);
+        schurInverse(lambda, square_lambda) * (basis_.transpose() * centred - w_.transpose() * bty * inv4);
     out.head(k) = c;
     out.tail(blocks_) = (bty - w_ * c) * inv4;
   } else {

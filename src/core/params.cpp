@@ -65,13 +65,18 @@ std::vector<ParamInfo> buildTable() {
           "random-walk std. dev. of the skew, radians"),
       row("seed", &P::seed, 0, 2147483647, "particle_filter", true,
           "seed of the particle generator"),
+      row("motion_prior_weight", &P::motion_prior_weight, 0.0, 100.0, "particle_filter", false,
+          "weight of the transition prior in the MAP ranking of the particles"),
 
       row("max_basis", &P::max_basis, 1, 64, "l2rls", true, "PCA basis vectors kept"),
       row("update_interval", &P::update_interval, 1, 100, "l2rls", false,
           "tracked patches per incremental PCA batch"),
       row("forgetting_factor", &P::forgetting_factor, 0.5, 1.0, "l2rls", false,
           "forgetting factor of the incremental PCA"),
-      row("lambda", &P::lambda, 1e-9, 1.0, "l2rls", false, "ridge weight of the L2-RLS coding"),
+      row("lambda", &P::lambda, 1e-9, 1.0, "l2rls", false,
+          "ridge weight of the PCA coefficients in the L2-RLS coding"),
+      row("square_lambda", &P::square_lambda, 1e-9, 1e3, "l2rls", false,
+          "ridge weight of the square-template (occlusion) coefficients"),
       row("occlusion_threshold", &P::occlusion_threshold, 1e-4, 1.0, "l2rls", false,
           "|e| at or above this marks a pixel occluded (grey in [0,1])"),
       row("occlusion_penalty", &P::occlusion_penalty, 0.0, 100.0, "l2rls", false,
@@ -82,6 +87,8 @@ std::vector<ParamInfo> buildTable() {
           "occlusion ratio below which a patch updates the PCA unchanged"),
       row("occlusion_ratio_skip", &P::occlusion_ratio_skip, 0.0, 1.0, "l2rls", false,
           "occlusion ratio above which a patch is left out of the PCA update"),
+      row("update_min_confidence", &P::update_min_confidence, 0.0, 1.0, "l2rls", false,
+          "confidence of the estimate below which no model is updated"),
 
       row("use_global_search", &P::use_global_search, 0, 1, "global_search", false,
           "saliency-guided global search (false = NSGS ablation)"),
@@ -141,6 +148,8 @@ std::vector<ParamInfo> buildTable() {
           "confidence below which the status is low confidence"),
       row("lost_threshold", &P::lost_threshold, 0.0, 1.0, "status", false,
           "confidence below which the status is lost"),
+      row("reacquire_spread", &P::reacquire_spread, 1.0, 10.0, "status", false,
+          "position spread multiplier of the local search while not tracking confidently"),
   };
 }
 

@@ -20,4 +20,18 @@ std::vector<AffineState> drawParticles(const AffineState& centre, const Params& 
   return particles;
 }
 
+double transitionCost(const AffineState& x, const AffineState& c, const Params& p) {
+  double cost = 0.0;
+  auto add = [&cost](double diff, double sigma) {
+    if (sigma > 0.0) cost += 0.5 * (diff / sigma) * (diff / sigma);
+  };
+  add(x.cx - c.cx, p.sigma_x);
+  add(x.cy - c.cy, p.sigma_y);
+  add(x.rotation - c.rotation, p.sigma_rotation);
+  add(std::log(x.scale / c.scale), p.sigma_scale);
+  add(std::log(x.aspect / c.aspect), p.sigma_aspect);
+  add(x.skew - c.skew, p.sigma_skew);
+  return cost;
+}
+
 }  // namespace sht

@@ -226,12 +226,24 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
                                  Eigen::VectorXf* best_histogram) {
   const Params& p = active_;
   auto t0 = Clock::now();
-  std::vector<AffineState> particles = drawParticles(centre, p, &rng_);
+  Params spread = p;
+  if (last_status_ != TrackStatus::kTracking) {
+    spread.sigma_x *= p.reacquire_spread;
+    spread.sigma_y *= p.reacquire_spread;
+  }
+  std::vector<AffineState> particles = drawParticles(centre, spread, &rng_);
   for (AffineState& s : particles) s = clampToFrame(s);
-  Eigen::MatrixXf patches;
-  samplePatches(grey_, particles, p.template_size, &patches);
+  Eigen::MatrixXf& patches = patches_;
+  samplePatches(grey_, particles, p.template_size, &patches, &map_buffer_);
   L2RlsScores scores;
   model_.evaluate(patches, p, &scores);
+  // MAP of paper eq. (2): likelihood times transition prior, as a cost to minimise.
+  Eigen::VectorXf cost(static_cast<int>(particles.size()));
+  for (size_t i = 0; i < particles.size(); ++i) {
+    cost(static_cast<int>(i)) = static_cast<float>(
+        scores.error(static_cast<int>(i)) / p.likelihood_scale +
+        p.motion_prior_weight * transitionCost(particles[i], centre, spread));
+  }
   result->timings_ms["l2rls"] += msSince(t0);
 
   // Rank by L2-RLS; with superpixel matching, re-rank the Ns best by the joint likelihood.
@@ -239,12 +251,12 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
   Eigen::VectorXf likelihood;
   if (p.use_superpixel_matching && matcher_.initialised()) {
     t0 = Clock::now();
-    order = smallestIndices(scores.error, p.num_superpixel_candidates);
+    order = smallestIndices(cost, p.num_superpixel_candidates);
     std::vector<AffineState> chosen;
     Eigen::VectorXf e1(static_cast<int>(order.size()));
     for (size_t i = 0; i < order.size(); ++i) {
       chosen.push_back(particles[static_cast<size_t>(order[i])]);
-      e1(static_cast<int>(i)) = scores.error(order[i]);
+      e1(static_cast<int>(i)) = cost(order[i]);
     }
     Eigen::MatrixXf histograms;
     Eigen::VectorXf e2;
@@ -263,10 +275,10 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
     result->timings_ms["superpixel"] += msSince(t0);
   } else {
     const int keep = std::max(p.num_refine, 1);
-    order = smallestIndices(scores.error, keep);
+    order = smallestIndices(cost, keep);
     likelihood.resize(static_cast<int>(order.size()));
     for (size_t i = 0; i < order.size(); ++i) {
-      likelihood(static_cast<int>(i)) = scores.confidence(order[i]);
+      likelihood(static_cast<int>(i)) = std::exp(cost(order[0]) - cost(order[i]));
     }
   }
 
@@ -381,14 +393,14 @@ TrackResult Tracker::update(const cv::Mat& image) {
     result.status = TrackStatus::kTracking;
   }
 
-  // ---- model updates (paper Algorithm 2, lines 22-25); none while the target is lost, so the
-  // model does not learn the background ----
-  if (result.status != TrackStatus::kLost) {
+  // ---- model updates (paper Algorithm 2, lines 22-25); none below update_min_confidence, so
+  // the models do not learn the background or an occluder ----
+  const bool learn = result.confidence >= p.update_min_confidence;
+  if (learn) {
     model_.addTrackedPatch(patch.col(0), p);
   }
   result.timings_ms["l2rls"] += msSince(t0);
-  if (p.use_superpixel_matching && matcher_.initialised() &&
-      result.status != TrackStatus::kLost) {
+  if (p.use_superpixel_matching && matcher_.initialised() && learn) {
     t0 = Clock::now();
     if (best_histogram.size() != kHistogramLength) {
       Eigen::MatrixXf h;

@@ -1,7 +1,6 @@
 #include "sht_tracker/warp.hpp"
 
 #include <cmath>
-#include <cstring>
 
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
@@ -139,18 +138,19 @@ cv::Rect2d stateBox(const AffineState& st, int template_size) {
 }
 
 void samplePatches(const cv::Mat& grey, const std::vector<AffineState>& states, int side,
-                   Eigen::MatrixXf* patches) {
+                   Eigen::MatrixXf* patches, cv::Mat* map_buffer) {
   CV_Assert(grey.type() == CV_32FC1);
   const int n = static_cast<int>(states.size());
   patches->resize(side * side, n);
   if (n == 0) return;
-  cv::Mat map, out;
+  cv::Mat local_map;
+  cv::Mat& map = map_buffer ? *map_buffer : local_map;
   buildMap(states, side, &map);
+  // The remap output, (side·n) × side, is laid over the Eigen matrix: patch k occupies rows
+  // [k·side, (k+1)·side), contiguous, which is exactly column k of the column-major matrix.
+  cv::Mat out(side * n, side, CV_32FC1, patches->data());
   cv::remap(grey, out, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  // out is (side·n) × side: patch k occupies rows [k·side, (k+1)·side), contiguous in memory,
-  // which is exactly column k of the column-major Eigen matrix.
-  CV_Assert(out.isContinuous());
-  std::memcpy(patches->data(), out.ptr<float>(), sizeof(float) * side * side * n);
+  CV_Assert(out.data == reinterpret_cast<uchar*>(patches->data()));
 }
 
 void sampleColourPatches(const cv::Mat& bgr, const std::vector<AffineState>& states,

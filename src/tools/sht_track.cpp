@@ -9,6 +9,7 @@
 // key=value pairs (frames, miou, auc, prec20, center_error, ms_per_frame, ms_<stage>).
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -29,7 +30,7 @@ namespace {
 
 const char* kUsage =
     "usage: sht_track --sequence DIR [--groundtruth FILE] --output FILE [--params FILE.yaml]\n"
-    "                 [--set name=value ...] [--video-out FILE.avi] [--quiet]\n"
+    "                 [--set name=value ...] [--video-out FILE.avi] [--log FILE.csv] [--quiet]\n"
     "       sht_track --video FILE --init x,y,w,h --output FILE [same options]\n"
     "Stage switches: --set use_global_search=false (NSGS), use_superpixel_matching=false (NSM),\n"
     "use_refinement=false (NLRS). --list-params prints every parameter with its range.\n";
@@ -69,7 +70,7 @@ void drawResult(cv::Mat* frame, const sht::TrackResult& r, const cv::Rect2d* tru
 
 int main(int argc, char** argv) {
   std::string sequence_dir, groundtruth_path, video_path, init_text, output_path, params_path,
-      video_out;
+      video_out, log_path;
   std::vector<std::string> assignments;
   bool quiet = false;
   for (int i = 1; i < argc; ++i) {
@@ -88,6 +89,7 @@ int main(int argc, char** argv) {
     else if (a == "--output") next(&output_path);
     else if (a == "--params") next(&params_path);
     else if (a == "--video-out") next(&video_out);
+    else if (a == "--log") next(&log_path);
     else if (a == "--set") {
       std::string s;
       next(&s);
@@ -193,6 +195,16 @@ int main(int argc, char** argv) {
   int status_counts[4] = {0, 0, 0, 0};
   int rejected = 0;
 
+  std::ofstream log;
+  if (!log_path.empty()) {
+    log.open(log_path);
+    if (!log) {
+      std::cerr << "sht_track: cannot write '" << log_path << "'\n";
+      return 1;
+    }
+    log << "frame,status,confidence,occlusion_ratio,search_case,best_candidate_confidence,"
+           "candidates,ms_total\n";
+  }
   for (int f = 0;; ++f) {
     cv::Mat frame;
     if (!frames.empty()) {
@@ -230,6 +242,12 @@ int main(int argc, char** argv) {
       }
     }
     status_counts[static_cast<int>(r.status)]++;
+    if (log.is_open()) {
+      log << f + 1 << "," << sht::toString(r.status) << "," << r.confidence << ","
+          << r.occlusion_ratio << "," << sht::toString(r.search_case) << ","
+          << r.best_candidate_confidence << "," << r.candidates.size() << ","
+          << r.timings_ms["total"] << "\n";
+    }
     if (!video_out.empty() && !frame.empty()) {
       cv::Mat canvas;
       if (frame.channels() == 1) cv::cvtColor(frame, canvas, cv::COLOR_GRAY2BGR);

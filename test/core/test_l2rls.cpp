@@ -83,11 +83,13 @@ TEST_F(L2RlsTest, FastCodingMatchesDirectSolve) {
   ASSERT_GT(model.basis().cols(), 0);
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(0.f, 1.f);
-  for (double lambda : {5e-6, 1e-2, 1.0}) {
+  const double lambdas[][2] = {{5e-6, 5e-6}, {1e-2, 1.0}, {1.0, 0.1}, {5e-6, 8.0}};
+  for (const auto& lam : lambdas) {
+    const double lambda = lam[0];
     Eigen::VectorXf y(1024);
     for (int i = 0; i < 1024; ++i) y(i) = u(rng);
-    const Eigen::VectorXf direct = model.solveDirect(y, lambda);
-    const Eigen::VectorXf fast = model.solveFast(y, lambda);
+    const Eigen::VectorXf direct = model.solveDirect(y, lam[0], lam[1]);
+    const Eigen::VectorXf fast = model.solveFast(y, lam[0], lam[1]);
     ASSERT_EQ(direct.size(), fast.size());
     EXPECT_LT((direct - fast).norm(), 1e-3 * (1.0 + direct.norm())) << "lambda " << lambda;
   }

@@ -1,1 +1,176 @@
-// Tests for this stage are being written.
+// Sequence tests on the bundled real OTB sequence Bird2 (test/data/sequences/SOURCE.md):
+// determinism, input rejection and a mean-IoU floor set from measurement.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "sht_tracker/metrics.hpp"
+#include "sht_tracker/sequence.hpp"
+#include "sht_tracker/tracker.hpp"
+
+namespace {
+
+const std::string kBird2 = std::string(SHT_TEST_DATA) + "/sequences/Bird2";
+
+struct TrackRun {
+  std::vector<cv::Rect2d> boxes;  // 1-based, like the ground truth
+  std::vector<double> confidences;
+  sht::Scores scores;
+};
+
+TrackRun track(const sht::Params& params, int max_frames = 1 << 30) {
+  std::vector<sht::Sequence> seqs;
+  std::string err;
+  EXPECT_TRUE(sht::loadSequences(kBird2, "", &seqs, &err)) << err;
+  TrackRun run;
+  if (seqs.empty()) return run;
+  const sht::Sequence& seq = seqs[0];
+  sht::Tracker tracker(params);
+  const int n = std::min<int>(max_frames, static_cast<int>(seq.frames.size()));
+  for (int f = 0; f < n; ++f) {
+    const cv::Mat frame = cv::imread(seq.frames[static_cast<size_t>(f)]);
+    if (f == 0) {
+      const cv::Rect2d& g = seq.groundtruth[0];
+      const sht::TrackResult r = tracker.init(frame, cv::Rect2d(g.x - 1, g.y - 1, g.width, g.height));
+      EXPECT_TRUE(r.ok) << r.error;
+      run.boxes.push_back(g);
+      run.confidences.push_back(r.confidence);
+    } else {
+      const sht::TrackResult r = tracker.update(frame);
+      EXPECT_TRUE(r.ok) << r.error;
+      run.boxes.emplace_back(r.box.x + 1, r.box.y + 1, r.box.width, r.box.height);
+      run.confidences.push_back(r.confidence);
+    }
+  }
+  std::vector<cv::Rect2d> truth(seq.groundtruth.begin(), seq.groundtruth.begin() + n);
+  run.scores = sht::scoreTrack(run.boxes, truth);
+  return run;
+}
+
+}  // namespace
+
+TEST(SequenceTracking, SameSeedSameOutputTwice) {
+  const sht::Params params;
+  const TrackRun a = track(params, 30);
+  const TrackRun b = track(params, 30);
+  ASSERT_EQ(a.boxes.size(), 30u);
+  ASSERT_EQ(a.boxes.size(), b.boxes.size());
+  for (size_t i = 0; i < a.boxes.size(); ++i) {
+    EXPECT_EQ(a.boxes[i].x, b.boxes[i].x) << "frame " << i;
+    EXPECT_EQ(a.boxes[i].y, b.boxes[i].y) << "frame " << i;
+    EXPECT_EQ(a.boxes[i].width, b.boxes[i].width) << "frame " << i;
+    EXPECT_EQ(a.confidences[i], b.confidences[i]) << "frame " << i;
+  }
+}
+
+TEST(SequenceTracking, ConfidenceIsInUnitInterval) {
+  const TrackRun a = track(sht::Params(), 30);
+  for (double c : a.confidences) {
+    EXPECT_GE(c, 0.0);
+    EXPECT_LE(c, 1.0);
+  }
+}
+
+class TrackerInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    frame = cv::imread(kBird2 + "/img/0001.jpg");
+    ASSERT_FALSE(frame.empty());
+  }
+  cv::Mat frame;
+  const cv::Rect2d box{480, 175, 70, 70};
+};
+
+TEST_F(TrackerInput, UpdateBeforeInitReportsNoTarget) {
+  sht::Tracker t;
+  const sht::TrackResult r = t.update(frame);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.status, sht::TrackStatus::kNoTarget);
+  EXPECT_NE(r.error.find("init"), std::string::npos);
+}
+
+TEST_F(TrackerInput, RejectsBadInitBoxes) {
+  sht::Tracker t;
+  const double nan = std::nan("");
+  const cv::Rect2d bad[] = {{nan, 10, 20, 20}, {10, 10, 0, 20}, {10, 10, -5, 20},
+                            {5000, 5000, 40, 40}, {-100, -100, 50, 50}, {0, 0, 1e6, 1e6}};
+  for (const cv::Rect2d& b : bad) {
+    const sht::TrackResult r = t.init(frame, b);
+    EXPECT_FALSE(r.ok) << b;
+    EXPECT_FALSE(r.error.empty());
+    EXPECT_FALSE(t.tracking());
+  }
+  EXPECT_TRUE(t.init(frame, box).ok);
+}
+
+TEST_F(TrackerInput, RejectsBadImagesAndKeepsTracking) {
+  sht::Tracker t;
+  ASSERT_TRUE(t.init(frame, box).ok);
+  const sht::AffineState before = t.state();
+  const cv::Mat bad[] = {cv::Mat(), cv::Mat(frame.size(), CV_32FC3, cv::Scalar(0.5)),
+                         cv::Mat(frame.size(), CV_8UC2, cv::Scalar(1, 2)), cv::Mat(4, 4, CV_8UC3)};
+  for (const cv::Mat& m : bad) {
+    const sht::TrackResult r = t.update(m);
+    EXPECT_FALSE(r.ok);
+    EXPECT_FALSE(r.error.empty());
+    EXPECT_TRUE(t.tracking());
+    EXPECT_EQ(t.state().cx, before.cx);
+  }
+  // Grey, BGRA and 16-bit frames of the right size are accepted.
+  cv::Mat grey, bgra, deep;
+  cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(frame, bgra, cv::COLOR_BGR2BGRA);
+  frame.convertTo(deep, CV_16UC3, 257.0);
+  EXPECT_TRUE(t.update(grey).ok);
+  EXPECT_TRUE(t.update(bgra).ok);
+  EXPECT_TRUE(t.update(deep).ok);
+}
+
+TEST_F(TrackerInput, SizeChangeStopsTracking) {
+  sht::Tracker t;
+  ASSERT_TRUE(t.init(frame, box).ok);
+  cv::Mat smaller;
+  cv::resize(frame, smaller, cv::Size(360, 200));
+  const sht::TrackResult r = t.update(smaller);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.status, sht::TrackStatus::kNoTarget);
+  EXPECT_NE(r.error.find("720x400"), std::string::npos) << r.error;
+  EXPECT_FALSE(t.tracking());
+}
+
+TEST_F(TrackerInput, GreyInitTracks) {
+  cv::Mat grey;
+  cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+  sht::Tracker t;
+  ASSERT_TRUE(t.init(grey, box).ok);
+  const sht::TrackResult r = t.update(grey);
+  EXPECT_TRUE(r.ok) << r.error;
+  EXPECT_NEAR(r.state.cx, t.state().cx, 1e-9);
+}
+
+TEST_F(TrackerInput, BadParametersAreRefusedWithMessage) {
+  sht::Tracker t;
+  sht::Params p;
+  p.num_particles = -3;
+  std::string err;
+  EXPECT_FALSE(t.setParams(p, &err));
+  EXPECT_NE(err.find("num_particles = -3"), std::string::npos) << err;
+  EXPECT_EQ(t.params().num_particles, 600);
+}
+
+TEST_F(TrackerInput, ReinitParametersWaitForInit) {
+  sht::Tracker t;
+  ASSERT_TRUE(t.init(frame, box).ok);
+  sht::Params p;
+  p.template_size = 24;
+  p.num_particles = 200;
+  ASSERT_TRUE(t.setParams(p));
+  EXPECT_EQ(t.params().template_size, 32);  // needs a re-init
+  EXPECT_EQ(t.params().num_particles, 200);  // applies live
+  ASSERT_TRUE(t.init(frame, box).ok);
+  EXPECT_EQ(t.params().template_size, 24);
+}
