@@ -112,9 +112,9 @@ TEST_F(BenchRun, RawResultsHoldEveryFrameScoredByTheSharedCode) {
       if (i == 1) {
         EXPECT_EQ(box, truth[0]) << e << ": frame 1 must be the init box";
       }
-      // Boxes are written with 2 decimals, IoU with 4 and centre error with 2.
-      EXPECT_NEAR(std::stod(f[5]), sht::iou(box, truth[i - 1]), 2e-4) << e << " frame " << i;
-      EXPECT_NEAR(std::stod(f[6]), sht::centreError(box, truth[i - 1]), 2e-2)
+      // Boxes are written with 4 decimals, IoU with 4 and centre error with 3.
+      EXPECT_NEAR(std::stod(f[5]), sht::iou(box, truth[i - 1]), 1e-4) << e << " frame " << i;
+      EXPECT_NEAR(std::stod(f[6]), sht::centreError(box, truth[i - 1]), 1e-3)
           << e << " frame " << i;
       EXPECT_GE(std::stod(f[7]), 0.0) << e;
       EXPECT_GE(std::stod(f[8]), 0.0) << e;
@@ -163,7 +163,7 @@ TEST(BenchTargets, ColonPicksOneTargetOfAMultiTargetFolder) {
   EXPECT_FALSE(fs::exists(out / "raw" / "Two-1"));
   const std::vector<std::string> lines = readLines(out / "raw" / "Two-2" / "KCF.csv");
   ASSERT_EQ(lines.size(), 4u);
-  EXPECT_EQ(lines[1].rfind("1,300.00,100.00,50.00,50.00,1.0000,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[1].rfind("1,300.0000,100.0000,50.0000,50.0000,1.0000,", 0), 0u) << lines[1];
   // Without :N every target runs.
   ASSERT_EQ(
       runBench("--quiet --trackers MOSSE --output '" + out.string() + "' '" + seq.string() + "'",
