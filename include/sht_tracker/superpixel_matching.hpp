@@ -72,8 +72,9 @@ class SuperpixelMatcher {
 
   const Eigen::VectorXf& histogramTemplate() const { return template_; }
   /// Superpixel segmentation of the best-scored patch (highest L_h) of the last score() call,
-  /// drawn as a CV_8UC3 image at segmentation resolution with the SLIC contours
-  /// (getLabelContourMask) in yellow, for display. Empty before the first score().
+  /// drawn as a CV_8UC3 image with the SLIC contours (getLabelContourMask) in yellow, enlarged
+  /// by an integer factor (nearest neighbour) to at least 96 pixels a side, for display.
+  /// Empty before the first score().
   const cv::Mat& lastSegmentation() const { return last_segmentation_; }
 
   /// Mean HSV (each in [0,1]) of each SLIC superpixel of a BGR patch (CV_8UC3), segmented with

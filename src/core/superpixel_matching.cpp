@@ -26,6 +26,8 @@ constexpr float kSlicRuler = 10.0f;
 constexpr int kMaxUnionSideFactor = 4;  // × superpixel_patch_size
 // kUnion: smallest share of a nominal superpixel that a box must hold to count it.
 constexpr double kUnionMinShare = 0.05;
+// lastSegmentation() is enlarged to at least this side for display.
+constexpr int kDisplaySide = 96;
 
 bool finiteState(const AffineState& s) {
   return std::isfinite(s.cx) && std::isfinite(s.cy) && std::isfinite(s.rotation) &&
@@ -77,13 +79,18 @@ void bgrToHsvUnit(std::vector<cv::Vec3f>* colours) {
   for (cv::Vec3f& c : *colours) c[0] = std::min(std::max(c[0] / 360.0f, 0.0f), 1.0f);
 }
 
-// Draws the SLIC contours of `slic` (cropped to `rect` of its image) over the colour crop.
+// Draws the SLIC contours of `slic` (cropped to `rect` of its image) over the colour crop,
+// enlarged by an integer factor (nearest neighbour) to at least kDisplaySide pixels a side.
 void drawSegmentation(const cv::Mat& bgr_crop, const cv::ximgproc::SuperpixelSLIC& slic,
                       const cv::Rect& rect, cv::Mat* out) {
   cv::Mat mask;
   slic.getLabelContourMask(mask, false);
-  bgr_crop.copyTo(*out);
-  out->setTo(cv::Scalar(0, 255, 255), mask(rect));
+  const int side = std::max(1, std::max(rect.width, rect.height));
+  const int factor = std::max(1, (kDisplaySide + side - 1) / side);
+  cv::Mat big_mask;
+  cv::resize(bgr_crop, *out, cv::Size(), factor, factor, cv::INTER_NEAREST);
+  cv::resize(mask(rect), big_mask, cv::Size(), factor, factor, cv::INTER_NEAREST);
+  out->setTo(cv::Scalar(0, 255, 255), big_mask);
 }
 
 }  // namespace

@@ -213,7 +213,8 @@ TEST(Superpixels, HalfRedHalfBlueThroughTheWholePath) {
   // The display image is the patch with contours.
   const cv::Mat& seg = matcher.lastSegmentation();
   ASSERT_EQ(seg.type(), CV_8UC3);
-  EXPECT_EQ(seg.size(), cv::Size(p.superpixel_patch_size, p.superpixel_patch_size));
+  // Enlarged by an integer factor to at least 96 pixels: 32 → 96.
+  EXPECT_EQ(seg.size(), cv::Size(96, 96));
   cv::Mat yellow;
   cv::inRange(seg, cv::Scalar(0, 255, 255), cv::Scalar(0, 255, 255), yellow);
   EXPECT_GT(cv::countNonZero(yellow), 0);
