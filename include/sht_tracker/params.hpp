@@ -19,8 +19,8 @@ struct Params {
   // ---- particle filter (paper §II, IVT motion model) --------------------------------------
   int num_particles = 600;        ///< particles drawn around the centre each frame
   int template_size = 32;         ///< side of the canonical template grid (even: 2x2 square templates)
-  double sigma_x = 4.0;           ///< random-walk std. dev. of cx, pixels
-  double sigma_y = 4.0;           ///< random-walk std. dev. of cy, pixels
+  double sigma_x = 8.0;           ///< random-walk std. dev. of cx, pixels (IVT: 4; 8 measured better)
+  double sigma_y = 8.0;           ///< random-walk std. dev. of cy, pixels
   double sigma_rotation = 0.02;   ///< std. dev. of θ, radians
   double sigma_scale = 0.02;      ///< std. dev. of log(s) (relative scale change)
   double sigma_aspect = 0.005;    ///< std. dev. of log(a) (relative aspect change)
@@ -28,7 +28,7 @@ struct Params {
   int seed = 1;                   ///< seed of the particle generator (same seed, same output)
   /// Weight of the transition prior p(x_t|x_{t−1}) in the MAP of paper eq. (2): particles are
   /// ranked by error/σ_L + w·½Σ((x − x_{t−1})/σ)². 0 ranks by the likelihood alone.
-  double motion_prior_weight = 1.0;
+  double motion_prior_weight = 0.15;
 
   // ---- L2-RLS observation model (Xiao et al. 2014) ----------------------------------------
   int max_basis = 16;                ///< PCA basis vectors kept
@@ -36,12 +36,12 @@ struct Params {
   double forgetting_factor = 0.95;   ///< IVT "ff" applied to the old subspace at each batch
   double lambda = 5e-6;              ///< ridge weight λ of the PCA coefficients c
   double square_lambda = 5e-6;       ///< ridge weight λe of the square-template coefficients a
-  double occlusion_threshold = 0.05; ///< τ_occ: |e| at or above this marks a pixel occluded
+  double occlusion_threshold = 0.15; ///< τ_occ: |e| at or above this marks a pixel occluded
   double occlusion_penalty = 1.0;    ///< δc: weight of ‖e‖₁ in the likelihood
-  double likelihood_scale = 0.05;    ///< σ_L: per-pixel error that divides the exponent (calibration)
+  double likelihood_scale = 0.1;     ///< σ_L: per-pixel error that divides the exponent (calibration)
   double occlusion_ratio_add = 0.1;  ///< below: patch enters the PCA update unchanged
   double occlusion_ratio_skip = 0.6; ///< above: patch is left out of the PCA update
-  double update_min_confidence = 0.35; ///< the estimate updates the models only above this
+  double update_min_confidence = 0.3; ///< the estimate updates the models only above this
 
   // ---- saliency-guided global search (paper §III, §IV) ------------------------------------
   bool use_global_search = true;     ///< false = the paper's NSGS ablation
@@ -78,9 +78,6 @@ struct Params {
   // ---- reported status ---------------------------------------------------------------------
   double low_confidence_threshold = 0.35;  ///< confidence below: status kLowConfidence
   double lost_threshold = 0.15;            ///< confidence below: status kLost
-  /// While the last status was not kTracking, the particles' position spread is multiplied by
-  /// this (a wider local search to re-acquire the target; 1 = the paper's fixed spread).
-  double reacquire_spread = 2.0;
 
   /// Every problem found, one message per bad value naming it and its allowed range.
   std::vector<std::string> validate() const;

@@ -148,8 +148,6 @@ std::vector<ParamInfo> buildTable() {
           "confidence below which the status is low confidence"),
       row("lost_threshold", &P::lost_threshold, 0.0, 1.0, "status", false,
           "confidence below which the status is lost"),
-      row("reacquire_spread", &P::reacquire_spread, 1.0, 10.0, "status", false,
-          "position spread multiplier of the local search while not tracking confidently"),
   };
 }
 

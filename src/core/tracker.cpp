@@ -226,12 +226,7 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
                                  Eigen::VectorXf* best_histogram) {
   const Params& p = active_;
   auto t0 = Clock::now();
-  Params spread = p;
-  if (last_status_ != TrackStatus::kTracking) {
-    spread.sigma_x *= p.reacquire_spread;
-    spread.sigma_y *= p.reacquire_spread;
-  }
-  std::vector<AffineState> particles = drawParticles(centre, spread, &rng_);
+  std::vector<AffineState> particles = drawParticles(centre, p, &rng_);
   for (AffineState& s : particles) s = clampToFrame(s);
   Eigen::MatrixXf& patches = patches_;
   samplePatches(grey_, particles, p.template_size, &patches, &map_buffer_);
@@ -242,7 +237,7 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
   for (size_t i = 0; i < particles.size(); ++i) {
     cost(static_cast<int>(i)) = static_cast<float>(
         scores.error(static_cast<int>(i)) / p.likelihood_scale +
-        p.motion_prior_weight * transitionCost(particles[i], centre, spread));
+        p.motion_prior_weight * transitionCost(particles[i], centre, p));
   }
   result->timings_ms["l2rls"] += msSince(t0);
 
