@@ -69,3 +69,20 @@ if(CATKIN_ENABLE_TESTING)
   sht_ros_test(test_ros_config test/ros/test_ros_config.cpp)
   sht_ros_test(test_ros_conversions test/ros/test_ros_conversions.cpp)
 endif()
+
+# ---- launch file checks and rostests (run by `make run_tests_sht_tracker_rostest`) ----------
+if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
+  find_package(rostest REQUIRED)
+  roslaunch_add_file_check(launch/tracker.launch)
+  roslaunch_add_file_check(launch/tracker_nodelet.launch manager:=camera_manager)
+  roslaunch_add_file_check(launch/demo.launch)
+
+  set(SHT_ROSTEST_DEPENDS sht_tracker_nodelet sht_tracker_node sht_track)
+  add_rostest(test/ros/tracking.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
+  add_rostest(test/ros/debug_topics.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
+  add_rostest(test/ros/reconfigure_reinit.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
+  add_rostest(test/ros/bad_input.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
+  # scripts/test.sh runs the rostest target only: let it run the launch checks first.
+  add_dependencies(run_tests_sht_tracker_rostest run_tests_sht_tracker_roslaunch-check)
+endif()

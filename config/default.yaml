@@ -4,25 +4,26 @@
 # ---- particle_filter
 num_particles: 600
 template_size: 32
-sigma_x: 4.0
-sigma_y: 4.0
+sigma_x: 8.0
+sigma_y: 8.0
 sigma_rotation: 0.02
 sigma_scale: 0.02
 sigma_aspect: 0.005
 sigma_skew: 0.001
 seed: 1
-motion_prior_weight: 1.0
+motion_prior_weight: 0.15
 # ---- l2rls
 max_basis: 16
 update_interval: 5
 forgetting_factor: 0.95
 lambda: 5.0e-06
 square_lambda: 5.0e-06
-occlusion_threshold: 0.05
+occlusion_threshold: 0.15
 occlusion_penalty: 1.0
-likelihood_scale: 0.05
+likelihood_scale: 0.1
 occlusion_ratio_add: 0.1
 occlusion_ratio_skip: 0.6
+update_min_confidence: 0.3
 # ---- global_search
 use_global_search: true
 saliency_size: 200

@@ -33,6 +33,12 @@ AffineState[] candidates        # saliency candidates of this frame (global sear
 
 string[] stage_names            # per-stage core timings of this frame ...
 float64[] stage_ms              # ... in milliseconds ("total" = whole core call)
+uint8 DEBUG_OVERLAY=1
+uint8 DEBUG_SALIENCY=2
+uint8 DEBUG_SUPERPIXELS=4
+uint8 debug_published           # bits of the debug images computed and published for this frame
+                                # (only those with subscribers)
+
 float64 processing_ms           # wall time in the nodelet: decode + track + publish
 float64 queue_ms                # wall time from the frame's arrival to the start of its processing
 

@@ -88,6 +88,25 @@ def to_image_msg(image, header, encoding=None):
     return msg
 
 
+def restamped(msg, seconds):
+    """A copy of an image message with header.stamp = `seconds`."""
+    out = type(msg)()
+    for slot in msg.__slots__:
+        setattr(out, slot, getattr(msg, slot))
+    out.header = type(msg.header)(seq=msg.header.seq, stamp=rospy.Time.from_sec(seconds),
+                                  frame_id=msg.header.frame_id)
+    return out
+
+
+def shifted(frames, truth, offset):
+    """Frames and ground truth with every stamp moved by `offset` seconds: a replay of the same
+    bag then never meets its earlier stamps in the tracker's frame buffer."""
+    out = [restamped(f, f.header.stamp.to_sec() + offset) for f in frames]
+    moved = dict((o.header.stamp, truth[f.header.stamp]) for f, o in zip(frames, out)
+                 if f.header.stamp in truth)
+    return out, moved
+
+
 def box_polygon(box, stamp, frame_id=""):
     x, y, w, h = box
     msg = PolygonStamped()

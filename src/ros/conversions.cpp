@@ -4,7 +4,6 @@
 #include <cmath>
 #include <sstream>
 
-#include <Eigen/Dense>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sensor_msgs/image_encodings.h>
@@ -212,15 +211,21 @@ bool polygonToInit(const geometry_msgs::Polygon& polygon, int template_size, Ini
   sht::AffineState unit;
   const std::array<cv::Point2d, 4> uv = sht::stateCorners(unit, template_size);
   // Least squares over the 8 equations x = m00 u + m01 v + m02, y = m10 u + m11 v + m12.
-  Eigen::Matrix<double, 8, 6> a = Eigen::Matrix<double, 8, 6>::Zero();
-  Eigen::Matrix<double, 8, 1> b;
+  cv::Matx<double, 8, 6> a = cv::Matx<double, 8, 6>::zeros();
+  cv::Matx<double, 8, 1> b;
   for (int k = 0; k < 4; ++k) {
-    a.row(2 * k) << uv[size_t(k)].x, uv[size_t(k)].y, 1, 0, 0, 0;
-    a.row(2 * k + 1) << 0, 0, 0, uv[size_t(k)].x, uv[size_t(k)].y, 1;
+    const double u = uv[size_t(k)].x, v = uv[size_t(k)].y;
+    a(2 * k, 0) = u;
+    a(2 * k, 1) = v;
+    a(2 * k, 2) = 1.0;
+    a(2 * k + 1, 3) = u;
+    a(2 * k + 1, 4) = v;
+    a(2 * k + 1, 5) = 1.0;
     b(2 * k) = pts[size_t(k)].x;
     b(2 * k + 1) = pts[size_t(k)].y;
   }
-  const Eigen::Matrix<double, 6, 1> m = a.colPivHouseholderQr().solve(b);
+  cv::Matx<double, 6, 1> m;
+  cv::solve(a, b, m, cv::DECOMP_SVD);
   const cv::Matx23d matrix(m(0), m(1), m(2), m(3), m(4), m(5));
   sht::AffineState state;
   if (!sht::matrixToState(matrix, &state)) {

@@ -544,15 +544,20 @@ void TrackerNodelet::publish(const BufferedFrame& frame, const cv::Mat& image,
     overlay_pub_.publish(
         cv_bridge::CvImage(frame.header, "bgr8", drawOverlay(image, result, has_estimate))
             .toImageMsg());
+    msg->debug_published |= TrackedObject::DEBUG_OVERLAY;
   }
   if (updated && saliency_pub_.getNumSubscribers() > 0) {
     const cv::Mat s = saliencyToMono8(tracker_.saliencyMap(), size);
-    if (!s.empty()) saliency_pub_.publish(cv_bridge::CvImage(frame.header, "mono8", s).toImageMsg());
+    if (!s.empty()) {
+      saliency_pub_.publish(cv_bridge::CvImage(frame.header, "mono8", s).toImageMsg());
+      msg->debug_published |= TrackedObject::DEBUG_SALIENCY;
+    }
   }
   if (updated && superpixel_pub_.getNumSubscribers() > 0) {
     const cv::Mat s = superpixelsToBgr8(tracker_.superpixelImage());
     if (!s.empty()) {
       superpixel_pub_.publish(cv_bridge::CvImage(frame.header, "bgr8", s).toImageMsg());
+      msg->debug_published |= TrackedObject::DEBUG_SUPERPIXELS;
     }
   }
   msg->processing_ms = (ros::WallTime::now() - start).toSec() * 1e3;
