@@ -68,6 +68,12 @@ if(CATKIN_ENABLE_TESTING)
   endfunction()
   sht_ros_test(test_ros_config test/ros/test_ros_config.cpp)
   sht_ros_test(test_ros_conversions test/ros/test_ros_conversions.cpp)
+
+  # The main job, scripts/demo.sh, on this build (it starts and stops a master of its own).
+  add_test(NAME test_demo
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_demo.py
+                   ${CMAKE_BINARY_DIR} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/ros/test_demo.xml)
+  set_tests_properties(test_demo PROPERTIES TIMEOUT 1500)
 endif()
 
 # ---- launch file checks and rostests (run by `make run_tests_sht_tracker_rostest`) ----------

@@ -26,10 +26,11 @@ Private parameters:
   ~wait_for_subscribers  node names (list) that must subscribe to the track topic before the
                     first frame, e.g. a rosbag recorder, so that they miss nothing
 
-The last line printed is key=value pairs: frames, tracked, ms_per_frame and ms_<stage> (core
-time, as sht_track prints it), node_ms (decode + track + publish in the nodelet), latency_ms
-and latency_p95_ms (from publishing a frame to receiving its track: the end-to-end latency),
-dropped and rejected (the nodelet's counters).
+The last line printed is key=value pairs: frames, ms_per_frame and ms_<stage> (core time per
+tracked frame, as sht_track prints it), node_ms (decode + track + publish in the nodelet),
+latency_ms and latency_p95_ms (from publishing a frame to receiving its track: the end-to-end
+latency, mean and 95th percentile), tracked (frames with a target), dropped and rejected (the
+nodelet's counters).
 """
 import math
 import os
@@ -294,12 +295,12 @@ def summary_line(results, player):
     n = max(timed, 1)
     lat = sorted(player.latencies)
     p95 = lat[min(len(lat) - 1, int(math.ceil(0.95 * len(lat))) - 1)] if lat else float("nan")
-    parts = ["frames=%d" % len(results), "tracked=%d" % tracked,
-             "ms_per_frame=%.4f" % (total / n)]
+    parts = ["frames=%d" % len(results), "ms_per_frame=%.4f" % (total / n)]
     parts += ["ms_%s=%.4f" % (s, stage_sum[s] / n) for s in STAGES]
     parts += ["node_ms=%.4f" % (node / n),
               "latency_ms=%.4f" % (1e3 * sum(lat) / len(lat) if lat else float("nan")),
               "latency_p95_ms=%.4f" % (1e3 * p95),
+              "tracked=%d" % tracked,
               "dropped=%d" % (last.frames_dropped if last else 0),
               "rejected=%d" % (last.frames_rejected if last else 0)]
     return " ".join(parts)
@@ -319,7 +320,7 @@ def write_track(path, results, one_based=True):
 
 def write_video(path, frames, truth, results, fps=10.0):
     writer = None
-    for frame, msg in zip(frames, results):
+    for index, (frame, msg) in enumerate(zip(frames, results)):
         canvas = decode(frame)
         if canvas.ndim == 2:
             canvas = cv2.cvtColor(canvas, cv2.COLOR_GRAY2BGR)
@@ -327,9 +328,10 @@ def write_video(path, frames, truth, results, fps=10.0):
         if gt is not None:
             cv2.rectangle(canvas, (int(gt[0]), int(gt[1])),
                           (int(gt[0] + gt[2]), int(gt[1] + gt[3])), (0, 255, 0), 1)
-        text = "no answer"
+        text = "#%d no answer" % (index + 1)
         if msg is not None:
-            text = ["no target", "tracking", "low confidence", "lost"][msg.status]
+            text = "#%d %s" % (index + 1,
+                               ["no target", "tracking", "low confidence", "lost"][msg.status])
             if msg.status != TrackedObject.STATUS_NO_TARGET:
                 quad = np.array([[int(round(c.x)), int(round(c.y))] for c in msg.corners],
                                 np.int32)

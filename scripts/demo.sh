@@ -1,13 +1,61 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds, runs the tracker on the bundled real sequence,
-# prints the scores and writes the results into ${OUT_DIR:-out/demo}.
+# The main job: installs what is missing, builds, starts a ROS master on a free port (stopped
+# at exit), plays the bundled bag test/data/bags/bird2.bag (OTB Bird2 as CompressedImage) frame
+# by frame through the tracker nodelet (launch/demo.launch), scores the published track against
+# the ground truth and prints one key=value line, then writes into ${OUT_DIR:-out/demo}:
+#   track.txt   one x,y,w,h line a frame (1-based, like the ground truth)
+#   track.avi   annotated video (ground truth green, track red)
+#   tracks.bag  the nodelet's ~track and ~polygon topics
+#   scores.txt  the printed line; runner.txt the sequence runner's line on the same frames
+# SKIP_SETUP=1 skips the install and build step (for a test run inside a built tree).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${BUILD_DIR:-$here/build}"
 out_dir="${OUT_DIR:-$here/out/demo}"
-"$here/scripts/setup.sh"
+[ "${SKIP_SETUP:-0}" = 1 ] || "$here/scripts/setup.sh"
 mkdir -p "$out_dir"
-seq_dir="$here/test/data/sequences/Bird2"
-"$build_dir/devel/lib/sht_tracker/sht_track" --sequence "$seq_dir" \
-  --output "$out_dir/track.txt" --video-out "$out_dir/track.avi" --quiet | tee "$out_dir/scores.txt"
-echo "demo: boxes in $out_dir/track.txt, annotated video in $out_dir/track.avi"
+out_dir="$(cd "$out_dir" && pwd)"
+rm -f "$out_dir/track.txt" "$out_dir/timing.txt" "$out_dir/tracks.bag"
+
+set +u
+# shellcheck disable=SC1091
+source "$build_dir/devel/setup.bash"
+set -u
+export ROS_PACKAGE_PATH="$here:${ROS_PACKAGE_PATH:-}"
+export ROS_HOME="${ROS_HOME:-$build_dir/ros_home}" ROS_LOG_DIR="${ROS_LOG_DIR:-$build_dir/ros_home/log}"
+
+# A master of our own on a free port, so that other ROS users of the machine are not touched.
+port="$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
+export ROS_MASTER_URI="http://localhost:$port"
+roscore -p "$port" >"$out_dir/roscore.log" 2>&1 &
+roscore_pid=$!
+stop_roscore() {
+  # SIGTERM: a background job of a script ignores SIGINT.
+  kill -TERM "$roscore_pid" 2>/dev/null || true
+  wait "$roscore_pid" 2>/dev/null || true
+}
+trap stop_roscore EXIT
+for _ in $(seq 1 100); do
+  /usr/bin/python3 -c "import rosgraph, sys; sys.exit(0 if rosgraph.is_master_online() else 1)" \
+    2>/dev/null && break
+  sleep 0.2
+done
+
+bag="$here/test/data/bags/bird2.bag"
+truth="$here/test/data/bags/bird2_groundtruth.txt"
+echo "demo: playing $(basename "$bag") through the tracker nodelet (log: $out_dir/roslaunch.log)"
+if ! roslaunch sht_tracker demo.launch bag:="$bag" out_dir:="$out_dir" >"$out_dir/roslaunch.log" 2>&1 \
+    || [ ! -s "$out_dir/timing.txt" ]; then
+  tail -30 "$out_dir/roslaunch.log"
+  echo "demo: the ROS run failed (log: $out_dir/roslaunch.log)"
+  exit 1
+fi
+
+# Scores by the same code as sht_track, then the nodelet's timing and counters.
+scores="$("$build_dir/devel/lib/sht_tracker/sht_score" --track "$out_dir/track.txt" --groundtruth "$truth")"
+timing="$(sed 's/^frames=[0-9]* //' "$out_dir/timing.txt")"
+"$build_dir/devel/lib/sht_tracker/sht_track" --sequence "$here/test/data/sequences/Bird2" \
+  --output "$out_dir/runner_track.txt" --quiet >"$out_dir/runner.txt"
+echo "demo: sequence runner on the same frames: $(cut -d' ' -f1-5 "$out_dir/runner.txt")"
+echo "demo: boxes in $out_dir/track.txt, annotated video in $out_dir/track.avi, topics in $out_dir/tracks.bag"
+echo "$scores $timing" | tee "$out_dir/scores.txt"
