@@ -71,3 +71,4 @@ endif()
 
 # ---- tests ----------------------------------------------------------------------------------
 include(cmake/tests.cmake)
+include(cmake/fuzz.cmake)     # libFuzzer harness (clang only) and its corpus regression test

@@ -23,4 +23,18 @@ if [ -f "$build_dir/devel/setup.bash" ] && grep -q "run_tests_sht_tracker_rostes
   make -C "$build_dir" run_tests_sht_tracker_rostest >"$build_dir/rostest.log" 2>&1 || true
 fi
 
+# Sanitizer (ASan + UBSan) build of the core and its tests, and the fuzz corpus as a regression
+# test: results land in $build_dir/test_results/sanitize (skip with SHT_SKIP_SANITIZE=1).
+if [ -x "$here/scripts/test_sanitized.sh" ] && [ "${SHT_SKIP_SANITIZE:-0}" != "1" ]; then
+  echo "test: sanitizer build and fuzz regression"
+  mkdir -p "$build_dir/test_results/sanitize"
+  if ! RESULTS_DIR="$build_dir/test_results/sanitize" "$here/scripts/test_sanitized.sh" \
+      >"$build_dir/sanitize.log" 2>&1; then
+    echo "test: sanitizer step failed (see $build_dir/sanitize.log)"
+    # Counted as a failure even when the step died before writing any result file.
+    printf '<testsuite name="sanitize"><testcase classname="sanitize" name="step"><failure message="test_sanitized.sh failed"/></testcase></testsuite>\n' \
+      >"$build_dir/test_results/sanitize/step.xml"
+  fi
+fi
+
 /usr/bin/python3 "$here/scripts/summarize_tests.py" "$build_dir/test_results"

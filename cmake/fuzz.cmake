@@ -1,0 +1,1 @@
+# libFuzzer harness for the core (issue 7).
