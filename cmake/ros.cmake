@@ -5,8 +5,8 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 # Message/config conversions, frame buffer and debug drawing: no node handles, so the ROS-layer
 # unit tests link them without a master.
 add_library(sht_tracker_ros STATIC
-  src/ros/conversions.cpp
   src/ros/config_conversion.cpp
+  src/ros/conversions.cpp
   src/ros/frame_buffer.cpp
   src/ros/overlay.cpp)
 target_link_libraries(sht_tracker_ros PUBLIC sht_tracker_core ${catkin_LIBRARIES})
@@ -74,12 +74,20 @@ if(CATKIN_ENABLE_TESTING)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_demo.py
                    ${CMAKE_BINARY_DIR} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/ros/test_demo.xml)
   set_tests_properties(test_demo PROPERTIES TIMEOUT 1500)
+  # The bag recorder, on a few frames of the bundled sequence and on a small video it writes.
+  add_test(NAME test_make_bag
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_make_bag.py
+                   --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/ros/test_make_bag.xml)
 endif()
 
 # ---- launch file checks and rostests (run by `make run_tests_sht_tracker_rostest`) ----------
 if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   find_package(rostest REQUIRED)
+  # roslaunch-check starts with "#!/usr/bin/env python3", which may find a Python without the ROS
+  # modules first on PATH (PLATFORM.md, 2): run it with the configured interpreter, as
+  # add_rostest runs rostest.
+  set(roslaunch_check_script "${PYTHON_EXECUTABLE} ${roslaunch_DIR}/../scripts/roslaunch-check")
   roslaunch_add_file_check(launch/tracker.launch)
   roslaunch_add_file_check(launch/tracker_nodelet.launch manager:=camera_manager)
   roslaunch_add_file_check(launch/demo.launch)

@@ -100,13 +100,17 @@ def main():
     frames = otb_frames(args.sequence) if args.sequence else video_frames(args.video,
                                                                           args.jpeg_quality)
 
+    # Whole nanoseconds: start + i / rate without float rounding in the stamps.
+    start_sec = int(math.floor(args.start))
+    start_ns = int(round((args.start - start_sec) * 1e9))
     count = 0
     size = None
     with rosbag.Bag(args.output, "w") as bag:
         for i, (data, kind) in enumerate(frames):
             if args.max_frames and i >= args.max_frames:
                 break
-            stamp = rospy.Time.from_sec(args.start + i / args.rate)
+            stamp = rospy.Time(start_sec, 0) + rospy.Duration(
+                0, start_ns + int(round(i * 1e9 / args.rate)))
             image = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_UNCHANGED)
             if image is None:
                 sys.exit("make_bag: frame %d cannot be decoded" % (i + 1))

@@ -66,6 +66,15 @@ class BadInputTest(unittest.TestCase):
         self.player.init_pub.publish(msg)
         time.sleep(0.5)  # the init travels on its own connection: let it arrive first
 
+    def probe_until(self, image, track_id, done, tries=4):
+        """Probes until done(answer): an unstamped init applies to the next frame *after it
+        arrives*, which on a loaded machine may be one probe later than sent."""
+        for _ in range(tries):
+            answer = self.probe(image, track_id)
+            if done(answer):
+                return answer
+        self.fail("the init was not applied within %d frames" % tries)
+
     def test_1_bad_images_are_rejected_and_tracking_goes_on(self):
         last = self.start_tracking()
         tid, rejected = last.track_id, last.frames_rejected
@@ -102,7 +111,7 @@ class BadInputTest(unittest.TestCase):
                  ([(1, 1), (5, 5), (9, 1)], "has 3 points")]
         for points, reason in cases:
             self.send_init(points)
-            answer = self.probe(self.images[4], tid)
+            answer = self.probe_until(self.images[4], tid, lambda a: a.init_error != "")
             self.assertIn(reason, answer.init_error)
             self.assertEqual(answer.error, "")
             self.assertFalse(answer.init_frame)
@@ -126,8 +135,7 @@ class BadInputTest(unittest.TestCase):
         # A new init on the new size starts again.
         x, y, w, h = self.truth[self.frames[3].header.stamp]
         self.send_init([(x / 2, y / 2), ((x + w) / 2, (y + h) / 2)])
-        answer = self.probe(small, tid + 1)
-        self.assertTrue(answer.init_frame)
+        answer = self.probe_until(small, tid, lambda a: a.init_frame)
         self.assertEqual(answer.track_id, tid + 1)
         answer = self.probe(small, tid + 1)
         self.assertNotEqual(answer.status, NO_TARGET)

@@ -8,6 +8,7 @@ import unittest
 
 import rospy
 import rostest
+from geometry_msgs.msg import PolygonStamped
 from sensor_msgs.msg import Image
 
 import ros_test_utils as util
@@ -56,6 +57,9 @@ class DebugTopicsTest(unittest.TestCase):
             return cb
 
         subs = [rospy.Subscriber(t, Image, keep(t), queue_size=100) for t in DEBUG_TOPICS]
+        polygons = []
+        subs.append(rospy.Subscriber("/sht_tracker/polygon", PolygonStamped, polygons.append,
+                                     queue_size=100))
         deadline = time.time() + 30.0
         while time.time() < deadline and not all(s.get_num_connections() > 0 for s in subs):
             time.sleep(0.05)
@@ -64,6 +68,15 @@ class DebugTopicsTest(unittest.TestCase):
         time.sleep(1.0)  # let the last images arrive
         for a in answers:
             self.assertEqual(a.debug_published, ALL_BITS)
+        # The polygon of each frame is the tracked quadrilateral of its answer.
+        by_stamp = dict((a.header.stamp, a) for a in answers)
+        self.assertEqual(set(p.header.stamp for p in polygons), set(by_stamp))
+        for p in polygons:
+            corners = by_stamp[p.header.stamp].corners
+            self.assertEqual(len(p.polygon.points), 4)
+            for q, c in zip(p.polygon.points, corners):
+                self.assertAlmostEqual(q.x, c.x, places=3)
+                self.assertAlmostEqual(q.y, c.y, places=3)
         stamps = set(f.header.stamp for f in frames[12:24])
         for topic, (encoding, _) in DEBUG_TOPICS.items():
             with lock:
@@ -79,6 +92,7 @@ class DebugTopicsTest(unittest.TestCase):
         for s in subs:
             s.unregister()
         self.assertTrue(util.wait_until_unsubscribed(set(DEBUG_TOPICS)))
+        time.sleep(1.0)  # and the nodelet's side of the links closes
         answers = self.play(player, frames, 24, 36, track_id)
         for a in answers:
             self.assertEqual(a.debug_published, 0, "debug image made after unsubscribing")

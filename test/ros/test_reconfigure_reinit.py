@@ -93,12 +93,17 @@ class ReconfigureReinitTest(unittest.TestCase):
         roi = RegionOfInterest(x_offset=int(round(x)), y_offset=int(round(y)),
                                width=int(round(w)), height=int(round(h)))
         roi_pub.publish(roi)
-        time.sleep(0.5)  # the init must arrive before the frame (separate connections)
-        player.publish(frames[27])
-        r27 = self.answer(player, frames, 27, first_id + 2, lambda m: m.init_frame)
-        self.assertEqual((r27.box.x, r27.box.y, r27.box.width, r27.box.height),
+        time.sleep(0.5)  # the init should arrive before the frame (separate connections) ...
+        for i in (27, 28, 29):  # ... but on a loaded machine it may be a frame late
+            player.publish(frames[i])
+            r = self.answer(player, frames, i, first_id + 1)
+            if r.init_frame:
+                break
+        self.assertTrue(r.init_frame, "the region of interest was never applied")
+        self.assertEqual(r.track_id, first_id + 2)
+        self.assertEqual((r.box.x, r.box.y, r.box.width, r.box.height),
                          (roi.x_offset, roi.y_offset, roi.width, roi.height))
-        self.play(player, frames, 28, 30, first_id + 2)
+        self.play(player, frames, i + 1, 30, first_id + 2)
 
         # ---- ~stop: no target until the next init ----
         rospy.wait_for_service("/sht_tracker/stop", 30.0)
