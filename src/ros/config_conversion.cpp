@@ -29,9 +29,15 @@ bool readValue(const Description& d, const TrackerConfig& config, sht::ParamType
   d->getValue(config, any);
   try {
     switch (type) {
-      case sht::ParamType::kBool: *value = boost::any_cast<bool>(any) ? 1.0 : 0.0; return true;
-      case sht::ParamType::kInt: *value = boost::any_cast<int>(any); return true;
-      case sht::ParamType::kDouble: *value = boost::any_cast<double>(any); return true;
+      case sht::ParamType::kBool:
+        *value = boost::any_cast<bool>(any) ? 1.0 : 0.0;
+        return true;
+      case sht::ParamType::kInt:
+        *value = boost::any_cast<int>(any);
+        return true;
+      case sht::ParamType::kDouble:
+        *value = boost::any_cast<double>(any);
+        return true;
     }
   } catch (const boost::bad_any_cast&) {
   }
@@ -63,7 +69,9 @@ bool configToParams(const TrackerConfig& config, sht::Params* params, std::strin
     info.write(*params, value);
   }
   if (missing.empty()) return true;
-  if (error) *error = "cfg/Tracker.cfg lacks (or has with another type) the core parameters " + missing + "; they keep their values (run scripts/gen_tracker_cfg.py)";
+  if (error)
+    *error = "cfg/Tracker.cfg lacks (or has with another type) the core parameters " + missing +
+             "; they keep their values (run scripts/gen_tracker_cfg.py)";
   return false;
 }
 
@@ -75,15 +83,23 @@ bool paramsToConfig(const sht::Params& params, TrackerConfig* config, std::strin
     bool ok = d != nullptr;
     if (ok) {
       switch (info.type) {
-        case sht::ParamType::kBool: ok = writeField<bool>(*d, v != 0.0, config); break;
-        case sht::ParamType::kInt: ok = writeField<int>(*d, static_cast<int>(v), config); break;
-        case sht::ParamType::kDouble: ok = writeField<double>(*d, v, config); break;
+        case sht::ParamType::kBool:
+          ok = writeField<bool>(*d, v != 0.0, config);
+          break;
+        case sht::ParamType::kInt:
+          ok = writeField<int>(*d, static_cast<int>(v), config);
+          break;
+        case sht::ParamType::kDouble:
+          ok = writeField<double>(*d, v, config);
+          break;
       }
     }
     if (!ok) missing += (missing.empty() ? "" : ", ") + info.name;
   }
   if (missing.empty()) return true;
-  if (error) *error = "cfg/Tracker.cfg lacks (or has with another type) the core parameters " + missing + " (run scripts/gen_tracker_cfg.py)";
+  if (error)
+    *error = "cfg/Tracker.cfg lacks (or has with another type) the core parameters " + missing +
+             " (run scripts/gen_tracker_cfg.py)";
   return false;
 }
 

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <sstream>
 
+#include <sensor_msgs/image_encodings.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <sensor_msgs/image_encodings.h>
 
 #include "sht_tracker/warp.hpp"
 
@@ -90,14 +90,13 @@ const std::vector<std::string>& supportedEncodings() {
 bool imageToMat(const sensor_msgs::Image& msg, cv::Mat* out, std::string* error) {
   const EncodingRule* rule = findRule(msg.encoding);
   if (rule == nullptr) {
-    *error = "image encoding '" + msg.encoding + "' is not supported (supported: " +
-             encodingList() + ")";
+    *error = "image encoding '" + msg.encoding +
+             "' is not supported (supported: " + encodingList() + ")";
     return false;
   }
   if (msg.width == 0 || msg.height == 0 || msg.data.empty()) {
     std::ostringstream os;
-    os << "empty image (" << msg.width << "x" << msg.height << ", " << msg.data.size()
-       << " bytes)";
+    os << "empty image (" << msg.width << "x" << msg.height << ", " << msg.data.size() << " bytes)";
     *error = os.str();
     return false;
   }
@@ -150,9 +149,9 @@ bool compressedToMat(const sensor_msgs::CompressedImage& msg, cv::Mat* out, std:
   }
   cv::Mat decoded;
   try {
-    decoded = cv::imdecode(cv::Mat(1, int(msg.data.size()), CV_8UC1,
-                                   const_cast<uint8_t*>(msg.data.data())),
-                           cv::IMREAD_UNCHANGED);
+    decoded = cv::imdecode(
+        cv::Mat(1, int(msg.data.size()), CV_8UC1, const_cast<uint8_t*>(msg.data.data())),
+        cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     decoded.release();
   }
@@ -229,8 +228,9 @@ bool polygonToInit(const geometry_msgs::Polygon& polygon, int template_size, Ini
   const cv::Matx23d matrix(m(0), m(1), m(2), m(3), m(4), m(5));
   sht::AffineState state;
   if (!sht::matrixToState(matrix, &state)) {
-    *error = "init quadrilateral is degenerate or mirrored; give its corners in the order TL, "
-             "TR, BR, BL (clockwise on the image)";
+    *error =
+        "init quadrilateral is degenerate or mirrored; give its corners in the order TL, "
+        "TR, BR, BL (clockwise on the image)";
     return false;
   }
   const cv::Rect2d box = sht::stateBox(state, template_size);

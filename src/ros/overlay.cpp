@@ -37,7 +37,8 @@ cv::Mat drawOverlay(const cv::Mat& frame, const sht::TrackResult& result, bool h
   } else {
     std::snprintf(text, sizeof(text), "%s", sht::toString(result.status));
   }
-  cv::putText(canvas, text, cv::Point(5, 15), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 3);
+  cv::putText(canvas, text, cv::Point(5, 15), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0),
+              3);
   cv::putText(canvas, text, cv::Point(5, 15), cv::FONT_HERSHEY_SIMPLEX, 0.45,
               cv::Scalar(255, 255, 255), 1);
   return canvas;

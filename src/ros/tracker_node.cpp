@@ -10,8 +10,9 @@ int main(int argc, char** argv) {
   const nodelet::V_string nodelet_argv;
   if (!loader.load(ros::this_node::getName(), "sht_tracker/TrackerNodelet", remappings,
                    nodelet_argv)) {
-    ROS_FATAL("could not load the nodelet sht_tracker/TrackerNodelet (is the package built and "
-              "its devel/setup.bash sourced?)");
+    ROS_FATAL(
+        "could not load the nodelet sht_tracker/TrackerNodelet (is the package built and "
+        "its devel/setup.bash sourced?)");
     return 1;
   }
   ros::spin();

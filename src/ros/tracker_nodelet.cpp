@@ -12,8 +12,8 @@
 // Parameters   every core parameter (cfg/Tracker.cfg, dynamic_reconfigure; start-up values from
 //              the private namespace, e.g. config/default.yaml), plus
 //              ~compressed (bool, false), ~debug_images (bool, true: advertise the debug
-//              topics; false: never compute them), ~frame_buffer_size (int, 10 frames kept for stamped
-//              inits), ~opencv_threads (int, 0 = no OpenCV thread pool, -1 = leave OpenCV's
+//              topics; false: never compute them), ~frame_buffer_size (int, 10 frames kept for
+//              stamped inits), ~opencv_threads (int, 0 = no OpenCV thread pool, -1 = leave OpenCV's
 //              setting; process-wide), ~image_transport (image_transport's transport hint)
 //
 // Threads: the subscription callbacks only store message pointers; one worker thread decodes
@@ -21,7 +21,6 @@
 // arrival replaces it and the replaced frame counts as dropped (TrackedObject.frames_dropped),
 // so the queue never grows. The worker copies the parameter set under the lock at the start of
 // each frame, so changes apply between frames.
-#include <atomic>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -35,12 +34,12 @@
 #include <geometry_msgs/PolygonStamped.h>
 #include <image_transport/image_transport.h>
 #include <nodelet/nodelet.h>
-#include <opencv2/core/utility.hpp>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/RegionOfInterest.h>
 #include <std_srvs/Empty.h>
+#include <opencv2/core/utility.hpp>
+#include <pluginlib/class_list_macros.hpp>
 
 #include "sht_tracker/TrackedObject.h"
 #include "sht_tracker/TrackerConfig.h"
@@ -114,9 +113,9 @@ class TrackerNodelet : public nodelet::Nodelet {
   FrameBuffer buffer_;
   std::optional<BufferedFrame> latest_;  // the single waiting slot
   std::optional<InitRequest> pending_init_;
-  std::string pending_init_error_;       // reported with the next published frame
+  std::string pending_init_error_;  // reported with the next published frame
   bool stop_requested_ = false;
-  sht::Params params_;                   // last valid set from dynamic_reconfigure
+  sht::Params params_;  // last valid set from dynamic_reconfigure
   bool params_changed_ = false;
   uint64_t next_index_ = 1;
   uint64_t last_processed_index_ = 0;
@@ -168,11 +167,11 @@ void TrackerNodelet::onInit() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     std::string error;
-    if (!tracker_.setParams(params_, &error)) NODELET_ERROR("parameters rejected: %s", error.c_str());
+    if (!tracker_.setParams(params_, &error))
+      NODELET_ERROR("parameters rejected: %s", error.c_str());
     params_changed_ = false;
     running_ = true;
   }
-  worker_ = std::thread(&TrackerNodelet::workerLoop, this);
 
   it_ = std::make_unique<image_transport::ImageTransport>(nh_);
   private_it_ = std::make_unique<image_transport::ImageTransport>(pnh_);
@@ -195,11 +194,14 @@ void TrackerNodelet::onInit() {
                                     ros::TransportHints().tcpNoDelay());
     NODELET_INFO("tracking sensor_msgs/CompressedImage on %s", topic.c_str());
   } else {
-    image_sub_ = it_->subscribe("image", kQueueSize, &TrackerNodelet::imageCallback, this,
-                                image_transport::TransportHints("raw", ros::TransportHints().tcpNoDelay(), pnh_));
+    image_sub_ = it_->subscribe(
+        "image", kQueueSize, &TrackerNodelet::imageCallback, this,
+        image_transport::TransportHints("raw", ros::TransportHints().tcpNoDelay(), pnh_));
     NODELET_INFO("tracking sensor_msgs/Image on %s (transport %s)", image_sub_.getTopic().c_str(),
                  image_sub_.getTransport().c_str());
   }
+  // Last: frames that arrive meanwhile wait in the slot.
+  worker_ = std::thread(&TrackerNodelet::workerLoop, this);
 }
 
 void TrackerNodelet::warnUnknownParameters() {
@@ -214,8 +216,10 @@ void TrackerNodelet::warnUnknownParameters() {
     const std::string rest = n.substr(prefix.size());
     if (rest.find('/') != std::string::npos) continue;  // sub-namespaces belong to others
     if (!known.count(rest)) {
-      NODELET_WARN("unknown parameter %s ignored (the tracker's parameters are listed in "
-                   "cfg/Tracker.cfg)", n.c_str());
+      NODELET_WARN(
+          "unknown parameter %s ignored (the tracker's parameters are listed in "
+          "cfg/Tracker.cfg)",
+          n.c_str());
     }
   }
 }
@@ -274,9 +278,8 @@ void TrackerNodelet::requestInit(const InitRequest& request) {
     std::lock_guard<std::mutex> lock(mutex_);
     template_size = params_.template_size;
   }
-  const bool ok = request.from_roi
-                      ? roiToInit(request.roi, &target, &error)
-                      : polygonToInit(request.polygon, template_size, &target, &error);
+  const bool ok = request.from_roi ? roiToInit(request.roi, &target, &error)
+                                   : polygonToInit(request.polygon, template_size, &target, &error);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (ok) {
@@ -288,8 +291,10 @@ void TrackerNodelet::requestInit(const InitRequest& request) {
   if (!ok) {
     NODELET_ERROR("init rejected: %s", error.c_str());
   } else {
-    NODELET_INFO("init received (%s, stamp %.6f)", request.from_roi ? "region of interest"
-                 : request.polygon.points.size() == 2 ? "box" : "quadrilateral",
+    NODELET_INFO("init received (%s, stamp %.6f)",
+                 request.from_roi                     ? "region of interest"
+                 : request.polygon.points.size() == 2 ? "box"
+                                                      : "quadrilateral",
                  request.stamp.toSec());
   }
   wake_.notify_one();
@@ -332,7 +337,8 @@ void TrackerNodelet::reconfigureCallback(TrackerConfig& config, uint32_t level) 
               << (info.needs_reinit ? " (applies at the next init)" : "");
     }
   }
-  if (!changed.str().empty()) NODELET_INFO("parameters changed (level 0x%x):%s", level, changed.str().c_str());
+  if (!changed.str().empty())
+    NODELET_INFO("parameters changed (level 0x%x):%s", level, changed.str().c_str());
   {
     std::lock_guard<std::mutex> lock(mutex_);
     params_ = next;
@@ -349,9 +355,10 @@ void TrackerNodelet::workerLoop() {
   while (true) {
     wake_.wait(lock, [this] {
       size_t pos = 0;
-      const bool buffered_init = pending_init_ && !pending_init_->stamp.isZero() &&
-                                 buffer_.find(pending_init_->stamp, &pos) != FrameBuffer::Match::kNewer &&
-                                 !buffer_.frames().empty();
+      const bool buffered_init =
+          pending_init_ && !pending_init_->stamp.isZero() &&
+          buffer_.find(pending_init_->stamp, &pos) != FrameBuffer::Match::kNewer &&
+          !buffer_.frames().empty();
       return !running_ || stop_requested_ || params_changed_ || buffered_init || latest_;
     });
     if (!running_) return;
@@ -412,10 +419,11 @@ bool TrackerNodelet::takeBufferedInit(InitRequest* request, std::vector<Buffered
   const FrameBuffer::Match m = buffer_.find(pending_init_->stamp, &pos);
   if (m == FrameBuffer::Match::kNewer || m == FrameBuffer::Match::kEmpty) return false;
   if (m == FrameBuffer::Match::kOlder) {
-    NODELET_WARN("init stamp %.6f is older than the %zu buffered frames (oldest %.6f); starting "
-                 "on the oldest (raise ~frame_buffer_size to keep more)",
-                 pending_init_->stamp.toSec(), buffer_.frames().size(),
-                 buffer_.frames().front().header.stamp.toSec());
+    NODELET_WARN(
+        "init stamp %.6f is older than the %zu buffered frames (oldest %.6f); starting "
+        "on the oldest (raise ~frame_buffer_size to keep more)",
+        pending_init_->stamp.toSec(), buffer_.frames().size(),
+        buffer_.frames().front().header.stamp.toSec());
   }
   *request = *pending_init_;
   pending_init_.reset();
@@ -471,8 +479,8 @@ void TrackerNodelet::process(const BufferedFrame& frame, const InitRequest* init
                     : polygonToInit(init->polygon, tracker_.pendingParams().template_size, &target,
                                     &error);
       if (ok) {
-        sht::TrackResult r =
-            target.has_state ? tracker_.init(image, target.state) : tracker_.init(image, target.box);
+        sht::TrackResult r = target.has_state ? tracker_.init(image, target.state)
+                                              : tracker_.init(image, target.box);
         ok = r.ok;
         if (ok) {
           result = std::move(r);

@@ -4,9 +4,9 @@
 #include <set>
 #include <string>
 
-#include <boost/any.hpp>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
+#include <boost/any.hpp>
 
 #include "sht_tracker/TrackerConfig.h"
 #include "sht_tracker/params.hpp"
@@ -33,9 +33,12 @@ double valueOf(const TrackerConfig::AbstractParamDescriptionConstPtr& d, const T
   boost::any any;
   d->getValue(c, any);
   switch (type) {
-    case ParamType::kBool: return boost::any_cast<bool>(any) ? 1.0 : 0.0;
-    case ParamType::kInt: return boost::any_cast<int>(any);
-    case ParamType::kDouble: return boost::any_cast<double>(any);
+    case ParamType::kBool:
+      return boost::any_cast<bool>(any) ? 1.0 : 0.0;
+    case ParamType::kInt:
+      return boost::any_cast<int>(any);
+    case ParamType::kDouble:
+      return boost::any_cast<double>(any);
   }
   return 0.0;
 }
@@ -105,8 +108,9 @@ TEST(ConfigConversion, RoundTripsEveryParameter) {
   sht::Params changed;
   for (const ParamInfo& info : sht::paramTable()) {
     const double d = info.read(changed);
-    double v = info.type == ParamType::kBool ? (d != 0.0 ? 0.0 : 1.0)
-                                             : info.min_value + 0.25 * (info.max_value - info.min_value);
+    double v = info.type == ParamType::kBool
+                   ? (d != 0.0 ? 0.0 : 1.0)
+                   : info.min_value + 0.25 * (info.max_value - info.min_value);
     info.write(changed, v);
     if (info.read(changed) == d) info.write(changed, info.max_value);  // e.g. an int range 0..1
   }

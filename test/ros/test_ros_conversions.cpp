@@ -244,8 +244,8 @@ TEST(PolygonToInit, FourCornersGiveBackTheStateThatDrewThem) {
   const auto corners = sht::stateCorners(s, 32);
   sht_tracker::InitTarget t;
   std::string error;
-  ASSERT_TRUE(sht_tracker::polygonToInit(
-      polygon({corners[0], corners[1], corners[2], corners[3]}), 32, &t, &error))
+  ASSERT_TRUE(sht_tracker::polygonToInit(polygon({corners[0], corners[1], corners[2], corners[3]}),
+                                         32, &t, &error))
       << error;
   ASSERT_TRUE(t.has_state);
   // Point32 carries float coordinates: about 1e-5 px of rounding.
@@ -270,11 +270,11 @@ TEST(PolygonToInit, RejectsBadPolygonsWithTheReason) {
   EXPECT_FALSE(sht_tracker::polygonToInit(polygon({{nan, 1}, {5, 5}}), 32, &t, &error));
   EXPECT_NE(error.find("non-finite"), std::string::npos) << error;
   // Mirrored (counter-clockwise on the image) and collinear quadrilaterals.
-  EXPECT_FALSE(sht_tracker::polygonToInit(polygon({{0, 0}, {0, 10}, {10, 10}, {10, 0}}), 32,
-                                          &t, &error));
+  EXPECT_FALSE(
+      sht_tracker::polygonToInit(polygon({{0, 0}, {0, 10}, {10, 10}, {10, 0}}), 32, &t, &error));
   EXPECT_NE(error.find("degenerate or mirrored"), std::string::npos) << error;
-  EXPECT_FALSE(sht_tracker::polygonToInit(polygon({{0, 0}, {5, 5}, {10, 10}, {15, 15}}), 32, &t,
-                                          &error));
+  EXPECT_FALSE(
+      sht_tracker::polygonToInit(polygon({{0, 0}, {5, 5}, {10, 10}, {15, 15}}), 32, &t, &error));
 }
 
 TEST(RoiToInit, TakesTheBoxAndRejectsZeroSize) {
@@ -391,7 +391,7 @@ TEST(Overlay, DrawsOnAColourCopyOfAnyFrame) {
   ASSERT_EQ(out.type(), CV_8UC3);
   ASSERT_EQ(out.size(), grey.size());
   EXPECT_EQ(out.at<cv::Vec3b>(28, 30), cv::Vec3b(0, 0, 255));  // bottom edge of the box, red
-  EXPECT_EQ(cv::countNonZero(grey), 0);                         // input untouched
+  EXPECT_EQ(cv::countNonZero(grey), 0);                        // input untouched
 }
 
 TEST(Overlay, SaliencyIsScaledByItsMaximumAndResized) {

@@ -7,10 +7,10 @@
 #include <vector>
 
 #include <geometry_msgs/Polygon.h>
-#include <opencv2/core.hpp>
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/RegionOfInterest.h>
+#include <opencv2/core.hpp>
 
 #include "sht_tracker/TrackedObject.h"
 #include "sht_tracker/types.hpp"
