@@ -15,15 +15,15 @@ namespace sht {
 
 /// Output of refineCombination.
 struct RefinementResult {
-  Eigen::VectorXd alpha;     ///< α* (non-negative, sums to 1); empty when M has no column
-  Eigen::VectorXd alpha_raw; ///< α(n) before clipping (α0 normalised when the solve failed)
-  Eigen::VectorXd beta;      ///< β(n) of the last iteration (PCA coefficients of ŷ)
-  int iterations = 0;        ///< iterations run
-  bool converged = false;    ///< ‖α(i+1) − α(i)‖∞ fell below refine_tolerance
+  Eigen::VectorXd alpha;      ///< α* (non-negative, sums to 1); empty when M has no column
+  Eigen::VectorXd alpha_raw;  ///< α(n) before clipping (α0 normalised when the solve failed)
+  Eigen::VectorXd beta;       ///< β(n) of the last iteration (PCA coefficients of ŷ)
+  int iterations = 0;         ///< iterations run
+  bool converged = false;     ///< ‖α(i+1) − α(i)‖∞ fell below refine_tolerance
   /// How α* was obtained: "solved", "alpha0" (every α(n) ≤ 0, or the solve failed: α0
   /// normalised) or "best" (α0 unusable too: all weight on candidate 0, the most likely one).
   std::string source;
-  std::string error;         ///< why the input was rejected or the solve failed; empty if fine
+  std::string error;  ///< why the input was rejected or the solve failed; empty if fine
 };
 
 /// Linear refinement of paper §V-B. M: d×Nl candidate patches, D: d×m dictionary (both centred

@@ -18,8 +18,11 @@ constexpr int kHistogramBins = 5;                     ///< bins per channel, cen
 constexpr int kHistogramLength = 3 * kHistogramBins;  ///< H, S, V concatenated
 
 /// Hue is an angle: red sits at both ends of [0, 1]. The paper measures the hue distance to a
-/// bin centre linearly; this package measures it around the circle (min(|h−c|, 1−|h−c|)) by
-/// default so that the two halves of a red target fall in the same bins. See softHsvHistogram.
+/// bin centre linearly; this package measures it around the circle (min(|h−c|, 1−|h−c|)) so
+/// that the two halves of a red target fall in the same bins. Measured on the 7 OTB sequences
+/// (70 candidates around the previous ground truth, template from the ground truth, 24×24
+/// patches): rank correlation of e_h with IoU 0.65 circular vs 0.60 linear for candidates spread
+/// by σ = 12 px (IoU of the e_h-best 0.656 vs 0.638); equal within noise at σ = 4 px.
 constexpr bool kCircularHue = true;
 
 /// Soft histogram of eq. (hisbin): H_oj = Σ_i exp(−k_o (s_oi − c_oj)²) per channel o of the
@@ -86,8 +89,8 @@ class SuperpixelMatcher {
  private:
   void scorePerPatch(const cv::Mat& bgr, const std::vector<AffineState>& states,
                      const Params& params, Eigen::MatrixXf* histograms);
-  void scoreUnion(const cv::Mat& bgr, const std::vector<AffineState>& states,
-                  const Params& params, Eigen::MatrixXf* histograms);
+  void scoreUnion(const cv::Mat& bgr, const std::vector<AffineState>& states, const Params& params,
+                  Eigen::MatrixXf* histograms);
 
   Eigen::VectorXf template_;
   cv::Mat last_segmentation_;

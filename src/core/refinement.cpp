@@ -21,8 +21,7 @@ double wrapAngle(double a) {
 
 // α(0): the confidences normalised to Σα = 1; uniform when that is impossible.
 Eigen::VectorXd normalisedStart(const Eigen::VectorXd& alpha0, int nl) {
-  if (alpha0.size() == nl && alpha0.allFinite() && alpha0.minCoeff() >= 0.0 &&
-      alpha0.sum() > 0.0) {
+  if (alpha0.size() == nl && alpha0.allFinite() && alpha0.minCoeff() >= 0.0 && alpha0.sum() > 0.0) {
     return alpha0 / alpha0.sum();
   }
   return Eigen::VectorXd::Constant(nl, 1.0 / std::max(nl, 1));
@@ -67,8 +66,8 @@ RefinementResult refineCombination(const Eigen::MatrixXd& m, const Eigen::Matrix
   gram.diagonal().array() += ridge * (scale > 0.0 ? scale : 1.0);
   const Eigen::LDLT<Eigen::MatrixXd> gram_ldlt(gram);
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(nl);  // l
-  const Eigen::VectorXd ginv_l = gram_ldlt.solve(ones);     // G⁻¹l
-  const double l_ginv_l = ones.dot(ginv_l);                 // lᵀG⁻¹l
+  const Eigen::VectorXd ginv_l = gram_ldlt.solve(ones);    // G⁻¹l
+  const double l_ginv_l = ones.dot(ginv_l);                // lᵀG⁻¹l
   if (gram_ldlt.info() != Eigen::Success || !ginv_l.allFinite() || !(l_ginv_l > 0.0) ||
       !std::isfinite(l_ginv_l)) {
     return fail("MᵀM is singular (set refine_ridge > 0)");
@@ -102,8 +101,8 @@ RefinementResult refineCombination(const Eigen::MatrixXd& m, const Eigen::Matrix
   int it = 0;
   bool converged = false;
   while (it < max_iterations) {
-    beta = f_beta * alpha;                                         // β(i+1) = F_β ŷ, ŷ = Mα(i)
-    const Eigen::VectorXd next = f_alpha * beta + g_alpha;         // α(i+1) = F_α ŷ + g_α, ŷ = Dβ
+    beta = f_beta * alpha;                                  // β(i+1) = F_β ŷ, ŷ = Mα(i)
+    const Eigen::VectorXd next = f_alpha * beta + g_alpha;  // α(i+1) = F_α ŷ + g_α, ŷ = Dβ
     ++it;
     const double change = (next - alpha).lpNorm<Eigen::Infinity>();
     alpha = next;

@@ -129,14 +129,12 @@ double histogramError(double similarity, double k_h) { return 1.0 / (k_h + simil
 
 int slicRegionSize(int side, int num_superpixels) {
   const double area = static_cast<double>(side) * side;
-  const int region =
-      static_cast<int>(std::lround(std::sqrt(area / std::max(1, num_superpixels))));
+  const int region = static_cast<int>(std::lround(std::sqrt(area / std::max(1, num_superpixels))));
   return std::max(2, region);
 }
 
 std::vector<cv::Vec3f> SuperpixelMatcher::superpixelColours(const cv::Mat& bgr_patch,
-                                                            const Params& params,
-                                                            cv::Mat* labels) {
+                                                            const Params& params, cv::Mat* labels) {
   std::vector<cv::Vec3f> colours;
   if (bgr_patch.empty() || bgr_patch.type() != CV_8UC3) return colours;
   cv::Mat lab, lab_labels;
@@ -156,8 +154,7 @@ std::vector<cv::Vec3f> SuperpixelMatcher::superpixelColours(const cv::Mat& bgr_p
   return colours;
 }
 
-void SuperpixelMatcher::init(const cv::Mat& bgr, const AffineState& target,
-                             const Params& params) {
+void SuperpixelMatcher::init(const cv::Mat& bgr, const AffineState& target, const Params& params) {
   template_.resize(0);
   last_segmentation_.release();
   if (bgr.empty() || bgr.type() != CV_8UC3 || !finiteState(target)) return;
@@ -203,8 +200,8 @@ void SuperpixelMatcher::score(const cv::Mat& bgr, const std::vector<AffineState>
   } else if (static_cast<size_t>(best) < slic_.size() && slic_[static_cast<size_t>(best)]) {
     const int side = stack_.cols;
     const cv::Rect r(0, 0, side, side);
-    drawSegmentation(stack_.rowRange(best * side, (best + 1) * side), *slic_[static_cast<size_t>(best)],
-                     r, &last_segmentation_);
+    drawSegmentation(stack_.rowRange(best * side, (best + 1) * side),
+                     *slic_[static_cast<size_t>(best)], r, &last_segmentation_);
   }
 }
 
@@ -234,12 +231,11 @@ void SuperpixelMatcher::scorePerPatch(const cv::Mat& bgr, const std::vector<Affi
     first[static_cast<size_t>(k)] = static_cast<int>(colours.size());
     if (!valid[static_cast<size_t>(k)]) continue;
     const cv::Range rows(k * side, (k + 1) * side);
-    cv::Ptr<cv::ximgproc::SuperpixelSLIC> slic =
-        cv::ximgproc::createSuperpixelSLIC(lab_.rowRange(rows), cv::ximgproc::SLIC, region,
-                                           kSlicRuler);
+    cv::Ptr<cv::ximgproc::SuperpixelSLIC> slic = cv::ximgproc::createSuperpixelSLIC(
+        lab_.rowRange(rows), cv::ximgproc::SLIC, region, kSlicRuler);
     slic->iterate(iterations);
     cv::Mat patch_labels = labels_.rowRange(rows);
-    slic->getLabels(patch_labels);  // writes into labels_ (same size and type: no reallocation)
+    slic->getLabels(patch_labels);  // fills this patch's rows of labels_ (no reallocation)
     appendLabelMeans(stack_.rowRange(rows), patch_labels, cv::Rect(0, 0, side, side),
                      slic->getNumberOfSuperpixels(), 1, 1.0, &sums, &counts, &colours, nullptr);
     slic_[static_cast<size_t>(k)] = slic;
@@ -276,10 +272,10 @@ void SuperpixelMatcher::scoreUnion(const cv::Mat& bgr, const std::vector<AffineS
   if (count == 0) return;
   const cv::Rect2d image_rect(0, 0, bgr.cols, bgr.rows);
   const cv::Rect2d clipped = bound & image_rect;
-  const cv::Rect crop(cv::Point(static_cast<int>(std::floor(clipped.x)),
-                                static_cast<int>(std::floor(clipped.y))),
-                      cv::Point(static_cast<int>(std::ceil(clipped.x + clipped.width)),
-                                static_cast<int>(std::ceil(clipped.y + clipped.height))));
+  const cv::Rect crop(
+      cv::Point(static_cast<int>(std::floor(clipped.x)), static_cast<int>(std::floor(clipped.y))),
+      cv::Point(static_cast<int>(std::ceil(clipped.x + clipped.width)),
+                static_cast<int>(std::ceil(clipped.y + clipped.height))));
   const cv::Rect crop_in = crop & cv::Rect(0, 0, bgr.cols, bgr.rows);
   if (crop_in.width < 1 || crop_in.height < 1) return;
   // Scale so that a mean candidate box spans about side × side pixels, bounded for far spreads.
@@ -306,8 +302,7 @@ void SuperpixelMatcher::scoreUnion(const cv::Mat& bgr, const std::vector<AffineS
   // dropped. Measured on the 7 OTB sequences against the unweighted sum with a 25 % cut: rank
   // correlation of e_h with IoU 0.33 vs 0.21 (candidates σ = 4 px), 0.60 vs 0.53 (σ = 12 px).
   const double nominal_area = static_cast<double>(region) * region;
-  const int min_count =
-      std::max(1, static_cast<int>(std::lround(kUnionMinShare * nominal_area)));
+  const int min_count = std::max(1, static_cast<int>(std::lround(kUnionMinShare * nominal_area)));
 
   std::vector<cv::Vec3f> colours;
   std::vector<float> weights;
@@ -339,8 +334,8 @@ void SuperpixelMatcher::scoreUnion(const cv::Mat& bgr, const std::vector<AffineS
     const auto e = static_cast<size_t>(first[static_cast<size_t>(k) + 1]);
     one.assign(colours.begin() + b, colours.begin() + e);
     one_weights.assign(weights.begin() + b, weights.begin() + e);
-    histograms->col(k) = softHsvHistogram(one, params.histogram_sharpness, kCircularHue,
-                                          &one_weights);
+    histograms->col(k) =
+        softHsvHistogram(one, params.histogram_sharpness, kCircularHue, &one_weights);
   }
 }
 
@@ -353,8 +348,7 @@ void SuperpixelMatcher::updateTemplate(const Eigen::VectorXf& best, const Params
   template_ = gamma * template_ + (1.0f - gamma) * best;  // eq. (htupdate)
 }
 
-Eigen::VectorXf jointLikelihood(const Eigen::VectorXf& e1, const Eigen::VectorXf& e2,
-                                double mu1) {
+Eigen::VectorXf jointLikelihood(const Eigen::VectorXf& e1, const Eigen::VectorXf& e2, double mu1) {
   const int n = static_cast<int>(e1.size());
   const double m1 = std::isfinite(mu1) ? std::min(std::max(mu1, 0.0), 1.0) : 0.5;
   const double m2 = 1.0 - m1;  // μ1 + μ2 = 1

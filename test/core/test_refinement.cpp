@@ -77,8 +77,7 @@ TEST(Refinement, OneIterationEqualsKktAlphaStep) {
   ASSERT_EQ(r.iterations, 1);
   // β(1) = (DᵀD + κI)⁻¹Dᵀ M α(0) (eq. betasol), then the α step for ŷ = Dβ(1) (eq. alphsol).
   const Eigen::VectorXd a0 = alpha0 / alpha0.sum();
-  const Eigen::MatrixXd kmat =
-      d.transpose() * d + p.refine_kappa * Eigen::MatrixXd::Identity(8, 8);
+  const Eigen::MatrixXd kmat = d.transpose() * d + p.refine_kappa * Eigen::MatrixXd::Identity(8, 8);
   const Eigen::VectorXd beta = kmat.fullPivLu().solve(d.transpose() * (m * a0));
   const Eigen::VectorXd expected = alphaStepKkt(m, d * beta, ridgeOf(m, p));
   EXPECT_LT((r.alpha_raw - expected).lpNorm<Eigen::Infinity>(), 1e-9);
@@ -133,9 +132,9 @@ TEST(Refinement, FavoursTheCandidateTheDictionaryExplains) {
   std::mt19937 rng(3);
   const Eigen::MatrixXd d = orthonormalBasis(256, 6, &rng);
   Eigen::MatrixXd m(256, 3);
-  m.col(0) = d * randomMatrix(6, 1, &rng);                               // inside span(D)
-  m.col(1) = m.col(0) + 0.8 * randomMatrix(256, 1, &rng);                // off it
-  m.col(2) = m.col(0) + 0.8 * randomMatrix(256, 1, &rng);                // off it
+  m.col(0) = d * randomMatrix(6, 1, &rng);                 // inside span(D)
+  m.col(1) = m.col(0) + 0.8 * randomMatrix(256, 1, &rng);  // off it
+  m.col(2) = m.col(0) + 0.8 * randomMatrix(256, 1, &rng);  // off it
   sht::Params p;
   p.refine_max_iterations = 1000;
   const sht::RefinementResult r = sht::refineCombination(m, d, Eigen::VectorXd::Ones(3), p);
@@ -197,8 +196,7 @@ TEST(Refinement, BadInputDoesNotCrash) {
   sht::Params p;
   // No candidate.
   sht::RefinementResult r =
-      sht::refineCombination(Eigen::MatrixXd(10, 0), Eigen::MatrixXd(10, 2),
-                             Eigen::VectorXd(0), p);
+      sht::refineCombination(Eigen::MatrixXd(10, 0), Eigen::MatrixXd(10, 2), Eigen::VectorXd(0), p);
   EXPECT_EQ(r.alpha.size(), 0);
   EXPECT_FALSE(r.error.empty());
   // Row mismatch between M and D.

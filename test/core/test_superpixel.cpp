@@ -42,9 +42,9 @@ cv::Mat syntheticScene() {
   cv::RNG rng(7);
   rng.fill(img, cv::RNG::UNIFORM, cv::Scalar(60, 90, 40), cv::Scalar(120, 160, 100));
   cv::GaussianBlur(img, img, cv::Size(9, 9), 3.0);
-  cv::rectangle(img, cv::Rect(140, 90, 40, 20), cv::Scalar(30, 30, 220), cv::FILLED);   // red
-  cv::rectangle(img, cv::Rect(140, 110, 40, 20), cv::Scalar(40, 220, 240), cv::FILLED); // yellow
-  cv::rectangle(img, cv::Rect(140, 130, 40, 20), cv::Scalar(200, 60, 30), cv::FILLED);  // blue
+  cv::rectangle(img, cv::Rect(140, 90, 40, 20), cv::Scalar(30, 30, 220), cv::FILLED);    // red
+  cv::rectangle(img, cv::Rect(140, 110, 40, 20), cv::Scalar(40, 220, 240), cv::FILLED);  // yellow
+  cv::rectangle(img, cv::Rect(140, 130, 40, 20), cv::Scalar(200, 60, 30), cv::FILLED);   // blue
   return img;
 }
 
@@ -65,18 +65,25 @@ double spearman(const Eigen::VectorXf& a, const Eigen::VectorXf& b) {
 }  // namespace
 
 TEST(SoftHistogram, HandComputedValues) {
-  const std::vector<cv::Vec3f> colours = {cv::Vec3f(0.1f, 0.5f, 0.9f),
-                                          cv::Vec3f(0.3f, 0.2f, 1.0f)};
+  const std::vector<cv::Vec3f> colours = {cv::Vec3f(0.1f, 0.5f, 0.9f), cv::Vec3f(0.3f, 0.2f, 1.0f)};
   const Eigen::VectorXf h = sht::softHsvHistogram(colours, 10.0, /*circular_hue=*/false);
   ASSERT_EQ(h.size(), sht::kHistogramLength);
   // H: 0.1 and 0.3; S: 0.5 and 0.2; V: 0.9 and 1.0.
-  const double expected[15] = {
-      1.0 + std::exp(-0.4), std::exp(-0.4) + 1.0, std::exp(-1.6) + std::exp(-0.4),
-      std::exp(-3.6) + std::exp(-1.6), std::exp(-6.4) + std::exp(-3.6),
-      std::exp(-1.6) + std::exp(-0.1), std::exp(-0.4) + std::exp(-0.1),
-      1.0 + std::exp(-0.9), std::exp(-0.4) + std::exp(-2.5), std::exp(-1.6) + std::exp(-4.9),
-      std::exp(-6.4) + std::exp(-8.1), std::exp(-3.6) + std::exp(-4.9),
-      std::exp(-1.6) + std::exp(-2.5), std::exp(-0.4) + std::exp(-0.9), 1.0 + std::exp(-0.1)};
+  const double expected[15] = {1.0 + std::exp(-0.4),
+                               std::exp(-0.4) + 1.0,
+                               std::exp(-1.6) + std::exp(-0.4),
+                               std::exp(-3.6) + std::exp(-1.6),
+                               std::exp(-6.4) + std::exp(-3.6),
+                               std::exp(-1.6) + std::exp(-0.1),
+                               std::exp(-0.4) + std::exp(-0.1),
+                               1.0 + std::exp(-0.9),
+                               std::exp(-0.4) + std::exp(-2.5),
+                               std::exp(-1.6) + std::exp(-4.9),
+                               std::exp(-6.4) + std::exp(-8.1),
+                               std::exp(-3.6) + std::exp(-4.9),
+                               std::exp(-1.6) + std::exp(-2.5),
+                               std::exp(-0.4) + std::exp(-0.9),
+                               1.0 + std::exp(-0.1)};
   for (int i = 0; i < 15; ++i) EXPECT_NEAR(h(i), expected[i], 1e-5) << "bin " << i;
 }
 
@@ -108,7 +115,9 @@ TEST(SoftHistogram, WeightsScaleEachSuperpixel) {
   EXPECT_LT((h - expected).norm(), 1e-5);
   const std::vector<float> wrong_size = {3.0f};
   EXPECT_LT((sht::softHsvHistogram({a, b}, 10.0, true, &wrong_size) -
-             sht::softHsvHistogram({a, b}, 10.0, true)).norm(), 1e-6);
+             sht::softHsvHistogram({a, b}, 10.0, true))
+                .norm(),
+            1e-6);
   const std::vector<float> zero_and_nan = {0.0f, std::nanf("")};
   EXPECT_EQ(sht::softHsvHistogram({a, b}, 10.0, true, &zero_and_nan).squaredNorm(), 0.0f);
 }
@@ -149,7 +158,8 @@ TEST(Superpixels, UniformPatchGivesItsColour) {
   sht::Params p;
   const cv::Mat patch(32, 32, CV_8UC3, cv::Scalar(0, 0, 255));  // pure red: HSV (0, 1, 1)
   cv::Mat labels;
-  const std::vector<cv::Vec3f> colours = sht::SuperpixelMatcher::superpixelColours(patch, p, &labels);
+  const std::vector<cv::Vec3f> colours =
+      sht::SuperpixelMatcher::superpixelColours(patch, p, &labels);
   ASSERT_GE(colours.size(), 4u);
   EXPECT_EQ(labels.type(), CV_32S);
   EXPECT_EQ(labels.size(), patch.size());
@@ -195,8 +205,10 @@ TEST(Superpixels, HalfRedHalfBlueThroughTheWholePath) {
   EXPECT_NEAR(n_blue, n / 2.0, 1.01);  // the edge halves the patch
   const double n_red = std::round(n) - std::round(n_blue);
   for (int j = 0; j < 5; ++j) {
-    EXPECT_NEAR(h(j), n_red * red[static_cast<size_t>(j)] +
-                          std::round(n_blue) * blue[static_cast<size_t>(j)], 1e-3)
+    EXPECT_NEAR(
+        h(j),
+        n_red * red[static_cast<size_t>(j)] + std::round(n_blue) * blue[static_cast<size_t>(j)],
+        1e-3)
         << "hue bin " << j;
   }
   // Red (hue 0) lands equally in bins 0.1 and 0.9 around the circle; blue peaks at 0.7.
