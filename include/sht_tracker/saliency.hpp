@@ -48,6 +48,9 @@ class SaliencySearch {
   /// std::invalid_argument when the target length does not match the maps or λ < 0.
   void learnWeightsFromTarget(const Eigen::VectorXf& target, double lambda);
   bool hasWeights() const { return has_weights_; }
+  /// Forgets the weights and the last maps (a new target), keeping the pyramid's masks and the
+  /// workspaces, so a re-initialisation does not rebuild them (~16 ms for 200²).
+  void reset();
 
   /// Weighted map S' = F w_S, distance prior around `last` (C = exp(−δs·Dis/maxDis)),
   /// S^c = C ⊙ S', binarisation at δb·max(S^c) (nothing when max ≤ 0), 8-connected regions of

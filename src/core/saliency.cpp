@@ -409,6 +409,14 @@ void SaliencySearch::setFeatures(const Eigen::MatrixXf& features, int side) {
   side_ = side;
 }
 
+void SaliencySearch::reset() {
+  weights_.setZero(kNumMaps);
+  has_weights_ = false;
+  if (features_.size() > 0) features_.setZero();
+  saliency_map_.release();
+  binary_map_.release();
+}
+
 void SaliencySearch::setWeights(const Eigen::VectorXf& weights) {
   if (weights.size() != kNumMaps) {
     std::ostringstream os;

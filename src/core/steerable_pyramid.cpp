@@ -15,12 +15,14 @@ int signedIndex(int i, int m) { return i < (m + 1) / 2 ? i : i - m; }
 // Raised-cosine transitions in log2 radius (Portilla & Simoncelli 2000): H = 1 for l ≥ 0,
 // 0 for l ≤ −1; L = sqrt(1 − H²).
 double highTransition(double l) {
-  const double t = std::min(std::max(-l, 0.0), 1.0);
-  return std::cos(0.5 * kPi * t);
+  if (l >= 0.0) return 1.0;
+  if (l <= -1.0) return 0.0;
+  return std::cos(-0.5 * kPi * l);
 }
 double lowTransition(double l) {
-  const double t = std::min(std::max(-l, 0.0), 1.0);
-  return std::sin(0.5 * kPi * t);
+  if (l >= 0.0) return 0.0;
+  if (l <= -1.0) return 1.0;
+  return std::sin(-0.5 * kPi * l);
 }
 
 double factorial(int n) {
@@ -128,13 +130,45 @@ void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
   masks_.assign(static_cast<size_t>(nbands), cv::Mat());
   real_masks_.assign(static_cast<size_t>(nbands), cv::Mat());
   mask_factors_.assign(static_cast<size_t>(nbands), cv::Vec2f(1.0f, 0.0f));
-  for (int b = 0; b < nbands; ++b) {
-    const int level = band_level_[static_cast<size_t>(b)];
+  // Per grid level: log2 radius, angle and alignment phase of every frequency, shared by the
+  // bands of that level (keeps build() at a few ms).
+  struct LevelGeometry {
+    std::vector<double> log_radius, angle, phase_cos, phase_sin;
+  };
+  std::vector<LevelGeometry> geometry(static_cast<size_t>(scales));
+  for (int level = 0; level < scales; ++level) {
     const cv::Size grid = level_sizes_[static_cast<size_t>(level)];
     // Centre alignment of the cropped grid (see header): sample k sits at image coordinate
     // k·n/m + δ, δ = 0.5·n/m − 0.5, i.e. the spectrum is multiplied by e^{2πi·u·δ/n}.
     const double dx = 0.5 * size.width / grid.width - 0.5;
     const double dy = 0.5 * size.height / grid.height - 0.5;
+    LevelGeometry& g = geometry[static_cast<size_t>(level)];
+    const size_t count = static_cast<size_t>(grid.area());
+    g.log_radius.resize(count);
+    g.angle.resize(count);
+    g.phase_cos.resize(count);
+    g.phase_sin.resize(count);
+    for (int iy = 0; iy < grid.height; ++iy) {
+      const int v = signedIndex(iy, grid.height);
+      const double fy = 2.0 * v / size.height;  // 1 = Nyquist
+      for (int ix = 0; ix < grid.width; ++ix) {
+        const int u = signedIndex(ix, grid.width);
+        const double fx = 2.0 * u / size.width;
+        const double r = std::sqrt(fx * fx + fy * fy);
+        const size_t i = static_cast<size_t>(iy) * grid.width + ix;
+        g.log_radius[i] = r > 0.0 ? std::log2(r) : -1e9;
+        g.angle[i] = std::atan2(fy, fx);
+        const double phase = 2.0 * kPi * (u * dx / size.width + v * dy / size.height);
+        g.phase_cos[i] = std::cos(phase);
+        g.phase_sin[i] = std::sin(phase);
+      }
+    }
+  }
+  const double factor_cos = std::cos(order_phase), factor_sin = std::sin(order_phase);
+  for (int b = 0; b < nbands; ++b) {
+    const int level = band_level_[static_cast<size_t>(b)];
+    const cv::Size grid = level_sizes_[static_cast<size_t>(level)];
+    const LevelGeometry& g = geometry[static_cast<size_t>(level)];
     const bool oriented = b > 0 && b < nbands - 1;
     const int scale = oriented ? (b - 1) / orientations : 0;
     const int orientation = oriented ? (b - 1) % orientations : 0;
@@ -144,42 +178,39 @@ void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
     cv::Mat real_mask;
     if (level == 0) real_mask.create(grid, CV_32F);
     for (int iy = 0; iy < grid.height; ++iy) {
-      const int v = signedIndex(iy, grid.height);
-      const double fy = 2.0 * v / size.height;  // 1 = Nyquist
       cv::Vec2f* row = mask.ptr<cv::Vec2f>(iy);
       float* real_row = level == 0 ? real_mask.ptr<float>(iy) : nullptr;
       for (int ix = 0; ix < grid.width; ++ix) {
-        const int u = signedIndex(ix, grid.width);
-        const double fx = 2.0 * u / size.width;
-        const double r = std::sqrt(fx * fx + fy * fy);
-        const double lr = r > 0.0 ? std::log2(r) : -1e9;
+        const size_t i = static_cast<size_t>(iy) * grid.width + ix;
+        const double lr = g.log_radius[i];
         double radial;
         double angular = 1.0;
-        double phase = 2.0 * kPi * (u * dx / size.width + v * dy / size.height);
+        double pc = g.phase_cos[i], ps = g.phase_sin[i];
         if (b == 0) {
           radial = highTransition(lr);  // H0
         } else if (b == nbands - 1) {
           radial = lowTransition(lr);  // L0 · Π_{i<J} L_i
-          for (int i = 0; i < scales; ++i) radial *= lowTransition(lr + i + 1);
+          for (int j = 0; j < scales; ++j) radial *= lowTransition(lr + j + 1);
         } else {
           radial = lowTransition(lr);  // L0 · Π_{i<j} L_i · H_j
-          for (int i = 0; i < scale; ++i) radial *= lowTransition(lr + i + 1);
+          for (int j = 0; j < scale; ++j) radial *= lowTransition(lr + j + 1);
           radial *= highTransition(lr + scale + 1);
-          const double theta = std::atan2(fy, fx);
-          angular = alpha * std::pow(std::cos(theta - theta_k), order);
-          phase += order_phase;
+          const double c = radial == 0.0 ? 0.0 : std::cos(g.angle[i] - theta_k);
+          angular = alpha;
+          for (int k = 0; k < order; ++k) angular *= c;  // α·cos^(K−1)(θ − θ_k)
+          const double rotated_c = pc * factor_cos - ps * factor_sin;  // · (−i)^order
+          ps = pc * factor_sin + ps * factor_cos;
+          pc = rotated_c;
         }
         const double value = inv_n * radial * angular;
-        row[ix] = cv::Vec2f(static_cast<float>(value * std::cos(phase)),
-                            static_cast<float>(value * std::sin(phase)));
+        row[ix] = cv::Vec2f(static_cast<float>(value * pc), static_cast<float>(value * ps));
         if (level == 0) real_row[ix] = static_cast<float>(value);
       }
     }
     masks_[static_cast<size_t>(b)] = mask;
     real_masks_[static_cast<size_t>(b)] = real_mask;
     mask_factors_[static_cast<size_t>(b)] =
-        oriented ? cv::Vec2f(static_cast<float>(std::cos(order_phase)),
-                             static_cast<float>(std::sin(order_phase)))
+        oriented ? cv::Vec2f(static_cast<float>(factor_cos), static_cast<float>(factor_sin))
                  : cv::Vec2f(1.0f, 0.0f);
   }
   cropped_.assign(static_cast<size_t>(scales), cv::Mat());

@@ -310,6 +310,26 @@ TEST(SaliencySearch, LearnWeightsIgnoresBoxesOutsideTheMap) {
   EXPECT_THROW(search.setFeatures(randomMaps(50 * 50, 2), 49), std::invalid_argument);
 }
 
+TEST(SaliencySearch, ResetForgetsTheTarget) {
+  sht::Params params;
+  params.saliency_size = 64;
+  sht::SaliencySearch search;
+  cv::Mat frame(100, 120, CV_8UC3, cv::Scalar(50, 60, 70));
+  cv::circle(frame, cv::Point(40, 50), 10, cv::Scalar(200, 220, 240), cv::FILLED);
+  search.computeFeatures(frame, params);
+  search.learnWeights(boxState(cv::Point2d(40, 50), 20, 20, 32), 32, frame.size(), params);
+  ASSERT_TRUE(search.hasWeights());
+  ASSERT_FALSE(search.findCandidates(sht::AffineState(), frame.size(), params).empty());
+  search.reset();
+  EXPECT_FALSE(search.hasWeights());
+  EXPECT_EQ(search.weights().norm(), 0.0f);
+  EXPECT_TRUE(search.findCandidates(sht::AffineState(), frame.size(), params).empty());
+  // Still usable afterwards.
+  search.computeFeatures(frame, params);
+  search.learnWeights(boxState(cv::Point2d(40, 50), 20, 20, 32), 32, frame.size(), params);
+  EXPECT_FALSE(search.findCandidates(sht::AffineState(), frame.size(), params).empty());
+}
+
 TEST(SaliencySearch, DistancePriorDecreasesWithDistanceAndPenalty) {
   const cv::Size size(200, 200);
   const cv::Point2d centre(60, 140);
