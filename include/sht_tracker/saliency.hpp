@@ -3,10 +3,9 @@
 // around the last centre, binarisation and connected regions whose centres become candidates.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "sht_tracker/params.hpp"
 #include "sht_tracker/steerable_pyramid.hpp"
@@ -25,7 +24,7 @@ enum class MapNormalisation : int {
 /// 13 F_R, 14 F_G, 15 F_B, 16 F_Y, 17 F_I, 18 F_SK.
 class SaliencySearch {
  public:
-  static constexpr int kNumMaps = 19;  ///< 13 steerable subbands, R, G, B, Y, I, skin
+  static constexpr int kNumMaps = 19;         ///< 13 steerable subbands, R, G, B, Y, I, skin
   static constexpr int kFirstColourMap = 13;  ///< index of F_R
   static constexpr int kIntensityMap = 17;    ///< index of F_I
   static constexpr int kSkinMap = 18;         ///< index of F_SK

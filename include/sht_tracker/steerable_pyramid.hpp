@@ -4,9 +4,8 @@
 // does the transforms.
 #pragma once
 
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace sht {
 
@@ -49,7 +48,9 @@ class SteerablePyramid {
   /// Number of bands decompose returns with the low-pass residual: 2 + scales·orientations.
   int numBands() const { return 2 + scales_ * orientations_; }
   /// Index of the oriented band (scale, orientation) in the decompose output.
-  int bandIndex(int scale, int orientation) const { return 1 + scale * orientations_ + orientation; }
+  int bandIndex(int scale, int orientation) const {
+    return 1 + scale * orientations_ + orientation;
+  }
   /// Grid size of band `band` (the image size for the high-pass residual and scale 0).
   cv::Size bandSize(int band) const;
 
@@ -61,14 +62,14 @@ class SteerablePyramid {
   cv::Size size_;
   int scales_ = 0;
   int orientations_ = 0;
-  std::vector<cv::Size> level_sizes_;  // grid of each scale (level 0: the image size)
-  std::vector<int> band_level_;        // grid level each band is computed on
-  std::vector<cv::Mat> masks_;         // one complex CV_32FC2 mask per band, dft layout, ×1/N
-  std::vector<cv::Mat> real_masks_;    // level-0 bands: the real CV_32F part of the mask ...
+  std::vector<cv::Size> level_sizes_;    // grid of each scale (level 0: the image size)
+  std::vector<int> band_level_;          // grid level each band is computed on
+  std::vector<cv::Mat> masks_;           // one complex CV_32FC2 mask per band, dft layout, ×1/N
+  std::vector<cv::Mat> real_masks_;      // level-0 bands: the real CV_32F part of the mask ...
   std::vector<cv::Vec2f> mask_factors_;  // ... and the constant complex factor (−i)^order
-  cv::Mat spectrum_;                   // workspace: dft of the image
-  std::vector<cv::Mat> cropped_;       // workspace: cropped spectrum of each level ≥ 1
-  std::vector<cv::Mat> products_;      // workspace per level: spectrum ⊙ mask
+  cv::Mat spectrum_;                     // workspace: dft of the image
+  std::vector<cv::Mat> cropped_;         // workspace: cropped spectrum of each level ≥ 1
+  std::vector<cv::Mat> products_;        // workspace per level: spectrum ⊙ mask
 };
 
 }  // namespace sht

@@ -1,21 +1,20 @@
 #include "sht_tracker/saliency.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numeric>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
-
-#include <Eigen/Cholesky>
-#include <opencv2/imgproc.hpp>
 
 #include "sht_tracker/warp.hpp"
 
 namespace sht {
 namespace {
 
-constexpr int kScales = 3;        // steerable pyramid: 3 scales × 4 orientations (paper §III-A)
+constexpr int kScales = 3;  // steerable pyramid: 3 scales × 4 orientations (paper §III-A)
 constexpr int kOrientations = 4;
 constexpr int kNumSubbands = 1 + kScales * kOrientations;  // + high-pass residual = 13
 // Blur of |band| (Judd et al. 2009: local energy), σ in pixels of the band's own grid, i.e.
@@ -168,8 +167,8 @@ void SaliencySearch::computeColourMaps(const cv::Mat& small, bool colour) {
         const float inv_sum = 1.0f / sum;
         const float zr = (r * inv_sum - mean_r) * inv_sr;
         const float zg = (g * inv_sum - mean_g) * inv_sg;
-        exponent = std::max(kSkinExponentFloor,
-                            -(zr * zr + zg * zg - rho2 * zr * zg) * inv_two_det);
+        exponent =
+            std::max(kSkinExponentFloor, -(zr * zr + zg * zg - rho2 * zr * zg) * inv_two_det);
       }
       f_sk[i] = exponent;
     }
@@ -218,8 +217,8 @@ cv::Point2d SaliencySearch::mapToImage(cv::Point2d p, cv::Size frame_size) const
                      (p.y + 0.5) * frame_size.height / side_ - 0.5);
 }
 
-void SaliencySearch::learnWeights(const AffineState& target, int template_size,
-                                  cv::Size frame_size, const Params& params) {
+void SaliencySearch::learnWeights(const AffineState& target, int template_size, cv::Size frame_size,
+                                  const Params& params) {
   if (template_size <= 0 || frame_size.width <= 0 || frame_size.height <= 0) {
     std::ostringstream os;
     os << "saliency: learnWeights needs a positive template size and frame size, got "
@@ -318,8 +317,8 @@ void SaliencySearch::fillDistancePrior(cv::Mat* prior, cv::Point2d centre, doubl
   const int w = prior->cols, h = prior->rows;
   // The farthest pixel from any point is one of the four corners.
   double max_dis = 0.0;
-  for (const cv::Point2d corner : {cv::Point2d(0, 0), cv::Point2d(w - 1, 0),
-                                   cv::Point2d(0, h - 1), cv::Point2d(w - 1, h - 1)}) {
+  for (const cv::Point2d corner : {cv::Point2d(0, 0), cv::Point2d(w - 1, 0), cv::Point2d(0, h - 1),
+                                   cv::Point2d(w - 1, h - 1)}) {
     max_dis = std::max(max_dis, std::hypot(corner.x - centre.x, corner.y - centre.y));
   }
   if (!(max_dis > 0.0) || !std::isfinite(max_dis)) {
@@ -348,8 +347,7 @@ cv::Mat SaliencySearch::distancePrior(cv::Size map_size, cv::Point2d centre, dou
 }
 
 std::vector<cv::Point2d> SaliencySearch::findCandidates(const AffineState& last,
-                                                        cv::Size frame_size,
-                                                        const Params& params) {
+                                                        cv::Size frame_size, const Params& params) {
   std::vector<cv::Point2d> centres;
   const Eigen::Index n = static_cast<Eigen::Index>(side_) * side_;
   if (!has_weights_ || side_ <= 0 || features_.rows() != n || frame_size.width <= 0 ||
@@ -377,8 +375,8 @@ std::vector<cv::Point2d> SaliencySearch::findCandidates(const AffineState& last,
   // S_map: binarisation with δb relative to the map's maximum.
   cv::compare(saliency_map_, params.binarize_threshold * max_value, binary_map_, cv::CMP_GE);
   // Connected areas Ω_c (8-connected), area ≥ σs; C_c = their centroids.
-  const int labels = cv::connectedComponentsWithStats(binary_map_, labels_, stats_, centroids_,
-                                                      8, CV_32S);
+  const int labels =
+      cv::connectedComponentsWithStats(binary_map_, labels_, stats_, centroids_, 8, CV_32S);
   std::vector<int> kept;
   for (int l = 1; l < labels; ++l) {
     if (stats_.at<int>(l, cv::CC_STAT_AREA) >= params.min_region_area) kept.push_back(l);

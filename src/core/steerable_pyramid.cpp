@@ -227,9 +227,8 @@ void SteerablePyramid::decompose(const cv::Mat& image, std::vector<cv::Mat>* ban
   if (masks_.empty()) throw std::invalid_argument("steerable pyramid: build() was not called");
   if (image.type() != CV_32FC1 || image.size() != size_) {
     std::ostringstream os;
-    os << "steerable pyramid: input " << image.cols << "x" << image.rows << " type "
-       << image.type() << " does not match the built " << size_.width << "x" << size_.height
-       << " CV_32FC1";
+    os << "steerable pyramid: input " << image.cols << "x" << image.rows << " type " << image.type()
+       << " does not match the built " << size_.width << "x" << size_.height << " CV_32FC1";
     throw std::invalid_argument(os.str());
   }
   const int nbands = numBands();
@@ -269,9 +268,8 @@ cv::Mat SteerablePyramid::reconstruct(const std::vector<cv::Mat>& bands) const {
     const cv::Size grid = bandSize(b);
     if (band.size() != grid || band.type() != CV_32FC1) {
       std::ostringstream os;
-      os << "steerable pyramid: band " << b << " is " << band.cols << "x" << band.rows
-         << " type " << band.type() << ", expected " << grid.width << "x" << grid.height
-         << " CV_32FC1";
+      os << "steerable pyramid: band " << b << " is " << band.cols << "x" << band.rows << " type "
+         << band.type() << ", expected " << grid.width << "x" << grid.height << " CV_32FC1";
       throw std::invalid_argument(os.str());
     }
     cv::dft(band, spectrum, cv::DFT_COMPLEX_OUTPUT);

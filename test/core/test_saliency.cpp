@@ -1,11 +1,11 @@
 // Tests of the steerable pyramid and the saliency-guided global search (paper §III).
+#include <gtest/gtest.h>
+
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <stdexcept>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <opencv2/imgproc.hpp>
 
 #include "sht_tracker/saliency.hpp"
 #include "sht_tracker/steerable_pyramid.hpp"
@@ -34,9 +34,9 @@ cv::Mat grating(cv::Size size, int u, int v) {
   cv::Mat image(size, CV_32F);
   for (int y = 0; y < size.height; ++y) {
     for (int x = 0; x < size.width; ++x) {
-      image.at<float>(y, x) = static_cast<float>(
-          std::cos(2.0 * kPi * (static_cast<double>(u) * x / size.width +
-                                static_cast<double>(v) * y / size.height)));
+      image.at<float>(y, x) = static_cast<float>(std::cos(
+          2.0 * kPi *
+          (static_cast<double>(u) * x / size.width + static_cast<double>(v) * y / size.height)));
     }
   }
   return image;
@@ -95,8 +95,8 @@ TEST(SteerablePyramid, ReconstructionNeedsEveryBand) {
   std::vector<cv::Mat> bands;
   pyramid.decompose(image, &bands);
   bands[0].setTo(0);
-  const double err = cv::norm(pyramid.reconstruct(bands), image, cv::NORM_L2) /
-                     cv::norm(image, cv::NORM_L2);
+  const double err =
+      cv::norm(pyramid.reconstruct(bands), image, cv::NORM_L2) / cv::norm(image, cv::NORM_L2);
   EXPECT_GT(err, 0.2);
 }
 
@@ -179,8 +179,7 @@ TEST(SteerablePyramid, RejectsBadArguments) {
   EXPECT_THROW(pyramid.build(cv::Size(200, 200), 0, 4), std::invalid_argument);
   EXPECT_THROW(pyramid.build(cv::Size(200, 200), 3, 0), std::invalid_argument);
   std::vector<cv::Mat> bands;
-  EXPECT_THROW(pyramid.decompose(cv::Mat::zeros(200, 200, CV_32F), &bands),
-               std::invalid_argument);
+  EXPECT_THROW(pyramid.decompose(cv::Mat::zeros(200, 200, CV_32F), &bands), std::invalid_argument);
   pyramid.build(cv::Size(64, 64), 3, 4);
   EXPECT_THROW(pyramid.decompose(cv::Mat::zeros(63, 64, CV_32F), &bands), std::invalid_argument);
   EXPECT_THROW(pyramid.decompose(cv::Mat::zeros(64, 64, CV_8U), &bands), std::invalid_argument);
@@ -195,8 +194,9 @@ cv::Mat discFrame(cv::Size size, cv::Scalar background, cv::Scalar disc, cv::Poi
                   double radius, int type = CV_8UC3) {
   cv::Mat frame(size, type, background);
   // Sub-pixel centre via the shift argument of cv::circle (4 fractional bits).
-  cv::circle(frame, cv::Point(static_cast<int>(std::lround(centre.x * 16)),
-                              static_cast<int>(std::lround(centre.y * 16))),
+  cv::circle(frame,
+             cv::Point(static_cast<int>(std::lround(centre.x * 16)),
+                       static_cast<int>(std::lround(centre.y * 16))),
              static_cast<int>(std::lround(radius * 16)), disc, cv::FILLED, cv::LINE_AA, 4);
   return frame;
 }
@@ -344,8 +344,8 @@ TEST(SaliencySearch, DistancePriorDecreasesWithDistanceAndPenalty) {
   EXPECT_NEAR(lo, std::exp(-2.0), 1e-6);  // farthest pixel: corner (199, 0)
   EXPECT_NEAR(c2.at<float>(0, 199), std::exp(-2.0), 1e-6);
   // Monotone along rays from the centre, and never stronger for the smaller δs.
-  for (const cv::Point2i dir : {cv::Point2i(1, 0), cv::Point2i(0, -1), cv::Point2i(1, -1),
-                                cv::Point2i(-1, 1)}) {
+  for (const cv::Point2i dir :
+       {cv::Point2i(1, 0), cv::Point2i(0, -1), cv::Point2i(1, -1), cv::Point2i(-1, 1)}) {
     float previous = 2.0f;
     for (int step = 0;; ++step) {
       const int x = 60 + dir.x * step, y = 140 + dir.y * step;
@@ -369,9 +369,9 @@ TEST(SaliencySearch, RegionsLargestFirstInImageCoordinates) {
   const int side = 100;
   const cv::Size frame(400, 300);
   cv::Mat map = cv::Mat::zeros(side, side, CV_32F);
-  map(cv::Rect(10, 10, 20, 20)).setTo(1.0f);             // area 400, centroid (19.5, 19.5)
+  map(cv::Rect(10, 10, 20, 20)).setTo(1.0f);               // area 400, centroid (19.5, 19.5)
   cv::circle(map, cv::Point(70, 60), 6, 0.9, cv::FILLED);  // area ~113, centroid (70, 60)
-  map.at<float>(90, 10) = 1.0f;                           // area 1 < σs
+  map.at<float>(90, 10) = 1.0f;                            // area 1 < σs
   Eigen::MatrixXf f = Eigen::MatrixXf::Zero(side * side, 19);
   std::copy(map.ptr<float>(), map.ptr<float>() + side * side, f.col(0).data());
   sht::SaliencySearch search;
@@ -419,7 +419,7 @@ TEST(SaliencySearch, FindsMovedSkinDiscInColourFrame) {
   // Weights learnt on a frame with a skin-coloured disc; the disc then jumps far away.
   const cv::Size size(320, 240);
   const cv::Scalar background(90, 140, 60);  // BGR: green-grey
-  const cv::Scalar skin(120, 150, 215);       // BGR of a light skin tone
+  const cv::Scalar skin(120, 150, 215);      // BGR of a light skin tone
   const double radius = 18.0;
   const int t = 32;
   sht::Params params;
@@ -450,8 +450,8 @@ TEST(SaliencySearch, GreyFramesWork) {
   sht::SaliencySearch search;
   const cv::Point2d first(70.0, 60.0), second(210.4, 140.7);
   const double radius = 15.0;
-  search.computeFeatures(
-      discFrame(size, cv::Scalar(40), cv::Scalar(220), first, radius, CV_8UC1), params);
+  search.computeFeatures(discFrame(size, cv::Scalar(40), cv::Scalar(220), first, radius, CV_8UC1),
+                         params);
   const Eigen::MatrixXf& f = search.features();
   ASSERT_EQ(f.rows(), params.saliency_size * params.saliency_size);
   for (int k = sht::SaliencySearch::kFirstColourMap; k < 19; ++k) {
@@ -464,8 +464,8 @@ TEST(SaliencySearch, GreyFramesWork) {
   search.learnWeights(boxState(first, 2 * radius, 2 * radius, t), t, size, params);
   ASSERT_TRUE(search.hasWeights());
   ASSERT_TRUE(search.weights().allFinite());
-  search.computeFeatures(
-      discFrame(size, cv::Scalar(40), cv::Scalar(220), second, radius, CV_8UC1), params);
+  search.computeFeatures(discFrame(size, cv::Scalar(40), cv::Scalar(220), second, radius, CV_8UC1),
+                         params);
   const std::vector<cv::Point2d> c =
       search.findCandidates(boxState(first, 2 * radius, 2 * radius, t), size, params);
   ASSERT_EQ(c.size(), 1u);
