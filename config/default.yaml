@@ -32,6 +32,7 @@ distance_penalty: 2.0
 binarize_threshold: 0.5
 min_region_area: 20
 max_candidates: 8
+candidate_samples: 16
 tau_low: 0.3
 tau_high: 0.6
 tau_weight: 0.45

@@ -104,6 +104,8 @@ std::vector<ParamInfo> buildTable() {
           "minimum connected-region area on the saliency map, pixels"),
       row("max_candidates", &P::max_candidates, 1, 100, "global_search", false,
           "largest regions kept as candidates"),
+      row("candidate_samples", &P::candidate_samples, 1, 200, "global_search", false,
+          "patches scored per candidate: its centroid and positions drawn around it"),
       row("tau_low", &P::tau_low, 0.0, 1.0, "global_search", false,
           "confidence below which local search centres on the last estimate"),
       row("tau_high", &P::tau_high, 0.0, 1.0, "global_search", false,

@@ -196,7 +196,7 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   model_.init(patch.col(0), active_.template_size, active_);
   matcher_ = SuperpixelMatcher();
   if (active_.use_superpixel_matching) matcher_.init(bgr_, state_, active_);
-  saliency_ = SaliencySearch();
+  saliency_.reset();  // keeps the pyramid masks (about 16 ms to rebuild)
   if (active_.use_global_search) {
     const auto ts = Clock::now();
     saliency_.computeFeatures(colour_ ? bgr_ : grey8_, active_);
@@ -344,14 +344,27 @@ TrackResult Tracker::update(const cv::Mat& image) {
     result.timings_ms["saliency"] = msSince(t0);
     if (!result.candidates.empty()) {
       t0 = Clock::now();
+      // A region's centroid marks its salient part (a face, say), rarely the box centre: each
+      // candidate is also tried at candidate_samples − 1 positions drawn around it (σx, σy).
+      std::vector<AffineState> tried;
+      std::normal_distribution<double> normal(0.0, 1.0);
+      for (const AffineState& c : result.candidates) {
+        tried.push_back(c);
+        for (int k = 1; k < p.candidate_samples; ++k) {
+          AffineState s = c;
+          s.cx += p.sigma_x * normal(rng_);
+          s.cy += p.sigma_y * normal(rng_);
+          tried.push_back(clampToFrame(s));
+        }
+      }
       Eigen::MatrixXf patches;
-      samplePatches(grey_, result.candidates, p.template_size, &patches);
+      samplePatches(grey_, tried, p.template_size, &patches);
       L2RlsScores scores;
       model_.evaluate(patches, p, &scores);
       int best = 0;
       scores.confidence.maxCoeff(&best);
       theta_star = scores.confidence(best);
-      best_candidate = result.candidates[static_cast<size_t>(best)];
+      best_candidate = tried[static_cast<size_t>(best)];
       result.timings_ms["saliency"] += msSince(t0);
     }
     result.best_candidate_confidence = theta_star;
