@@ -44,8 +44,9 @@ class DebugTopicsTest(unittest.TestCase):
             self.assertEqual(r.error, "")
             self.assertNotEqual(r.status, TrackedObject.STATUS_NO_TARGET)
             self.assertEqual(r.debug_published, 0, "debug image made without a subscriber")
-        # Raw frames decode to the same pixels as the compressed ones: a sane track.
-        self.assertGreater(util.mean_iou(results, frames[:12], truth), 0.3)
+        # Raw frames decode to the same pixels as the compressed ones: a sane track (measured
+        # 0.72 on these 12 frames, as from the compressed bag).
+        self.assertGreater(util.mean_iou(results, frames[:12], truth), 0.5)
 
         received = dict((t, []) for t in DEBUG_TOPICS)
         lock = threading.Lock()
