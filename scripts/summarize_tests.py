@@ -16,11 +16,16 @@ def main() -> int:
             print(f"{path}: unreadable result file ({exc})")
             failed += 1
             continue
+        # rostest writes rostest-X.xml (one wrapper case: did the test run?) beside the per-method
+        # rosunit-X.xml: count the wrapper only when it fails, so no test is counted twice.
+        wrapper = path.name.startswith("rostest-")
         for case in tree.iter("testcase"):
             name = f"{case.get('classname', '')}.{case.get('name', '')}"
             if case.find("failure") is not None or case.find("error") is not None:
                 failed += 1
                 print(f"FAILED {name} ({path.name})")
+            elif wrapper:
+                continue
             elif case.find("skipped") is not None or case.get("status") == "notrun":
                 skipped += 1
             else:

@@ -8,20 +8,20 @@ build_dir="${BUILD_DIR:-$here/build}"
 
 rm -rf "$build_dir/test_results"
 mkdir -p "$build_dir/test_results"
-echo "test: core and sequence tests (ctest)"
+# catkin registers the rostests and launch-file checks with ctest too, so one ctest run covers
+# core gtests, sequence tests, ROS gtests, launch checks and rostests (each writes JUnit XML into
+# $build_dir/test_results). Rostests start their own master on a free port.
+echo "test: core, sequence, ROS gtests, launch checks and rostests (ctest)"
+export ROS_HOME="$build_dir/ros_home" ROS_LOG_DIR="$build_dir/ros_home/log"
 (cd "$build_dir" && ctest --output-on-failure -j1 >"$build_dir/ctest.log" 2>&1) || true
 grep -E "tests passed|Failed|\*\*\*" "$build_dir/ctest.log" || true
-
-if [ -f "$build_dir/devel/setup.bash" ] && grep -q "run_tests_sht_tracker_rostest" "$build_dir/Makefile" 2>/dev/null; then
-  echo "test: rostests"
-  set +u
-  # shellcheck disable=SC1091
-  source "$build_dir/devel/setup.bash"
-  set -u
-  export ROS_PACKAGE_PATH="$here:${ROS_PACKAGE_PATH:-}"
-  export ROS_HOME="$build_dir/ros_home" ROS_LOG_DIR="$build_dir/ros_home/log"
-  make -C "$build_dir" run_tests_sht_tracker_rostest >"$build_dir/rostest.log" 2>&1 || true
-fi
+# A test that crashed before writing its XML still counts: one failure file per failed ctest.
+mkdir -p "$build_dir/test_results/ctest"
+sed -n '/The following tests FAILED:/,$p' "$build_dir/ctest.log" | grep -oE -- '- [^ ]+' | cut -c3- |
+  while read -r name; do
+    printf '<testsuite name="ctest"><testcase classname="ctest" name="%s"><failure message="ctest reported a failure"/></testcase></testsuite>\n' \
+      "$name" >"$build_dir/test_results/ctest/$name.xml"
+  done
 
 # Sanitizer (ASan + UBSan) build of the core and its tests, and the fuzz corpus as a regression
 # test: results land in $build_dir/test_results/sanitize (skip with SHT_SKIP_SANITIZE=1).

@@ -1,0 +1,5 @@
+# L2-RLS with the saliency-guided global search and the integration mechanism only
+# (superpixel matching and refinement off: NSM + NLRS).
+use_global_search: true
+use_superpixel_matching: false
+use_refinement: false
