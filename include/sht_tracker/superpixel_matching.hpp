@@ -56,6 +56,14 @@ int slicRegionSize(int side, int num_superpixels);
 ///    pixel count there relative to a nominal superpixel (capped at 1).
 /// SLIC runs on the CIELAB image (OpenCV's recommendation); the colour of a superpixel is the
 /// mean BGR of its pixels converted to HSV, which avoids averaging the circular hue.
+///
+/// Measured cue quality (7 OTB sequences, 70 candidates drawn around the previous ground truth,
+/// template kept on the ground truth; IoU with the ground truth of the candidate with the lowest
+/// e_h, chance = mean IoU of all candidates): candidates σ = 4 px: chance 0.682, kPerPatch
+/// 16×16 (1-5 iterations) 0.714-0.721, 24×24 0.711-0.721, 32×32 0.693-0.709, kUnion 0.689;
+/// σ = 12 px: chance 0.459, kPerPatch 16×16 0.657, 24×24 0.641-0.664, 32×32 0.602-0.622,
+/// kUnion 0.613. The cue separates target from background well but ranks candidates a few
+/// pixels apart only weakly; smaller patches and 1-3 iterations are as good as larger/longer.
 class SuperpixelMatcher {
  public:
   /// Starts H_t from the target patch of the first frame (CV_8UC3 BGR). A bad image or state

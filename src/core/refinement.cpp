@@ -118,7 +118,8 @@ RefinementResult refineCombination(const Eigen::MatrixXd& m, const Eigen::Matrix
   result.alpha_raw = alpha;
   result.beta = beta;
 
-  // α* = max(α(n), 0) renormalised.
+  // α* = max(α(n), 0) renormalised. Every α(i) sums to 1 by construction (lᵀQ = 0, lᵀg_α = 1),
+  // so some entry is positive; the fallbacks below only catch a numerically broken solve.
   const Eigen::VectorXd clipped = alpha.cwiseMax(0.0);
   const double total = clipped.sum();
   if (total > 0.0 && std::isfinite(total)) {

@@ -1,11 +1,18 @@
 // Superpixel HSV histogram matching (paper §V-A) and the joint likelihood (eq. condce).
 //
 // Segmentation is OpenCV's SLIC (cv::ximgproc); this file only gathers colours per label.
-// Speed (the paper's slowest step, 0.40 s a frame in MATLAB): SLIC's cost here is dominated by
-// its iterations, about 26 µs per iteration for a 32×32 patch and 18 µs of set-up (measured with
-// cv::setNumThreads(0), OpenCV 4.6). The plain SLIC variant is the fastest of the three (SLICO
-// +20 %, MSLIC 2-6× and it adds superpixels), so it is the one used. Figures per frame for
-// Ns = 70 are in the stage report and docs; kUnion segments one small image instead of 70.
+// Speed (the paper's slowest step, 0.40 s a frame in MATLAB). Thread CPU time of score() per
+// frame for Ns = 70 candidates, 7 OTB sequences, OpenCV 4.6 on one thread (cv::setNumThreads(0)),
+// on a loaded 2-core machine:
+//   kPerPatch 16×16: 2.1 / 3.3 / 4.4 ms for 1 / 3 / 5 SLIC iterations
+//   kPerPatch 24×24: 3.1 / 5.5 / 7.9 ms;  32×32: 4.5 / 8.5 / 12.6 ms
+//   kUnion (box ≈ 24 px): 0.4 / 0.5 / 0.6 ms for 3 / 5 / 10 iterations;  32 px: 0.5 / 0.7 / 1.0
+// SLIC's iterations dominate (≈ 26 µs each for a 32×32 patch, 18 µs of set-up). The plain SLIC
+// variant is the fastest of the three (SLICO +20 %, MSLIC 2-6× slower and it adds superpixels),
+// so it is the one used. A SLIC object is bound to its image at construction, so only the
+// buffers around it are reused. enforceLabelConnectivity is not called: it cost 1.2-1.6 ms a
+// frame and did not change the cue's accuracy (the histogram sums colours per label, connected
+// or not).
 #include "sht_tracker/superpixel_matching.hpp"
 
 #include <algorithm>
