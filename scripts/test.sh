@@ -17,8 +17,8 @@ export ROS_HOME="$build_dir/ros_home" ROS_LOG_DIR="$build_dir/ros_home/log"
 grep -E "tests passed|Failed|\*\*\*" "$build_dir/ctest.log" || true
 # A test that crashed before writing its XML still counts: one failure file per failed ctest.
 mkdir -p "$build_dir/test_results/ctest"
-sed -n '/The following tests FAILED:/,$p' "$build_dir/ctest.log" | grep -oE -- '- [^ ]+' | cut -c3- |
-  while read -r name; do
+{ sed -n '/The following tests FAILED:/,$p' "$build_dir/ctest.log" | grep -oE -- '- [^ ]+' || true; } |
+  cut -c3- | while read -r name; do
     printf '<testsuite name="ctest"><testcase classname="ctest" name="%s"><failure message="ctest reported a failure"/></testcase></testsuite>\n' \
       "$name" >"$build_dir/test_results/ctest/$name.xml"
   done
