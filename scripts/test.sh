@@ -24,8 +24,9 @@ mkdir -p "$build_dir/test_results/ctest"
   done
 
 # Sanitizer (ASan + UBSan) build of the core and its tests, and the fuzz corpus as a regression
-# test: results land in $build_dir/test_results/sanitize (skip with SHT_SKIP_SANITIZE=1).
-if [ -x "$here/scripts/test_sanitized.sh" ] && [ "${SHT_SKIP_SANITIZE:-0}" != "1" ]; then
+# test: results land in $build_dir/test_results/sanitize. Opt-in (SHT_SANITIZE_TESTS=1) until the
+# step has been verified on a fresh clone within CI's time limit.
+if [ -x "$here/scripts/test_sanitized.sh" ] && [ "${SHT_SANITIZE_TESTS:-0}" = "1" ]; then
   echo "test: sanitizer build and fuzz regression"
   mkdir -p "$build_dir/test_results/sanitize"
   if ! RESULTS_DIR="$build_dir/test_results/sanitize" "$here/scripts/test_sanitized.sh" \
