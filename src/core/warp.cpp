@@ -1,5 +1,7 @@
 #include "sht_tracker/warp.hpp"
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
@@ -145,12 +147,19 @@ void samplePatches(const cv::Mat& grey, const std::vector<AffineState>& states, 
   if (n == 0) return;
   cv::Mat local_map;
   cv::Mat& map = map_buffer ? *map_buffer : local_map;
-  buildMap(states, side, &map);
-  // The remap output, (side·n) × side, is laid over the Eigen matrix: patch k occupies rows
-  // [k·side, (k+1)·side), contiguous, which is exactly column k of the column-major matrix.
-  cv::Mat out(side * n, side, CV_32FC1, patches->data());
-  cv::remap(grey, out, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  CV_Assert(out.data == reinterpret_cast<uchar*>(patches->data()));
+  // cv::remap takes images of fewer than SHRT_MAX rows: sample in batches below that.
+  const int per_batch = std::max(1, (SHRT_MAX - 1) / side);
+  for (int start = 0; start < n; start += per_batch) {
+    const int count = std::min(per_batch, n - start);
+    const std::vector<AffineState> batch(states.begin() + start, states.begin() + start + count);
+    buildMap(batch, side, &map);
+    // The remap output, (side·count) × side, is laid over the Eigen matrix: patch k occupies
+    // rows [k·side, (k+1)·side), contiguous, which is exactly column k of the column-major matrix.
+    float* dst = patches->data() + static_cast<size_t>(start) * side * side;
+    cv::Mat out(side * count, side, CV_32FC1, dst);
+    cv::remap(grey, out, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    CV_Assert(out.data == reinterpret_cast<uchar*>(dst));
+  }
 }
 
 void sampleColourPatches(const cv::Mat& bgr, const std::vector<AffineState>& states,
@@ -159,9 +168,17 @@ void sampleColourPatches(const cv::Mat& bgr, const std::vector<AffineState>& sta
     stacked->release();
     return;
   }
+  const int n = static_cast<int>(states.size());
+  stacked->create(patch_size * n, patch_size, bgr.type());
+  const int per_batch = std::max(1, (SHRT_MAX - 1) / patch_size);  // cv::remap's row limit
   cv::Mat map;
-  buildMap(states, patch_size, &map);
-  cv::remap(bgr, *stacked, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  for (int start = 0; start < n; start += per_batch) {
+    const int count = std::min(per_batch, n - start);
+    const std::vector<AffineState> batch(states.begin() + start, states.begin() + start + count);
+    buildMap(batch, patch_size, &map);
+    cv::Mat out = stacked->rowRange(start * patch_size, (start + count) * patch_size);
+    cv::remap(bgr, out, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  }
 }
 
 }  // namespace sht

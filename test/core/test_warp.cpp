@@ -76,3 +76,21 @@ TEST(Warp, SamplesIdentityPatch) {
     for (int j = 0; j < 32; ++j)
       EXPECT_NEAR(patches(i * 32 + j, 1), img.at<float>(4 + i, 8 + j), 1e-5);
 }
+
+TEST(Warp, SamplesMoreRowsThanRemapTakesAtOnce) {
+  // 1100 patches of 32 rows exceed cv::remap's SHRT_MAX row limit: sampled in batches.
+  cv::Mat img(64, 64, CV_32F);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) img.at<float>(y, x) = 0.01f * x + 0.001f * y;
+  const AffineState s = sht::boxToState(cv::Rect2d(8, 4, 32, 32), 32);
+  std::vector<AffineState> states(1100, s);
+  Eigen::MatrixXf patches;
+  sht::samplePatches(img, states, 32, &patches);
+  ASSERT_EQ(patches.cols(), 1100);
+  EXPECT_NEAR(patches(5 * 32 + 7, 1099), img.at<float>(4 + 5, 8 + 7), 1e-5);
+  EXPECT_NEAR(patches(5 * 32 + 7, 0), img.at<float>(4 + 5, 8 + 7), 1e-5);
+  cv::Mat bgr(64, 64, CV_8UC3, cv::Scalar(10, 20, 30)), stacked;
+  sht::sampleColourPatches(bgr, states, 32, &stacked);
+  EXPECT_EQ(stacked.rows, 1100 * 32);
+  EXPECT_EQ(stacked.at<cv::Vec3b>(stacked.rows - 1, 31), cv::Vec3b(10, 20, 30));
+}
