@@ -9,7 +9,8 @@
 #      $RESULTS_DIR/sequence_<name>.xml.
 # Any sanitizer report (memory error, leak, undefined behaviour) stops the process with a
 # non-zero status and fails its test case; a test binary that dies before writing its XML gets a
-# failure case written for it. Exit status 0 only when everything passed.
+# failure case written for it; one that runs over SANITIZE_TIMEOUT seconds (900) is killed and
+# fails (a hang). Exit status 0 only when everything passed.
 # Called by scripts/test.sh; alone: RESULTS_DIR=/tmp/san scripts/test_sanitized.sh
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -17,6 +18,7 @@ build_dir="${SANITIZE_BUILD_DIR:-$here/build-asan}"
 results="${RESULTS_DIR:-$build_dir/test_results/sanitize}"
 sequences="$here/test/data/sequences/Bird2 ${SANITIZE_SEQUENCES:-}"
 jobs="${SANITIZE_JOBS:-2}"
+limit="${SANITIZE_TIMEOUT:-900}"  # seconds per test binary or sequence: a hang fails, not CI
 mkdir -p "$build_dir" "$results"
 start=$(date +%s)
 
@@ -71,7 +73,7 @@ failure = ""
 if len(sys.argv) > 5:
     text = open(sys.argv[5], errors="replace").read()[-6000:]
     first = next((l for l in text.splitlines() if "ERROR" in l or "runtime error" in l
-                  or "invariant failed" in l), "failed")
+                  or "invariant failed" in l or "timed out" in l), "failed")
     failure = '<failure message=%s>%s</failure>' % (quoteattr(first[:300]), escape(text))
 with open(path, "w") as f:
     f.write('<?xml version="1.0" encoding="UTF-8"?>\n<testsuites><testsuite name=%s tests="1" '
@@ -96,8 +98,9 @@ for t in "${tests[@]}"; do
     continue
   fi
   t0=$(date +%s)
-  (cd "$build_dir" && "${cmd[@]}" --gtest_output="xml:$xml") >"$log" 2>&1
+  (cd "$build_dir" && timeout -k 10 "$limit" "${cmd[@]}" --gtest_output="xml:$xml") >"$log" 2>&1
   rc=$?
+  [ "$rc" -ne 124 ] || echo "sanitize: $name timed out after $limit s (a hang?)" >>"$log"
   secs=$(( $(date +%s) - t0 ))
   if [ "$rc" -eq 0 ]; then
     echo "sanitize: $name passed (${secs} s)"
@@ -118,8 +121,10 @@ for dir in $sequences; do
   out="$results/track_$seq_name.txt"
   log="$results/track_$seq_name.log"
   t0=$(date +%s)
-  "$build_dir/bin/sht_track" --sequence "$dir" --output "$out" --quiet >"$log" 2>&1
+  timeout -k 10 "$limit" "$build_dir/bin/sht_track" --sequence "$dir" --output "$out" --quiet \
+    >"$log" 2>&1
   rc=$?
+  [ "$rc" -ne 124 ] || echo "sanitize: sht_track timed out after $limit s (a hang?)" >>"$log"
   secs=$(( $(date +%s) - t0 ))
   want=$(find "$dir/img" -maxdepth 1 \( -name '*.jpg' -o -name '*.png' \) | wc -l)
   got=$( [ -f "$out" ] && wc -l <"$out" || echo 0)
