@@ -54,6 +54,7 @@ add_library(sht_tracker_core
   src/core/saliency.cpp
   src/core/superpixel_matching.cpp
   src/core/refinement.cpp
+  src/core/global_search.cpp
   src/core/tracker.cpp)
 target_include_directories(sht_tracker_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> ${OpenCV_INCLUDE_DIRS})

@@ -58,6 +58,11 @@ class Tracker {
   bool prepareFrame(const cv::Mat& image, std::string* error);
   // Clamps a state to the frame so that a drifting estimate stays a valid warp.
   AffineState clampToFrame(const AffineState& s) const;
+  // Global search and integration mechanism (paper §III-IV, src/core/global_search.cpp): fills
+  // the result's candidates, θ* and search case; moves *centre to the best candidate (case 2)
+  // or sets *skip_local with *best_candidate as the estimate (case 1).
+  void globalSearch(TrackResult* result, AffineState* centre, AffineState* best_candidate,
+                    double* theta_star, bool* skip_local);
   // Local search (paper §V) around `centre`; fills best-histogram for the H_t update.
   AffineState localSearch(const AffineState& centre, TrackResult* result,
                           Eigen::VectorXf* best_histogram);

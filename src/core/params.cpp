@@ -234,6 +234,16 @@ bool Params::set(const std::string& name, const std::string& value, std::string*
         if (error) *error = name + ": '" + value + "' is not a whole number";
         return false;
       }
+      // A whole number beyond the parameter's range (or non-finite) would be clamped by the
+      // int conversion and then reported as a value the user never gave: refuse it here.
+      if (info.type == ParamType::kInt && !(v >= info.min_value && v <= info.max_value)) {
+        if (error) {
+          *error = name + ": '" + value + "' is outside the allowed range [" +
+                   formatValue(info.min_value, info.type) + ", " +
+                   formatValue(info.max_value, info.type) + "]";
+        }
+        return false;
+      }
     }
     info.write(*this, v);
     return true;

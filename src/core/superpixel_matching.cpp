@@ -289,13 +289,16 @@ void SuperpixelMatcher::scoreUnion(const cv::Mat& bgr, const std::vector<AffineS
   double f = side / std::sqrt(std::max(area_sum / count, 1.0));
   const int max_side = kMaxUnionSideFactor * side;
   f = std::min(f, max_side / static_cast<double>(std::max(crop_in.width, crop_in.height)));
-  const cv::Size size(std::max(1, static_cast<int>(std::lround(crop_in.width * f))),
-                      std::max(1, static_cast<int>(std::lround(crop_in.height * f))));
+  const int region = slicRegionSize(side, params.num_superpixels);
+  // At least one SLIC region a side: OpenCV 4.6's SLIC reads outside an image whose side is under
+  // region/2 (found by the fuzzer, docs/RELIABILITY.md bug 2). fx, fy below follow the clamped
+  // size, so a thin crop is stretched, not misplaced.
+  const cv::Size size(std::max(region, static_cast<int>(std::lround(crop_in.width * f))),
+                      std::max(region, static_cast<int>(std::lround(crop_in.height * f))));
   const double fx = size.width / static_cast<double>(crop_in.width);
   const double fy = size.height / static_cast<double>(crop_in.height);
   cv::resize(bgr(crop_in), stack_, size, 0, 0, f < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
   cv::cvtColor(stack_, lab_, cv::COLOR_BGR2Lab);
-  const int region = slicRegionSize(side, params.num_superpixels);
   cv::Ptr<cv::ximgproc::SuperpixelSLIC> slic =
       cv::ximgproc::createSuperpixelSLIC(lab_, cv::ximgproc::SLIC, region, kSlicRuler);
   slic->iterate(std::max(1, params.slic_iterations));

@@ -69,12 +69,13 @@ bool Tracker::setParams(const Params& params, std::string* error) {
 }
 
 bool Tracker::prepareFrame(const cv::Mat& image, std::string* error) {
-  if (image.empty() || image.rows <= 0 || image.cols <= 0) {
-    *error = "empty image";
+  // dims first: a 3-D Mat has rows = cols = -1 and would otherwise read as "empty".
+  if (image.dims > 2) {
+    *error = "image has " + std::to_string(image.dims) + " dimensions, expected 2";
     return false;
   }
-  if (image.dims != 2) {
-    *error = "image has " + std::to_string(image.dims) + " dimensions, expected 2";
+  if (image.empty() || image.rows <= 0 || image.cols <= 0) {
+    *error = "empty image";
     return false;
   }
   if (image.rows < 8 || image.cols < 8 || image.rows > 16384 || image.cols > 16384) {
@@ -87,7 +88,9 @@ bool Tracker::prepareFrame(const cv::Mat& image, std::string* error) {
   const int depth = image.depth();
   const int channels = image.channels();
   if (depth != CV_8U && depth != CV_16U) {
-    *error = "image depth " + std::to_string(depth) + " is not supported (8-bit or 16-bit)";
+    static const char* const kDepthNames[] = {"8U", "8S", "16U", "16S", "32S", "32F", "64F", "16F"};
+    *error = std::string("image depth ") + (depth >= 0 && depth < 8 ? kDepthNames[depth] : "?") +
+             " is not supported (8-bit or 16-bit: 8U or 16U)";
     return false;
   }
   if (channels != 1 && channels != 3 && channels != 4) {
@@ -140,7 +143,10 @@ TrackResult Tracker::init(const cv::Mat& image, const cv::Rect2d& box) {
   if (!(std::isfinite(box.x) && std::isfinite(box.y) && std::isfinite(box.width) &&
         std::isfinite(box.height))) {
     TrackResult r;
-    r.error = "init box has a non-finite value";
+    std::ostringstream os;
+    os << "init box (" << box.x << ", " << box.y << ", " << box.width << ", " << box.height
+       << ") has a non-finite value";
+    r.error = os.str();
     return r;
   }
   if (box.width < 2.0 || box.height < 2.0) {
@@ -162,7 +168,21 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
     return result;
   }
   if (!finiteState(state) || state.scale <= 0.0 || state.aspect <= 0.0) {
-    result.error = "init state has a non-finite or non-positive value";
+    std::ostringstream os;
+    os << "init state is not valid:";
+    const std::pair<const char*, double> fields[] = {
+        {"cx", state.cx},         {"cy", state.cy},         {"rotation", state.rotation},
+        {"scale", state.scale},   {"aspect", state.aspect}, {"skew", state.skew}};
+    for (const auto& f : fields) {
+      const bool positive_field = f.first == std::string("scale") || f.first == std::string("aspect");
+      if (!std::isfinite(f.second)) {
+        os << " " << f.first << " = " << f.second << " must be finite;";
+      } else if (positive_field && f.second <= 0.0) {
+        os << " " << f.first << " = " << f.second << " must be > 0 (non-positive);";
+      }
+    }
+    result.error = os.str();
+    result.error.pop_back();
     return result;
   }
   const cv::Size size = image.size();
@@ -326,57 +346,13 @@ TrackResult Tracker::update(const cv::Mat& image) {
   const Params& p = active_;
   result.timings_ms["l2rls"] = 0.0;
 
-  // ---- global search and integration mechanism (paper §III-IV) ----
+  // ---- global search and integration mechanism (paper §III-IV), src/core/global_search.cpp ----
   AffineState centre = state_;
   bool skip_local = false;
   double theta_star = 0.0;
   AffineState best_candidate = state_;
   if (p.use_global_search) {
-    auto t0 = Clock::now();
-    saliency_.computeFeatures(colour_ ? bgr_ : grey8_, p);
-    const std::vector<cv::Point2d> centres = saliency_.findCandidates(state_, frame_size_, p);
-    for (const cv::Point2d& c : centres) {
-      AffineState s = state_;
-      s.cx = c.x;
-      s.cy = c.y;
-      result.candidates.push_back(clampToFrame(s));
-    }
-    result.timings_ms["saliency"] = msSince(t0);
-    if (!result.candidates.empty()) {
-      t0 = Clock::now();
-      // A region's centroid marks its salient part (a face, say), rarely the box centre: each
-      // candidate is also tried at candidate_samples − 1 positions drawn around it (σx, σy).
-      std::vector<AffineState> tried;
-      std::normal_distribution<double> normal(0.0, 1.0);
-      for (const AffineState& c : result.candidates) {
-        tried.push_back(c);
-        for (int k = 1; k < p.candidate_samples; ++k) {
-          AffineState s = c;
-          s.cx += p.sigma_x * normal(rng_);
-          s.cy += p.sigma_y * normal(rng_);
-          tried.push_back(clampToFrame(s));
-        }
-      }
-      Eigen::MatrixXf patches;
-      samplePatches(grey_, tried, p.template_size, &patches);
-      L2RlsScores scores;
-      model_.evaluate(patches, p, &scores);
-      int best = 0;
-      scores.confidence.maxCoeff(&best);
-      theta_star = scores.confidence(best);
-      best_candidate = tried[static_cast<size_t>(best)];
-      result.timings_ms["saliency"] += msSince(t0);
-    }
-    result.best_candidate_confidence = theta_star;
-    if (theta_star > p.tau_high) {
-      result.search_case = SearchCase::kAcceptCandidate;
-      skip_local = true;
-    } else if (theta_star > p.tau_low) {
-      result.search_case = SearchCase::kLocalAtCandidate;
-      centre = best_candidate;
-    } else {
-      result.search_case = SearchCase::kLocalAtLast;
-    }
+    globalSearch(&result, &centre, &best_candidate, &theta_star, &skip_local);
   }
 
   // ---- local search (paper §V) ----

@@ -2,8 +2,6 @@
 // must come back with a message naming the value and the limit (docs/RELIABILITY.md lists the
 // messages). One test per rejection path; each checks that the call is refused, that the
 // tracker's state is kept, and the parts of the message a user needs to fix the input.
-// Tests named DISABLED_* pin the wording the core still lacks (see docs/RELIABILITY.md,
-// "Rejections"); they are switched on with the core fix.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -84,8 +82,8 @@ TEST_F(Rejections, DepthNamesTheAcceptedDepths) {
   EXPECT_HAS(e, "8-bit or 16-bit");
 }
 
-// Wanted: the depth by name (32F) rather than OpenCV's enum value (5).
-TEST_F(Rejections, DISABLED_DepthNamedByName) {
+// The depth by name (32F) rather than OpenCV's enum value (5).
+TEST_F(Rejections, DepthNamedByName) {
   EXPECT_HAS(refusedFrame(frame(64, 48, CV_32FC3)), "32F");
 }
 
@@ -95,8 +93,8 @@ TEST_F(Rejections, ChannelsNameCountAndAccepted) {
   EXPECT_HAS(e, "1, 3 or 4");
 }
 
-// Wanted: a 3-D matrix (rows = cols = -1) named as such; today it reads "empty image".
-TEST_F(Rejections, DISABLED_ThreeDimensionalMatNamesDimensions) {
+// A 3-D matrix (rows = cols = -1) is named as such, not as "empty image".
+TEST_F(Rejections, ThreeDimensionalMatNamesDimensions) {
   const int sizes[] = {4, 64, 48};
   const cv::Mat cube(3, sizes, CV_8UC1, cv::Scalar(0));
   const std::string e = refusedFrame(cube);
@@ -153,8 +151,8 @@ TEST_F(Rejections, NonFiniteBoxIsRefused) {
   EXPECT_HAS(refusedBox(cv::Rect2d(kNan, 10, 10, 10)), "non-finite");
 }
 
-// Wanted: the box itself in the message, as for the other box checks.
-TEST_F(Rejections, DISABLED_NonFiniteBoxNamesTheBox) {
+// The box itself is in the message, as for the other box checks.
+TEST_F(Rejections, NonFiniteBoxNamesTheBox) {
   EXPECT_HAS(refusedBox(cv::Rect2d(kNan, 10, 10, 10)), "(nan, 10, 10, 10)");
 }
 
@@ -166,8 +164,8 @@ TEST_F(Rejections, NonPositiveStateIsRefused) {
   EXPECT_HAS(r.error, "non-positive");
 }
 
-// Wanted: the offending field and its value ("scale = -1 must be > 0").
-TEST_F(Rejections, DISABLED_NonPositiveStateNamesTheField) {
+// The offending field and its value ("scale = -1 must be > 0").
+TEST_F(Rejections, NonPositiveStateNamesTheField) {
   sht::AffineState s = tracker.state();
   s.scale = -1.0;
   EXPECT_HAS(tracker.init(frame(64, 48), s).error, "scale = -1");
@@ -237,14 +235,20 @@ TEST(RejectionsParams, SetTextErrors) {
   EXPECT_HAS(e, "unknown parameter 'no_such'");
 }
 
-// Wanted: an integer given as 1e999 (or 1e10) is refused naming what was given; today it is
-// stored as -2147483647 (2147483647) and validate() names that number instead.
-TEST(RejectionsParams, DISABLED_HugeIntegerNamesTheGivenText) {
+// An integer given as 1e999 (or 1e10) is refused by set(), naming what was given and the range,
+// and the stored value is kept (it used to be clamped to ±2147483647 and reported as that).
+TEST(RejectionsParams, HugeIntegerNamesTheGivenText) {
   sht::Params p;
   std::string e;
-  const bool accepted = p.set("num_particles", "1e999", &e);
-  const std::string message = accepted ? p.validate().front() : e;
-  EXPECT_HAS(message, "1e999");
+  EXPECT_FALSE(p.set("num_particles", "1e999", &e));
+  EXPECT_HAS(e, "1e999");
+  EXPECT_HAS(e, "[10, 5000]");
+  EXPECT_EQ(p.num_particles, 600);
+  EXPECT_FALSE(p.set("seed", "1e10", &e));
+  EXPECT_HAS(e, "1e10");
+  EXPECT_EQ(p.seed, 1);
+  EXPECT_FALSE(p.set("num_particles", "nan", &e));
+  EXPECT_HAS(e, "nan");
 }
 
 }  // namespace
