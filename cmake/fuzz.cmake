@@ -38,3 +38,6 @@ endif()
 
 # ---- every rejection names the value and the limit ----------------------------------------------
 sht_core_test(test_rejections test/fuzz/test_rejections.cpp)
+
+# ---- fault behaviour on real frames: full occlusion and the target leaving the frame ----------
+sht_core_test(test_occlusion test/reliability/test_occlusion.cpp)
