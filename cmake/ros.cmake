@@ -97,6 +97,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/debug_topics.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
   add_rostest(test/ros/reconfigure_reinit.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
   add_rostest(test/ros/bad_input.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
+  # Node faults (docs/RELIABILITY.md): playback at 5x/10x, unload/reload in a running manager,
+  # dynamic_reconfigure on every frame.
+  add_rostest(test/ros/fast_playback.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
+  add_rostest(test/ros/nodelet_reload.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
+  add_rostest(test/ros/reconfigure_stress.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
   # scripts/test.sh runs the rostest target only: let it run the launch checks first.
   add_dependencies(run_tests_sht_tracker_rostest run_tests_sht_tracker_roslaunch-check)
 endif()
