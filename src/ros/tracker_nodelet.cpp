@@ -130,6 +130,17 @@ class TrackerNodelet : public nodelet::Nodelet {
 };
 
 TrackerNodelet::~TrackerNodelet() {
+  // Close every entry point before the members go. An unload can come while frames arrive: the
+  // callbacks run on the manager's threads and touch mutex_, wake_ and the buffer, which are
+  // destroyed before the subscribers (declaration order). shutdown() removes a subscription's
+  // callbacks from the queue and waits for one in progress, so none runs after it returns
+  // (ThreadSanitizer found enqueue() signalling wake_ while this destructor destroyed it).
+  image_sub_.shutdown();
+  compressed_sub_.shutdown();
+  init_sub_.shutdown();
+  roi_sub_.shutdown();
+  stop_srv_.shutdown();
+  reconfigure_server_.reset();  // its callback locks mutex_ too
   {
     std::lock_guard<std::mutex> lock(mutex_);
     running_ = false;
