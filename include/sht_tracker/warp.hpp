@@ -27,9 +27,18 @@ std::array<cv::Point2d, 4> stateCorners(const AffineState& state, int template_s
 /// Axis-aligned box with the state's centre and its rotation-free size (s·T × s·a·T).
 cv::Rect2d stateBox(const AffineState& state, int template_size);
 
+/// Grey value samplePatches gives a sample outside the image (bilinear: blended with the edge
+/// within one pixel of it). No image has it (grey lies in [0, 1]), so the L2-RLS square
+/// templates always mark such pixels occluded and the δc‖e‖₁ term charges them: a box hanging
+/// out of the frame scores like a partly occluded one. With the border replicated instead, the
+/// smooth streaks were cheap to explain and saliency candidates at a frame corner won the
+/// integration (Girl frame 94: θ* 0.36 > τc on a box three-quarters outside). The model never
+/// learns these values (L2RlsModel replaces negative pixels by its mean).
+constexpr float kOutsideGrey = -0.5f;
+
 /// Bilinear samples of a single-channel CV_32F image at the T×T grid of each state, one column
-/// per state (column-major T·T vector, row by row of the patch). Out-of-image samples replicate
-/// the border. Uses one cv::remap call for the whole batch, written straight into `patches`;
+/// per state (column-major T·T vector, row by row of the patch). Out-of-image samples take
+/// kOutsideGrey. Uses one cv::remap call for the whole batch, written straight into `patches`;
 /// `map_buffer` (optional) keeps the sampling grid's memory from frame to frame.
 void samplePatches(const cv::Mat& grey, const std::vector<AffineState>& states, int template_size,
                    Eigen::MatrixXf* patches, cv::Mat* map_buffer = nullptr);

@@ -14,7 +14,14 @@ void L2RlsModel::init(const Eigen::VectorXf& first_patch, int template_size,
   side_ = template_size;
   dim_ = template_size * template_size;
   blocks_ = (template_size / 2) * (template_size / 2);
-  pca_.reset(first_patch.cast<double>(), 1.0);
+  // Samples outside the image (negative, warp.hpp kOutsideGrey) take the mean of the others.
+  Eigen::VectorXf first = first_patch;
+  const Eigen::ArrayXf inside = (first.array() >= 0.0f).cast<float>();
+  const float fill = inside.sum() > 0.0f ? (first.array() * inside).sum() / inside.sum() : 0.5f;
+  for (int i = 0; i < first.size(); ++i) {
+    if (!(first(i) >= 0.0f)) first(i) = fill;
+  }
+  pca_.reset(first.cast<double>(), 1.0);
   pending_.clear();
   refreshDictionary();
 }
@@ -153,6 +160,10 @@ double L2RlsModel::addTrackedPatch(const Eigen::VectorXf& patch, const Params& p
   const double ratio = s.occlusion_ratio(0);
   if (ratio <= params.occlusion_ratio_skip) {
     Eigen::VectorXf clean = patch;
+    // Samples outside the image (negative, kOutsideGrey) never enter the model.
+    for (int i = 0; i < dim_; ++i) {
+      if (!(clean(i) >= 0.0f)) clean(i) = mean_(i);
+    }
     if (ratio >= params.occlusion_ratio_add) {
       // Partly occluded: the occluded pixels take the mean's value before the update.
       const float tau = static_cast<float>(params.occlusion_threshold);

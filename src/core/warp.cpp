@@ -157,7 +157,8 @@ void samplePatches(const cv::Mat& grey, const std::vector<AffineState>& states, 
     // rows [k·side, (k+1)·side), contiguous, which is exactly column k of the column-major matrix.
     float* dst = patches->data() + static_cast<size_t>(start) * side * side;
     cv::Mat out(side * count, side, CV_32FC1, dst);
-    cv::remap(grey, out, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::remap(grey, out, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+              cv::Scalar(kOutsideGrey));
     CV_Assert(out.data == reinterpret_cast<uchar*>(dst));
   }
 }

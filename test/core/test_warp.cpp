@@ -94,3 +94,18 @@ TEST(Warp, SamplesMoreRowsThanRemapTakesAtOnce) {
   EXPECT_EQ(stacked.rows, 1100 * 32);
   EXPECT_EQ(stacked.at<cv::Vec3b>(stacked.rows - 1, 31), cv::Vec3b(10, 20, 30));
 }
+
+TEST(Warp, OutsideSamplesTakeTheOutsideValue) {
+  // A box whose left half hangs out of the image: those samples are kOutsideGrey, the others
+  // the image (no border replication).
+  cv::Mat img(64, 64, CV_32F, cv::Scalar(0.25f));
+  const AffineState s = sht::boxToState(cv::Rect2d(-16, 8, 32, 32), 32);
+  Eigen::MatrixXf patches;
+  sht::samplePatches(img, {s}, 32, &patches);
+  EXPECT_FLOAT_EQ(patches(5 * 32 + 3, 0), sht::kOutsideGrey);    // x = -13
+  EXPECT_FLOAT_EQ(patches(5 * 32 + 20, 0), 0.25f);              // x = 4
+  int outside = 0;
+  for (int i = 0; i < patches.rows(); ++i) outside += patches(i, 0) < 0.0f;
+  EXPECT_GE(outside, 15 * 32);  // columns x ≤ -1 (the column at x = -0.5 blends)
+  EXPECT_LE(outside, 17 * 32);
+}
