@@ -29,6 +29,14 @@ struct Params {
   /// Weight of the transition prior p(x_t|x_{t−1}) in the MAP of paper eq. (2): particles are
   /// ranked by error/σ_L + w·½Σ((x − x_{t−1})/σ)². 0 ranks by the likelihood alone.
   double motion_prior_weight = 0.15;
+  /// Share of the particles drawn around the last estimate when the global search centres the
+  /// local search on a saliency candidate (case (ii) of §IV); 0 = all around the candidate, as
+  /// the paper. Gap: the paper's thresholds were tuned per sequence; with one set, a wrong
+  /// candidate can pass τc and the local search would never come back.
+  /// 0.5 measured (2 seeds, full SHT with the 16 px / 1 iteration superpixels): 7-sequence mean
+  /// IoU 0.533 -> 0.585, centre error 21.1 -> 14.5 px (Girl 0.47 -> 0.57, Jogging 0.61 -> 0.78);
+  /// 0.3: 0.578.
+  double local_keep_last_share = 0.5;
 
   // ---- L2-RLS observation model (Xiao et al. 2014) ----------------------------------------
   int max_basis = 16;                ///< PCA basis vectors kept
@@ -62,13 +70,21 @@ struct Params {
   bool use_superpixel_matching = true;  ///< false = the paper's NSM ablation
   int num_superpixel_candidates = 70;   ///< Ns
   int num_superpixels = 16;             ///< N_h, SLIC regions wanted per patch
-  int slic_iterations = 5;              ///< SLIC iterations
+  /// SLIC iterations. 1 with 16×16 patches: the superpixel stage 12.6 -> 2.1 ms a frame and a
+  /// cue as good in isolation (superpixel_matching.hpp); full SHT 2 seeds 0.535 (32 px, 5 it.)
+  /// vs 0.517 (16 px, 1 it.), equal within the ±0.03 seed noise.
+  int slic_iterations = 1;
   int superpixel_mode = static_cast<int>(SuperpixelMode::kPerPatch);  ///< see SuperpixelMode
-  int superpixel_patch_size = 32;       ///< side of the warped colour patch SLIC runs on
+  int superpixel_patch_size = 16;       ///< side of the warped colour patch SLIC runs on (see above)
   double histogram_sharpness = 10.0;    ///< k_o of eq. (hisbin)
   double histogram_error_offset = 1.0;  ///< k_h of e_h = 1/(k_h + L_h)
   double template_rate = 0.95;          ///< γ of the H_t update
   double appearance_weight = 0.5;       ///< μ1 (μ2 = 1 − μ1)
+  /// true: the Ns candidates are ranked by the joint likelihood times the transition prior
+  /// (the MAP of eq. (2)), e_v1 being the L2-RLS error alone; false: the prior is folded into
+  /// e_v1 before the range normalisation of eq. (condce). Measured (2 seeds, full SHT): 0.551
+  /// vs 0.533 without local_keep_last_share, 0.561 vs 0.585 with it: left false.
+  bool joint_motion_prior = false;
 
   // ---- linear refinement search (paper §V-B) ----------------------------------------------
   bool use_refinement = true;     ///< false = the paper's NLRS ablation (MAP)
@@ -77,6 +93,16 @@ struct Params {
   double refine_ridge = 1e-6;     ///< added to MᵀM (relative to its trace) against singularity
   int refine_max_iterations = 20; ///< iteration cap
   double refine_tolerance = 1e-6; ///< stop when ‖α(i+1) − α(i)‖∞ is below
+  /// Occlusion-aware refinement: the rows (pixels) of M and D that the square templates mark
+  /// occluded (|e| ≥ τ_occ) in any of the Nl candidates are left out of eq. (refin), whose
+  /// PCA-only dictionary would otherwise fit the occluder. Gap: the paper's D there is the PCA
+  /// template alone, with no occlusion term.
+  bool refine_mask_occlusion = true;
+  /// Accept the refined state x̂ = Σα_i x_i only when its own L2-RLS cost (the MAP cost of the
+  /// particles) is no worse than that of the best candidate x*_1; otherwise keep x*_1. Gap: the
+  /// paper combines patches but outputs a combination of states, whose patch it never checks
+  /// (and notes the refinement "degrades the accuracy" on a minority of frames).
+  bool refine_guard = true;
 
   // ---- reported status ---------------------------------------------------------------------
   double low_confidence_threshold = 0.35;  ///< confidence below: status kLowConfidence

@@ -15,6 +15,14 @@ namespace sht {
 std::vector<AffineState> drawParticles(const AffineState& centre, const Params& params,
                                        std::mt19937_64* rng);
 
+/// Particles of a local search that keeps part of its hypotheses elsewhere: drawParticles
+/// around `centre`, then the last round(share·N) replaced by drawParticles around `other`
+/// (the first of them is `other` itself). share is clamped to [0, 1]. `origin`, when given,
+/// receives for each particle 0 (drawn around centre) or 1 (around other).
+std::vector<AffineState> drawParticlesAround(const AffineState& centre, const AffineState& other,
+                                             double share, const Params& params,
+                                             std::mt19937_64* rng, std::vector<int>* origin);
+
 /// −log of the transition prior N(x; centre, diag(σ²)) up to a constant: ½Σ z² over the six
 /// parameters (log scale and log aspect for s and a); parameters with σ = 0 are left out.
 double transitionCost(const AffineState& state, const AffineState& centre, const Params& params);

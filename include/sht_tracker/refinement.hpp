@@ -40,6 +40,12 @@ struct RefinementResult {
 RefinementResult refineCombination(const Eigen::MatrixXd& m, const Eigen::MatrixXd& d,
                                    const Eigen::VectorXd& alpha0, const Params& params);
 
+/// Rows (pixels) of an occlusion estimate e = B·a (d×Nl, one column per candidate) where no
+/// candidate reaches |e| ≥ tau, in increasing order: the pixels the occlusion-aware refinement
+/// keeps (Params::refine_mask_occlusion). Returns an empty list (meaning: keep every row) when
+/// fewer than `min_rows` would remain or tau is not positive and finite.
+std::vector<int> unoccludedRows(const Eigen::MatrixXf& occlusion, double tau, int min_rows);
+
 /// x̂ = Σ α_i x_i in state space. α is renormalised to sum 1 (uniform if it cannot be); rotation
 /// and skew are averaged as offsets from the first state's, wrapped to (−π, π], so states either
 /// side of ±π average correctly (the combination is otherwise linear: fine for the small spreads

@@ -63,9 +63,12 @@ class Tracker {
   // or sets *skip_local with *best_candidate as the estimate (case 1).
   void globalSearch(TrackResult* result, AffineState* centre, AffineState* best_candidate,
                     double* theta_star, bool* skip_local);
-  // Local search (paper §V) around `centre`; fills best-histogram for the H_t update.
+  // Local search (paper §V) around `centre`; fills best-histogram for the H_t update. With
+  // `also_around` (not null), the share local_keep_last_share of the particles is drawn around
+  // that state instead (the last estimate, when the search is centred on a saliency candidate).
   AffineState localSearch(const AffineState& centre, TrackResult* result,
-                          Eigen::VectorXf* best_histogram);
+                          Eigen::VectorXf* best_histogram,
+                          const AffineState* also_around = nullptr);
   void fillResult(const AffineState& estimate, TrackResult* result) const;
 
   Params active_;

@@ -67,6 +67,8 @@ std::vector<ParamInfo> buildTable() {
           "seed of the particle generator"),
       row("motion_prior_weight", &P::motion_prior_weight, 0.0, 100.0, "particle_filter", false,
           "weight of the transition prior in the MAP ranking of the particles"),
+      row("local_keep_last_share", &P::local_keep_last_share, 0.0, 1.0, "particle_filter", false,
+          "share of the particles kept around the last estimate when searching at a candidate"),
 
       row("max_basis", &P::max_basis, 1, 64, "l2rls", true, "PCA basis vectors kept"),
       row("update_interval", &P::update_interval, 1, 100, "l2rls", false,
@@ -132,6 +134,8 @@ std::vector<ParamInfo> buildTable() {
           "gamma of the HSV template update"),
       row("appearance_weight", &P::appearance_weight, 0.0, 1.0, "superpixel", false,
           "mu1, weight of the L2-RLS error in the joint likelihood (mu2 = 1 - mu1)"),
+      row("joint_motion_prior", &P::joint_motion_prior, 0, 1, "superpixel", false,
+          "rank the Ns candidates by joint likelihood times transition prior"),
 
       row("use_refinement", &P::use_refinement, 0, 1, "refinement", false,
           "linear refinement search (false = NLRS ablation, MAP)"),
@@ -145,6 +149,10 @@ std::vector<ParamInfo> buildTable() {
           "iteration cap of the alternating solver"),
       row("refine_tolerance", &P::refine_tolerance, 0.0, 1.0, "refinement", false,
           "convergence tolerance on alpha"),
+      row("refine_mask_occlusion", &P::refine_mask_occlusion, 0, 1, "refinement", false,
+          "leave the pixels the square templates mark occluded out of the refinement"),
+      row("refine_guard", &P::refine_guard, 0, 1, "refinement", false,
+          "keep the best particle when the refined state's L2-RLS cost is worse"),
 
       row("low_confidence_threshold", &P::low_confidence_threshold, 0.0, 1.0, "status", false,
           "confidence below which the status is low confidence"),

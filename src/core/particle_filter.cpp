@@ -1,5 +1,6 @@
 #include "sht_tracker/particle_filter.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sht {
@@ -16,6 +17,23 @@ std::vector<AffineState> drawParticles(const AffineState& centre, const Params& 
     p.scale *= std::exp(params.sigma_scale * normal(*rng));
     p.aspect *= std::exp(params.sigma_aspect * normal(*rng));
     p.skew += params.sigma_skew * normal(*rng);
+  }
+  return particles;
+}
+
+std::vector<AffineState> drawParticlesAround(const AffineState& centre, const AffineState& other,
+                                             double share, const Params& params,
+                                             std::mt19937_64* rng, std::vector<int>* origin) {
+  std::vector<AffineState> particles = drawParticles(centre, params, rng);
+  const double s = std::isfinite(share) ? std::min(std::max(share, 0.0), 1.0) : 0.0;
+  const size_t keep = static_cast<size_t>(std::lround(s * static_cast<double>(particles.size())));
+  const size_t first = particles.size() - keep;
+  if (origin) origin->assign(particles.size(), 0);
+  if (keep == 0) return particles;
+  const std::vector<AffineState> around = drawParticles(other, params, rng);
+  for (size_t i = first; i < particles.size(); ++i) {
+    particles[i] = around[i - first];
+    if (origin) (*origin)[i] = 1;
   }
   return particles;
 }

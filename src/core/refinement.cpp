@@ -137,6 +137,20 @@ RefinementResult refineCombination(const Eigen::MatrixXd& m, const Eigen::Matrix
   return result;
 }
 
+std::vector<int> unoccludedRows(const Eigen::MatrixXf& occlusion, double tau, int min_rows) {
+  std::vector<int> rows;
+  if (!(tau > 0.0) || !std::isfinite(tau) || occlusion.cols() == 0) return rows;
+  const float t = static_cast<float>(tau);
+  for (int r = 0; r < occlusion.rows(); ++r) {
+    // NaN compares false: a row with a non-finite estimate is dropped like an occluded one.
+    bool clear = true;
+    for (int c = 0; c < occlusion.cols() && clear; ++c) clear = std::fabs(occlusion(r, c)) < t;
+    if (clear) rows.push_back(r);
+  }
+  if (static_cast<int>(rows.size()) < min_rows) rows.clear();
+  return rows;
+}
+
 AffineState combineStates(const std::vector<AffineState>& states, const Eigen::VectorXd& alpha) {
   if (states.empty()) return AffineState();
   const int n = static_cast<int>(states.size());

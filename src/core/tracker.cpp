@@ -243,10 +243,26 @@ void Tracker::stop() {
 }
 
 AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
-                                 Eigen::VectorXf* best_histogram) {
+                                 Eigen::VectorXf* best_histogram,
+                                 const AffineState* also_around) {
   const Params& p = active_;
   auto t0 = Clock::now();
-  std::vector<AffineState> particles = drawParticles(centre, p, &rng_);
+  // Case (ii) of §IV moves the search to a saliency candidate whose θ* passed τc; with one
+  // threshold set for every sequence θ* > τc also happens on a wrong region (Girl: a box at
+  // the frame corner), and the paper's local search would then never return. The share
+  // local_keep_last_share of the particles stays around the last estimate, so the candidate
+  // wins only if its particles score better. Each particle's transition prior is taken from
+  // the centre it was drawn around.
+  std::vector<int> origin;
+  std::vector<AffineState> particles =
+      also_around ? drawParticlesAround(centre, *also_around, p.local_keep_last_share, p, &rng_,
+                                        &origin)
+                  : drawParticles(centre, p, &rng_);
+  origin.resize(particles.size(), 0);
+  std::vector<const AffineState*> drawn_around(particles.size(), &centre);
+  for (size_t i = 0; i < particles.size(); ++i) {
+    if (origin[i] == 1) drawn_around[i] = also_around;
+  }
   for (AffineState& s : particles) s = clampToFrame(s);
   Eigen::MatrixXf& patches = patches_;
   samplePatches(grey_, particles, p.template_size, &patches, &map_buffer_);
@@ -257,7 +273,7 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
   for (size_t i = 0; i < particles.size(); ++i) {
     cost(static_cast<int>(i)) = static_cast<float>(
         scores.error(static_cast<int>(i)) / p.likelihood_scale +
-        p.motion_prior_weight * transitionCost(particles[i], centre, p));
+        p.motion_prior_weight * transitionCost(particles[i], *drawn_around[i], p));
   }
   result->timings_ms["l2rls"] += msSince(t0);
 
@@ -269,14 +285,26 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
     order = smallestIndices(cost, p.num_superpixel_candidates);
     std::vector<AffineState> chosen;
     Eigen::VectorXf e1(static_cast<int>(order.size()));
+    Eigen::VectorXf prior(static_cast<int>(order.size()));
     for (size_t i = 0; i < order.size(); ++i) {
-      chosen.push_back(particles[static_cast<size_t>(order[i])]);
-      e1(static_cast<int>(i)) = cost(order[i]);
+      const AffineState& s = particles[static_cast<size_t>(order[i])];
+      chosen.push_back(s);
+      prior(static_cast<int>(i)) =
+          static_cast<float>(p.motion_prior_weight * transitionCost(s, *drawn_around[order[i]], p));
+      // e_v1: the L2-RLS error alone when the prior multiplies the joint likelihood below.
+      e1(static_cast<int>(i)) = p.joint_motion_prior ? cost(order[i]) - prior(static_cast<int>(i))
+                                                     : cost(order[i]);
     }
     Eigen::MatrixXf histograms;
     Eigen::VectorXf e2;
     matcher_.score(bgr_, chosen, p, &histograms, &e2);
-    const Eigen::VectorXf joint = jointLikelihood(e1, e2, p.appearance_weight);
+    Eigen::VectorXf joint = jointLikelihood(e1, e2, p.appearance_weight);
+    if (p.joint_motion_prior) {
+      // MAP of eq. (2) with the joint likelihood of eq. (condce): p(y|x)·p(x|x_{t−1}). Inside
+      // e_v1 the prior would be range-normalised with it and lose its scale; the colour cue,
+      // which ranks near-by candidates only weakly, then pulls the estimate away step by step.
+      joint = (joint.array() * (-prior.array()).exp()).matrix();
+    }
     // Sort the chosen by decreasing joint likelihood.
     const std::vector<int> by_joint = smallestIndices(-joint, static_cast<int>(order.size()));
     std::vector<int> reordered;
@@ -300,19 +328,55 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
   AffineState estimate = particles[static_cast<size_t>(order[0])];
   if (p.use_refinement && model_.basis().cols() > 0 && p.num_refine > 1 && order.size() > 1) {
     t0 = Clock::now();
-    const int nl = std::min<int>(p.num_refine, static_cast<int>(order.size()));
-    Eigen::MatrixXd m(patches.rows(), nl);
+    // The Nl best drawn around the same centre as the best: a combination of states from the
+    // two clouds of drawParticlesAround would land between them, on neither.
+    std::vector<int> pick;  // positions in `order`
+    for (size_t i = 0; i < order.size() && static_cast<int>(pick.size()) < p.num_refine; ++i) {
+      if (drawn_around[order[i]] == drawn_around[order[0]]) pick.push_back(static_cast<int>(i));
+    }
+    const int nl = static_cast<int>(pick.size());
+    Eigen::MatrixXf cand(patches.rows(), nl);
     std::vector<AffineState> states;
     Eigen::VectorXd alpha0(nl);
     for (int i = 0; i < nl; ++i) {
-      m.col(i) = (patches.col(order[static_cast<size_t>(i)]) - model_.mean()).cast<double>();
-      states.push_back(particles[static_cast<size_t>(order[static_cast<size_t>(i)])]);
-      alpha0(i) = std::max(1e-12, static_cast<double>(likelihood(i)));
+      const int o = order[static_cast<size_t>(pick[static_cast<size_t>(i)])];
+      cand.col(i) = patches.col(o);
+      states.push_back(particles[static_cast<size_t>(o)]);
+      alpha0(i) = std::max(1e-12, static_cast<double>(likelihood(pick[static_cast<size_t>(i)])));
     }
-    const RefinementResult refined =
-        refineCombination(m, model_.basis().cast<double>(), alpha0, p);
+    // Rows (pixels) kept in eq. (refin): all (rows empty), or with refine_mask_occlusion those
+    // that no candidate's square templates mark occluded (|e| ≥ τ_occ); all again if fewer than
+    // a quarter would remain (the fit would rest on too few pixels).
+    std::vector<int> rows;
+    if (p.refine_mask_occlusion) {
+      L2RlsScores cs;
+      Eigen::MatrixXf occ;
+      model_.evaluate(cand, p, &cs, &occ);
+      rows = unoccludedRows(occ, p.occlusion_threshold, static_cast<int>(cand.rows()) / 4);
+    }
+    const int d = rows.empty() ? static_cast<int>(cand.rows()) : static_cast<int>(rows.size());
+    Eigen::MatrixXd m(d, nl);
+    Eigen::MatrixXd dict(d, model_.basis().cols());
+    for (int r = 0; r < d; ++r) {
+      const int src = rows.empty() ? r : rows[static_cast<size_t>(r)];
+      for (int i = 0; i < nl; ++i) m(r, i) = cand(src, i) - model_.mean()(src);
+      dict.row(r) = model_.basis().row(src).cast<double>();
+    }
+    const RefinementResult refined = refineCombination(m, dict, alpha0, p);
     if (refined.alpha.allFinite() && refined.alpha.sum() > 0.5) {
-      estimate = combineStates(states, refined.alpha);
+      const AffineState combined = clampToFrame(combineStates(states, refined.alpha));
+      bool accept = true;
+      if (p.refine_guard) {
+        // The combined state's own patch, scored by the same MAP cost as the particles.
+        Eigen::MatrixXf patch;
+        samplePatches(grey_, {combined}, p.template_size, &patch);
+        L2RlsScores s;
+        model_.evaluate(patch, p, &s);
+        const double c = s.error(0) / p.likelihood_scale +
+                         p.motion_prior_weight * transitionCost(combined, *drawn_around[order[0]], p);
+        accept = c <= cost(order[0]);
+      }
+      if (accept) estimate = combined;
     }
     result->timings_ms["refinement"] += msSince(t0);
   }
@@ -358,7 +422,10 @@ TrackResult Tracker::update(const cv::Mat& image) {
   // ---- local search (paper §V) ----
   Eigen::VectorXf best_histogram;
   AffineState estimate =
-      skip_local ? best_candidate : localSearch(centre, &result, &best_histogram);
+      skip_local ? best_candidate
+                 : localSearch(centre, &result, &best_histogram,
+                               result.search_case == SearchCase::kLocalAtCandidate ? &state_
+                                                                                   : nullptr);
   estimate = clampToFrame(estimate);
 
   // ---- confidence of the estimate and status ----

@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include <Eigen/SVD>
@@ -6,6 +8,7 @@
 #include "sht_tracker/incremental_pca.hpp"
 #include "sht_tracker/l2rls.hpp"
 #include "sht_tracker/particle_filter.hpp"
+#include "sht_tracker/warp.hpp"
 
 namespace {
 
@@ -136,4 +139,64 @@ TEST(ParticleFilter, SameSeedSameParticles) {
     differs = differs || pa[i].cx != po[i].cx;
   }
   EXPECT_TRUE(differs);
+}
+
+TEST_F(L2RlsTest, OutOfFrameSamplesScoreAsOccludedAndAreNeverLearnt) {
+  // The target with a quarter of its samples out of the frame (kOutsideGrey).
+  Eigen::VectorXf y = target;
+  for (int i = 0; i < 32; ++i)
+    for (int j = 0; j < 8; ++j) y(i * 32 + j) = sht::kOutsideGrey;
+  sht::L2RlsScores clean, outside;
+  model.evaluate(target, params, &clean);
+  model.evaluate(y, params, &outside);
+  EXPECT_NEAR(outside.occlusion_ratio(0), 0.25, 0.01);  // every outside pixel marked occluded
+  EXPECT_LT(outside.confidence(0), 0.5f * clean.confidence(0));
+  // Learnt (ratio between add and skip): the outside pixels take the mean, never -0.5.
+  for (int k = 0; k < 2 * params.update_interval; ++k) model.addTrackedPatch(y, params);
+  EXPECT_GE(model.mean().minCoeff(), 0.0f);
+  // A first patch with outside samples: they start the mean at the others' average.
+  sht::L2RlsModel fresh;
+  Eigen::VectorXf first = Eigen::VectorXf::Constant(1024, 0.4f);
+  first.head(100).setConstant(sht::kOutsideGrey);
+  fresh.init(first, 32, params);
+  EXPECT_NEAR(fresh.mean().minCoeff(), 0.4f, 1e-6);
+}
+
+TEST(ParticleFilter, DrawAroundKeepsTheShareAroundTheOtherCentre) {
+  sht::Params p;
+  sht::AffineState c, o;
+  c.cx = 50;
+  c.cy = 60;
+  o.cx = 300;
+  o.cy = 200;
+  o.scale = 1.5;
+  std::mt19937_64 rng(7), plain_rng(7);
+  std::vector<int> origin;
+  const auto parts = sht::drawParticlesAround(c, o, 0.5, p, &rng, &origin);
+  ASSERT_EQ(parts.size(), 600u);
+  ASSERT_EQ(origin.size(), 600u);
+  // The first half is exactly drawParticles around c (same generator state), the rest around o,
+  // starting with o itself.
+  const auto plain = sht::drawParticles(c, p, &plain_rng);
+  for (size_t i = 0; i < 300; ++i) {
+    EXPECT_EQ(origin[i], 0);
+    EXPECT_EQ(parts[i].cx, plain[i].cx);
+  }
+  EXPECT_EQ(parts[300].cx, o.cx);
+  EXPECT_EQ(parts[300].scale, o.scale);
+  for (size_t i = 300; i < 600; ++i) {
+    EXPECT_EQ(origin[i], 1);
+    EXPECT_LT(std::abs(parts[i].cx - o.cx), 6 * p.sigma_x);  // drawn around o, not c
+  }
+  // Share 0: identical to drawParticles, generator included; NaN counts as 0.
+  std::mt19937_64 r0(9), r1(9);
+  const auto none = sht::drawParticlesAround(c, o, std::nan(""), p, &r0, &origin);
+  const auto ref = sht::drawParticles(c, p, &r1);
+  EXPECT_EQ(none.back().cx, ref.back().cx);
+  EXPECT_EQ(r0(), r1());
+  EXPECT_EQ(std::count(origin.begin(), origin.end(), 1), 0);
+  // Share 1: all around o.
+  const auto all = sht::drawParticlesAround(c, o, 1.0, p, &r0, &origin);
+  EXPECT_EQ(all[0].cx, o.cx);
+  EXPECT_EQ(std::count(origin.begin(), origin.end(), 1), 600);
 }

@@ -2,6 +2,7 @@
 // clipping, fallbacks, and the state combination.
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -281,4 +282,49 @@ TEST(CombineStates, BadInputDoesNotCrash) {
   Eigen::VectorXd nan_w(2);
   nan_w << std::nan(""), 1.0;
   EXPECT_NEAR(sht::combineStates({a, b}, nan_w).cx, 6.0, 1e-12);  // uniform
+}
+
+TEST(UnoccludedRows, DropsEveryRowAnyCandidateMarksOccluded) {
+  Eigen::MatrixXf e = Eigen::MatrixXf::Zero(10, 3);
+  e(2, 0) = 0.2f;    // occluded in candidate 0
+  e(5, 2) = -0.3f;   // occluded (negative e) in candidate 2
+  e(7, 1) = 0.149f;  // just below τ: kept
+  e(8, 1) = 0.15f;   // at τ: occluded (|e| ≥ τ_occ, as in the L2-RLS occlusion ratio)
+  const std::vector<int> rows = sht::unoccludedRows(e, 0.15, 1);
+  EXPECT_EQ(rows, (std::vector<int>{0, 1, 3, 4, 6, 7, 9}));
+  // Fewer than min_rows left: empty, meaning "use every row".
+  EXPECT_TRUE(sht::unoccludedRows(e, 0.15, 8).empty());
+  EXPECT_TRUE(sht::unoccludedRows(e, 0.0, 1).empty());
+  EXPECT_TRUE(sht::unoccludedRows(e, std::nan(""), 1).empty());
+  e(0, 0) = std::nanf("");
+  EXPECT_EQ(sht::unoccludedRows(e, 0.15, 1).front(), 1);  // a non-finite row is dropped
+}
+
+// The occlusion-aware refinement (refine_mask_occlusion): an occluder over part of the patch
+// that the PCA dictionary alone cannot explain makes the plain solve prefer a wrong candidate;
+// leaving those rows out restores the candidate the dictionary explains.
+TEST(UnoccludedRows, MaskedRefinementIgnoresTheOccluder) {
+  std::mt19937 rng(21);
+  const int d = 256;
+  const Eigen::MatrixXd dict = orthonormalBasis(d, 6, &rng);
+  Eigen::MatrixXd m(d, 2);
+  m.col(0) = dict * randomMatrix(6, 1, &rng);                 // the target, in span(D) ...
+  m.col(1) = m.col(0) + 0.5 * randomMatrix(d, 1, &rng);       // a worse candidate, off it
+  m.block(0, 0, 64, 1) = 3.0 * randomMatrix(64, 1, &rng);     // ... but its first 64 pixels occluded
+  m.block(0, 1, 64, 1) = dict.topRows(64) * randomMatrix(6, 1, &rng);  // there cand. 1 fits D
+  sht::Params p;
+  p.refine_max_iterations = 1000;
+  const sht::RefinementResult plain = sht::refineCombination(m, dict, Eigen::VectorXd::Ones(2), p);
+  EXPECT_GT(plain.alpha(1), plain.alpha(0));  // the occluder dominates the plain fit
+  Eigen::MatrixXf occ = Eigen::MatrixXf::Zero(d, 2);
+  occ.topRows(64).setConstant(0.5f);  // the square templates mark the block occluded
+  const std::vector<int> rows = sht::unoccludedRows(occ, 0.15, d / 4);
+  ASSERT_EQ(rows.size(), static_cast<size_t>(d - 64));
+  Eigen::MatrixXd mm(rows.size(), 2), dd(rows.size(), dict.cols());
+  for (size_t r = 0; r < rows.size(); ++r) {
+    mm.row(static_cast<int>(r)) = m.row(rows[r]);
+    dd.row(static_cast<int>(r)) = dict.row(rows[r]);
+  }
+  const sht::RefinementResult masked = sht::refineCombination(mm, dd, Eigen::VectorXd::Ones(2), p);
+  EXPECT_GT(masked.alpha(0), 0.8);
 }

@@ -266,6 +266,13 @@ TEST(Superpixels, PerPatchAndUnionAgreeRoughly) {
   sht::Params per, uni;
   per.superpixel_mode = static_cast<int>(sht::SuperpixelMode::kPerPatch);
   uni.superpixel_mode = static_cast<int>(sht::SuperpixelMode::kUnion);
+  // The bounds below were set at 32 px patches and 5 SLIC iterations (the defaults until the
+  // 16 px / 1 iteration ones); at 16 px / 1 iteration the two modes agree less closely
+  // (mean cosine 0.960, two candidates at 0.88-0.90), so the comparison keeps its settings.
+  for (sht::Params* q : {&per, &uni}) {
+    q->superpixel_patch_size = 32;
+    q->slic_iterations = 5;
+  }
   const sht::AffineState target = sht::boxToState(cv::Rect2d(140, 90, 40, 60), 32);
   std::vector<sht::AffineState> candidates;
   std::mt19937 rng(4);
