@@ -54,6 +54,18 @@ struct Params {
   /// Patches scored per candidate (1 = the centroid only, as the paper). 16 measured: seven-
   /// sequence mean IoU 0.553 -> 0.584 (L2-RLS + global search), DragonBaby 0.40 -> 0.54.
   int candidate_samples = 16;
+  /// The last estimate competes with the saliency candidates (scored the same way, with its
+  /// candidate_samples): a candidate moves the search (cases 1 and 2) only when its θ* beats
+  /// the last estimate's by last_margin; otherwise the local search stays at the last estimate.
+  bool last_competes = false;
+  /// Case 2 with a candidate farther than dual_min_distance box widths from the last estimate:
+  /// local search around both, the more confident estimate wins (see global_search.cpp).
+  bool dual_local_search = false;
+  double dual_min_distance = 0.5;
+  double last_margin = 0.0;
+  /// The w_S re-learning gate τcw compares the best of candidates and last estimate (true) or
+  /// the candidates' θ* alone (false, the paper).
+  bool learn_gate_includes_last = false;
   double tau_low = 0.3;              ///< τc: below, local search around the last estimate
   double tau_high = 0.6;             ///< τ̄c: above, accept the candidate and skip local search
   double tau_weight = 0.45;          ///< τcw: above, re-learn w_S (τc < τcw < τ̄c)

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <chrono>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -17,6 +18,18 @@ namespace sht {
 enum class MapNormalisation : int {
   kZScore = 0,  ///< zero mean, unit variance (default; a constant map becomes all zero)
   kMinMax = 1,  ///< [0, 1] (a constant map becomes all zero)
+};
+
+/// Wall-clock time (ms, steady_clock) of each step of the last computeFeatures and
+/// findCandidates, for profiling the global search budget.
+struct SaliencyTimings {
+  double resize = 0.0;     ///< frame → side², colour conversion
+  double pyramid = 0.0;    ///< steerable pyramid: forward DFT, masks, inverse DFTs
+  double band_maps = 0.0;  ///< |band|, blur, resize back
+  double colour = 0.0;     ///< F_R, F_G, F_B, F_Y, F_I, F_SK
+  double normalise = 0.0;  ///< normalisation of the 19 maps
+  double weighted = 0.0;   ///< S' = F w_S and the distance prior
+  double regions = 0.0;    ///< binarisation and connected regions
 };
 
 /// Saliency-guided global search. Map columns of features(), in order (paper F_FM):
@@ -87,13 +100,20 @@ class SaliencySearch {
   /// last findCandidates.
   const cv::Mat& saliencyMap() const { return saliency_map_; }
   const cv::Mat& binaryMap() const { return binary_map_; }
+  /// Step timings of the last computeFeatures / findCandidates.
+  const SaliencyTimings& timings() const { return timings_; }
 
  private:
   void prepare(int side);
   void computeColourMaps(const cv::Mat& small, bool colour);
-  void computeSubbandMaps(const cv::Mat& grey);
+  void computeSubbandMaps();
   void normaliseMaps();
   static void fillDistancePrior(cv::Mat* prior, cv::Point2d centre, double delta_s);
+  // S^c around `centre` (map coordinates) into *saliency, its binarisation into *binary and
+  // the 8-connected regions into labels_/stats_/centroids_; returns the label count (0: empty
+  // map). `t` (optional) receives the weighted-map lap time.
+  int labelRegions(cv::Point2d centre, const Params& params, cv::Mat* saliency, cv::Mat* binary,
+                   std::chrono::steady_clock::time_point* t);
 
   int side_ = 0;
   MapNormalisation normalisation_ = MapNormalisation::kZScore;
@@ -103,6 +123,7 @@ class SaliencySearch {
   bool has_weights_ = false;
   cv::Mat saliency_map_;
   cv::Mat binary_map_;
+  SaliencyTimings timings_;
   // Per-frame workspaces, reused so that a steady stream of frames does not allocate.
   cv::Mat small_, small_bgr_, grey8_, grey_;
   std::vector<cv::Mat> bands_;

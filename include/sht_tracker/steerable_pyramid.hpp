@@ -54,6 +54,10 @@ class SteerablePyramid {
   /// Grid size of band `band` (the image size for the high-pass residual and scale 0).
   cv::Size bandSize(int band) const;
 
+  /// Frequency mask of band `band` (CV_32FC2, dft layout of bandSize(band), 1/N of the
+  /// inverse transform included): the band is real(idft(crop(dft(image)) ⊙ mask)). For tests.
+  const cv::Mat& mask(int band) const { return masks_.at(static_cast<size_t>(band)); }
+
   int scales() const { return scales_; }
   int orientations() const { return orientations_; }
   cv::Size size() const { return size_; }
@@ -65,9 +69,8 @@ class SteerablePyramid {
   std::vector<cv::Size> level_sizes_;    // grid of each scale (level 0: the image size)
   std::vector<int> band_level_;          // grid level each band is computed on
   std::vector<cv::Mat> masks_;           // one complex CV_32FC2 mask per band, dft layout, ×1/N
-  std::vector<cv::Mat> real_masks_;      // level-0 bands: the real CV_32F part of the mask ...
-  std::vector<cv::Vec2f> mask_factors_;  // ... and the constant complex factor (−i)^order
-  cv::Mat spectrum_;                     // workspace: dft of the image
+  std::vector<cv::Mat> ccs_masks_;       // level-0 bands: the mask in CCS layout (CV_32FC1)
+  cv::Mat spectrum_;                     // workspace: real (CCS) dft of the image
   std::vector<cv::Mat> cropped_;         // workspace: cropped spectrum of each level ≥ 1
   std::vector<cv::Mat> products_;        // workspace per level: spectrum ⊙ mask
 };

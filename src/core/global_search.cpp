@@ -1,6 +1,8 @@
 // The global search and the integration mechanism of Tracker::update (paper §III-IV), kept in a
 // file of its own: the saliency candidates, their L2-RLS confidence θ*, and the three cases.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <random>
 
 #include "sht_tracker/tracker.hpp"
@@ -30,13 +32,20 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
     result->candidates.push_back(clampToFrame(s));
   }
   result->timings_ms["saliency"] = msSince(t0);
+  // Breakdown (the runner reports "saliency", their sum with the candidate scoring).
+  const SaliencyTimings& st = saliency_.timings();
+  result->timings_ms["saliency_pyramid"] = st.pyramid;
+  result->timings_ms["saliency_maps"] = st.resize + st.band_maps + st.colour + st.normalise;
+  result->timings_ms["saliency_regions"] = st.weighted + st.regions;
+  result->timings_ms["saliency_scoring"] = 0.0;
+  double theta_last = -1.0;  // confidence of the last estimate's group (last_competes)
   if (!result->candidates.empty()) {
     t0 = Clock::now();
     // A region's centroid marks its salient part (a face, say), rarely the box centre: each
     // candidate is also tried at candidate_samples − 1 positions drawn around it (σx, σy).
     std::vector<AffineState> tried;
     std::normal_distribution<double> normal(0.0, 1.0);
-    for (const AffineState& c : result->candidates) {
+    auto addGroup = [&](const AffineState& c) {
       tried.push_back(c);
       for (int k = 1; k < p.candidate_samples; ++k) {
         AffineState s = c;
@@ -44,25 +53,69 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
         s.cy += p.sigma_y * normal(rng_);
         tried.push_back(clampToFrame(s));
       }
-    }
-    Eigen::MatrixXf patches;
-    samplePatches(grey_, tried, p.template_size, &patches);
+    };
+    for (const AffineState& c : result->candidates) addGroup(c);
+    const int num_candidate_patches = static_cast<int>(tried.size());
+    // Gap in the paper: θ* is compared with absolute thresholds only, so a mediocre candidate
+    // on a distractor (θ* just above τc) moves the local search away from a target that is
+    // still where it was. With last_competes the last estimate is scored like a candidate
+    // (same number of samples, so the max over samples favours neither) and the search moves
+    // only when a saliency candidate beats it.
+    if (p.last_competes) addGroup(state_);
+    // The local search's workspaces (it runs after, and refills them): no per-frame allocation.
+    Eigen::MatrixXf& patches = patches_;
+    samplePatches(grey_, tried, p.template_size, &patches, &map_buffer_);
     L2RlsScores scores;
     model_.evaluate(patches, p, &scores);
     int best = 0;
-    scores.confidence.maxCoeff(&best);
+    scores.confidence.head(num_candidate_patches).maxCoeff(&best);
     *theta_star = scores.confidence(best);  // θ* of the integration mechanism
     *best_candidate = tried[static_cast<size_t>(best)];
-    result->timings_ms["saliency"] += msSince(t0);
+    if (p.last_competes) {
+      theta_last =
+          scores.confidence.tail(static_cast<int>(tried.size()) - num_candidate_patches).maxCoeff();
+    }
+    const double scoring = msSince(t0);
+    result->timings_ms["saliency_scoring"] = scoring;
+    result->timings_ms["saliency"] += scoring;
   }
   result->best_candidate_confidence = *theta_star;
-  // The three cases, τc < τcw < τ̄c (paper §IV).
-  if (*theta_star > p.tau_high) {
+  // The three cases, τc < τcw < τ̄c (paper §IV); with last_competes, cases 1 and 2 need the
+  // candidate to beat the last estimate.
+  const bool beats_last = !p.last_competes || *theta_star > theta_last + p.last_margin;
+  const double gate = *theta_star;
+  if (p.learn_gate_includes_last) *theta_star = std::max(*theta_star, theta_last);
+  if (!beats_last) {
+    result->search_case = SearchCase::kLocalAtLast;
+  } else if (gate > p.tau_high) {
     result->search_case = SearchCase::kAcceptCandidate;
     *skip_local = true;
-  } else if (*theta_star > p.tau_low) {
+  } else if (gate > p.tau_low) {
     result->search_case = SearchCase::kLocalAtCandidate;
     *centre = *best_candidate;
+    // Gap in the paper: case 2 trusts a middling θ* enough to move the whole local search to
+    // the candidate, which loses a target that is still where it was whenever a distractor
+    // scores in (τc, τ̄c). With dual_local_search, a candidate farther than
+    // dual_min_distance·(box width) from the last estimate gets a local search of its own AND
+    // the last estimate gets one; the estimate with the higher L2-RLS confidence wins (the
+    // local search in Tracker::update is then skipped). Near candidates move the search as in
+    // the paper (both searches would cover the same ground).
+    const double box_width = state_.scale * p.template_size;
+    const double distance = std::hypot(best_candidate->cx - state_.cx, best_candidate->cy - state_.cy);
+    if (p.dual_local_search && distance > p.dual_min_distance * box_width) {
+      Eigen::VectorXf histogram;
+      const AffineState at_candidate = clampToFrame(localSearch(*best_candidate, result, &histogram));
+      const AffineState at_last = clampToFrame(localSearch(state_, result, &histogram));
+      Eigen::MatrixXf pair;
+      samplePatches(grey_, {at_candidate, at_last}, p.template_size, &pair);
+      L2RlsScores pair_scores;
+      model_.evaluate(pair, p, &pair_scores);
+      *best_candidate = pair_scores.confidence(0) >= pair_scores.confidence(1) ? at_candidate : at_last;
+      if (pair_scores.confidence(0) < pair_scores.confidence(1)) {
+        result->search_case = SearchCase::kLocalAtLast;
+      }
+      *skip_local = true;
+    }
   } else {
     result->search_case = SearchCase::kLocalAtLast;
   }

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
@@ -42,6 +43,15 @@ constexpr double kSkinRho = 0.5852;
 constexpr float kSkinMinSum = 1e-3f;
 constexpr float kSkinExponentFloor = -80.0f;
 
+using Clock = std::chrono::steady_clock;
+// Milliseconds since t, and t moved to now (consecutive step timings).
+double lap(Clock::time_point* t) {
+  const Clock::time_point now = Clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - *t).count();
+  *t = now;
+  return ms;
+}
+
 // Rows of the feature matrix a regression chunk holds in double precision.
 constexpr int kGramChunk = 4096;
 
@@ -72,6 +82,7 @@ void SaliencySearch::computeFeatures(const cv::Mat& frame, const Params& params)
   prepare(params.saliency_size);
   const cv::Size map_size(side_, side_);
   const bool colour = channels != 1;
+  Clock::time_point t = Clock::now();
 
   // The frame is warped to side² (paper: 200×200, aspect not kept). Bilinear: INTER_AREA
   // would average every covered pixel (less aliasing in the finest subbands) but costs 0.67 ms
@@ -91,16 +102,21 @@ void SaliencySearch::computeFeatures(const cv::Mat& frame, const Params& params)
     grey8_ = small_;
   }
   grey8_.convertTo(grey_, CV_32F, 1.0 / 255.0);
+  timings_.resize = lap(&t);
 
-  computeSubbandMaps(grey_);
+  pyramid_.decompose(grey_, &bands_, /*with_lowpass=*/false);
+  timings_.pyramid = lap(&t);
+  computeSubbandMaps();
+  timings_.band_maps = lap(&t);
   computeColourMaps(colour ? small_bgr_ : grey8_, colour);
+  timings_.colour = lap(&t);
   normaliseMaps();
+  timings_.normalise = lap(&t);
 }
 
-void SaliencySearch::computeSubbandMaps(const cv::Mat& grey) {
-  // F_SP1..13: high-pass residual and 4 orientations × 3 scales; the low-pass residual is
-  // dropped (paper §III-A, after Judd et al. 2009).
-  pyramid_.decompose(grey, &bands_, /*with_lowpass=*/false);
+void SaliencySearch::computeSubbandMaps() {
+  // F_SP1..13: high-pass residual and 4 orientations × 3 scales (bands_, from decompose); the
+  // low-pass residual is dropped (paper §III-A, after Judd et al. 2009).
   const cv::Size map_size(side_, side_);
   for (int b = 0; b < kNumSubbands; ++b) {
     cv::Mat& band = bands_[static_cast<size_t>(b)];
@@ -346,6 +362,31 @@ cv::Mat SaliencySearch::distancePrior(cv::Size map_size, cv::Point2d centre, dou
   return prior;
 }
 
+int SaliencySearch::labelRegions(cv::Point2d centre, const Params& params, cv::Mat* saliency,
+                                 cv::Mat* binary, std::chrono::steady_clock::time_point* t) {
+  const cv::Size map_size(side_, side_);
+  const Eigen::Index n = static_cast<Eigen::Index>(side_) * side_;
+  saliency->create(map_size, CV_32F);
+  // eq. (salp): S' = Σ_i w_Si F_i.
+  Eigen::Map<Eigen::VectorXf>(saliency->ptr<float>(), n).noalias() = features_ * weights_;
+  // S^c = C(p_c) ⊙ S'.
+  prior_.create(map_size, CV_32F);
+  fillDistancePrior(&prior_, centre, params.distance_penalty);
+  cv::multiply(*saliency, prior_, *saliency);
+  if (t != nullptr) timings_.weighted = lap(t);
+  double max_value = 0.0;
+  cv::minMaxLoc(*saliency, nullptr, &max_value);
+  binary->create(map_size, CV_8U);
+  if (!(max_value > 0.0)) {
+    binary->setTo(0);
+    return 0;
+  }
+  // S_map: binarisation with δb relative to the map's maximum.
+  cv::compare(*saliency, params.binarize_threshold * max_value, *binary, cv::CMP_GE);
+  // Connected areas Ω_c (8-connected); C_c = their centroids.
+  return cv::connectedComponentsWithStats(*binary, labels_, stats_, centroids_, 8, CV_32S);
+}
+
 std::vector<cv::Point2d> SaliencySearch::findCandidates(const AffineState& last,
                                                         cv::Size frame_size, const Params& params) {
   std::vector<cv::Point2d> centres;
@@ -356,27 +397,9 @@ std::vector<cv::Point2d> SaliencySearch::findCandidates(const AffineState& last,
     binary_map_.release();
     return centres;
   }
-  const cv::Size map_size(side_, side_);
-  saliency_map_.create(map_size, CV_32F);
-  // eq. (salp): S' = Σ_i w_Si F_i.
-  Eigen::Map<Eigen::VectorXf>(saliency_map_.ptr<float>(), n).noalias() = features_ * weights_;
-  // S^c = C(p_c) ⊙ S'.
-  prior_.create(map_size, CV_32F);
-  fillDistancePrior(&prior_, imageToMap(cv::Point2d(last.cx, last.cy), frame_size),
-                    params.distance_penalty);
-  cv::multiply(saliency_map_, prior_, saliency_map_);
-  double max_value = 0.0;
-  cv::minMaxLoc(saliency_map_, nullptr, &max_value);
-  binary_map_.create(map_size, CV_8U);
-  if (!(max_value > 0.0)) {
-    binary_map_.setTo(0);
-    return centres;
-  }
-  // S_map: binarisation with δb relative to the map's maximum.
-  cv::compare(saliency_map_, params.binarize_threshold * max_value, binary_map_, cv::CMP_GE);
-  // Connected areas Ω_c (8-connected), area ≥ σs; C_c = their centroids.
-  const int labels =
-      cv::connectedComponentsWithStats(binary_map_, labels_, stats_, centroids_, 8, CV_32S);
+  Clock::time_point t = Clock::now();
+  const int labels = labelRegions(imageToMap(cv::Point2d(last.cx, last.cy), frame_size), params,
+                                  &saliency_map_, &binary_map_, &t);
   std::vector<int> kept;
   for (int l = 1; l < labels; ++l) {
     if (stats_.at<int>(l, cv::CC_STAT_AREA) >= params.min_region_area) kept.push_back(l);
@@ -392,6 +415,7 @@ std::vector<cv::Point2d> SaliencySearch::findCandidates(const AffineState& last,
     centres.push_back(mapToImage(
         cv::Point2d(centroids_.at<double>(l, 0), centroids_.at<double>(l, 1)), frame_size));
   }
+  timings_.regions = lap(&t);
   return centres;
 }
 

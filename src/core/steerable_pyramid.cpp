@@ -31,18 +31,54 @@ double factorial(int n) {
   return f;
 }
 
-// Copies the low frequencies of a full dft-layout spectrum into the smaller grid `dst`
-// (the four corner blocks: non-negative and negative indices along each axis).
-void cropSpectrum(const cv::Mat& src, cv::Mat* dst, cv::Size grid) {
+// X[v][u] (0 ≤ u ≤ n/2, any v) read from the packed CCS spectrum OpenCV's real forward dft
+// returns (the layout of cv::dft without DFT_COMPLEX_OUTPUT): column 0 (and, for an even
+// width, the last column) holds the real transform along v of the self-conjugate columns u = 0
+// and u = n/2, packed as DC, (Re, Im) pairs and, for an even height, the lone Nyquist value;
+// every other column pair (2u−1, 2u) holds Re, Im of X[·][u]. The other half of the spectrum is
+// the conjugate mirror X[v][u] = conj X[−v][−u].
+cv::Vec2f ccsAt(const cv::Mat& ccs, int v, int u) {
+  const int m = ccs.rows, n = ccs.cols;
+  if (u == 0 || (n % 2 == 0 && u == n / 2)) {
+    const int col = u == 0 ? 0 : n - 1;
+    const bool mirrored = v > m / 2;
+    if (mirrored) v = m - v;
+    cv::Vec2f z;
+    if (v == 0) {
+      z = cv::Vec2f(ccs.at<float>(0, col), 0.0f);
+    } else if (m % 2 == 0 && v == m / 2) {
+      z = cv::Vec2f(ccs.at<float>(m - 1, col), 0.0f);
+    } else {
+      z = cv::Vec2f(ccs.at<float>(2 * v - 1, col), ccs.at<float>(2 * v, col));
+    }
+    if (mirrored) z[1] = -z[1];
+    return z;
+  }
+  const float* row = ccs.ptr<float>(v);
+  return cv::Vec2f(row[2 * u - 1], row[2 * u]);
+}
+
+// Copies the low frequencies of the CCS spectrum of a w×h image into the full (complex) dft
+// layout of the smaller grid `dst` (non-negative and negative indices along each axis). The
+// grid is at most half the image along each axis, so every u needed lies in the CCS half
+// |u| < w/2; a negative u is read as the conjugate of (−v, −u).
+void cropSpectrum(const cv::Mat& ccs, cv::Mat* dst, cv::Size grid) {
   dst->create(grid, CV_32FC2);
-  const int px = (grid.width + 1) / 2, qx = grid.width - px;
-  const int py = (grid.height + 1) / 2, qy = grid.height - py;
-  const int w = src.cols, h = src.rows;
-  src(cv::Rect(0, 0, px, py)).copyTo((*dst)(cv::Rect(0, 0, px, py)));
-  if (qx > 0) src(cv::Rect(w - qx, 0, qx, py)).copyTo((*dst)(cv::Rect(px, 0, qx, py)));
-  if (qy > 0) src(cv::Rect(0, h - qy, px, qy)).copyTo((*dst)(cv::Rect(0, py, px, qy)));
-  if (qx > 0 && qy > 0) {
-    src(cv::Rect(w - qx, h - qy, qx, qy)).copyTo((*dst)(cv::Rect(px, py, qx, qy)));
+  const int m = ccs.rows;
+  for (int iy = 0; iy < grid.height; ++iy) {
+    const int v = signedIndex(iy, grid.height);
+    const int vp = v < 0 ? v + m : v;            // row of (v, u ≥ 0)
+    const int vn = v <= 0 ? -v : m - v;          // row of (−v, −u) for u < 0
+    cv::Vec2f* out = dst->ptr<cv::Vec2f>(iy);
+    for (int ix = 0; ix < grid.width; ++ix) {
+      const int u = signedIndex(ix, grid.width);
+      if (u >= 0) {
+        out[ix] = ccsAt(ccs, vp, u);
+      } else {
+        const cv::Vec2f z = ccsAt(ccs, vn, -u);
+        out[ix] = cv::Vec2f(z[0], -z[1]);
+      }
+    }
   }
 }
 
@@ -60,23 +96,6 @@ void embedSpectrum(const cv::Mat& src, cv::Mat* dst) {
   add(cv::Rect(px, 0, qx, py), cv::Rect(w - qx, 0, qx, py));
   add(cv::Rect(0, py, px, qy), cv::Rect(0, h - qy, px, qy));
   add(cv::Rect(px, py, qx, qy), cv::Rect(w - qx, h - qy, qx, qy));
-}
-
-// product = factor · mask ⊙ spectrum, with a real mask and a complex constant factor.
-void multiplyRealMask(const cv::Mat& spectrum, const cv::Mat& mask, cv::Vec2f factor,
-                      cv::Mat* product) {
-  product->create(spectrum.size(), CV_32FC2);
-  const float fr = factor[0], fi = factor[1];
-  for (int y = 0; y < spectrum.rows; ++y) {
-    const float* x = spectrum.ptr<float>(y);
-    const float* m = mask.ptr<float>(y);
-    float* out = product->ptr<float>(y);
-    for (int i = 0; i < spectrum.cols; ++i) {
-      const float re = x[2 * i], im = x[2 * i + 1];
-      out[2 * i] = m[i] * (fr * re - fi * im);
-      out[2 * i + 1] = m[i] * (fr * im + fi * re);
-    }
-  }
 }
 
 }  // namespace
@@ -128,8 +147,7 @@ void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
   const double inv_n = 1.0 / (static_cast<double>(size.width) * size.height);
 
   masks_.assign(static_cast<size_t>(nbands), cv::Mat());
-  real_masks_.assign(static_cast<size_t>(nbands), cv::Mat());
-  mask_factors_.assign(static_cast<size_t>(nbands), cv::Vec2f(1.0f, 0.0f));
+  ccs_masks_.assign(static_cast<size_t>(nbands), cv::Mat());
   // Per grid level: log2 radius, angle and alignment phase of every frequency, shared by the
   // bands of that level (keeps build() at a few ms).
   struct LevelGeometry {
@@ -174,12 +192,8 @@ void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
     const int orientation = oriented ? (b - 1) % orientations : 0;
     const double theta_k = kPi * orientation / orientations;
     cv::Mat mask(grid, CV_32FC2);
-    // Level 0 (no alignment phase) also keeps the real factor for multiplyRealMask.
-    cv::Mat real_mask;
-    if (level == 0) real_mask.create(grid, CV_32F);
     for (int iy = 0; iy < grid.height; ++iy) {
       cv::Vec2f* row = mask.ptr<cv::Vec2f>(iy);
-      float* real_row = level == 0 ? real_mask.ptr<float>(iy) : nullptr;
       for (int ix = 0; ix < grid.width; ++ix) {
         const size_t i = static_cast<size_t>(iy) * grid.width + ix;
         const double lr = g.log_radius[i];
@@ -204,14 +218,17 @@ void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
         }
         const double value = inv_n * radial * angular;
         row[ix] = cv::Vec2f(static_cast<float>(value * pc), static_cast<float>(value * ps));
-        if (level == 0) real_row[ix] = static_cast<float>(value);
       }
     }
     masks_[static_cast<size_t>(b)] = mask;
-    real_masks_[static_cast<size_t>(b)] = real_mask;
-    mask_factors_[static_cast<size_t>(b)] =
-        oriented ? cv::Vec2f(static_cast<float>(factor_cos), static_cast<float>(factor_sin))
-                 : cv::Vec2f(1.0f, 0.0f);
+    if (level == 0) {
+      // The same mask in the packed CCS layout of real transforms: the mask is Hermitian (its
+      // spatial filter is real), so it is the CCS transform of that filter. Real transforms
+      // halve the multiply and the inverse transform's work against the complex layout.
+      cv::Mat kernel;
+      cv::dft(mask, kernel, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
+      cv::dft(kernel, ccs_masks_[static_cast<size_t>(b)], 0);
+    }
   }
   cropped_.assign(static_cast<size_t>(scales), cv::Mat());
   products_.assign(static_cast<size_t>(scales), cv::Mat());
@@ -234,22 +251,21 @@ void SteerablePyramid::decompose(const cv::Mat& image, std::vector<cv::Mat>* ban
   const int nbands = numBands();
   const int count = with_lowpass ? nbands : nbands - 1;
   bands->resize(static_cast<size_t>(count));
-  cv::dft(image, spectrum_, cv::DFT_COMPLEX_OUTPUT);
+  // One real forward transform (packed CCS layout); the bands of the full grid are filtered in
+  // that layout, the coarser scales on complex crops of it.
+  cv::dft(image, spectrum_, 0);
   for (int j = 1; j < scales_; ++j) {
     cropSpectrum(spectrum_, &cropped_[static_cast<size_t>(j)],
                  level_sizes_[static_cast<size_t>(j)]);
   }
   for (int b = 0; b < count; ++b) {
     const int level = band_level_[static_cast<size_t>(b)];
-    const cv::Mat& source = level == 0 ? spectrum_ : cropped_[static_cast<size_t>(level)];
     cv::Mat& product = products_[static_cast<size_t>(level)];
     if (level == 0) {
-      // Full-size grid: the mask is real up to the constant (−i)^order (no alignment phase),
-      // so a real multiply by a constant rotation is enough (cheaper than mulSpectrums).
-      multiplyRealMask(source, real_masks_[static_cast<size_t>(b)],
-                       mask_factors_[static_cast<size_t>(b)], &product);
+      cv::mulSpectrums(spectrum_, ccs_masks_[static_cast<size_t>(b)], product, 0);
     } else {
-      cv::mulSpectrums(source, masks_[static_cast<size_t>(b)], product, 0);
+      cv::mulSpectrums(cropped_[static_cast<size_t>(level)], masks_[static_cast<size_t>(b)],
+                       product, 0);
     }
     // The masks carry the 1/N of the inverse transform, so no DFT_SCALE here.
     cv::dft(product, (*bands)[static_cast<size_t>(b)], cv::DFT_INVERSE | cv::DFT_REAL_OUTPUT);
