@@ -54,6 +54,12 @@ struct Params {
   /// Patches scored per candidate (1 = the centroid only, as the paper). 16 measured: seven-
   /// sequence mean IoU 0.553 -> 0.584 (L2-RLS + global search), DragonBaby 0.40 -> 0.54.
   int candidate_samples = 16;
+  /// With more regions than this (> 0), only the this-many best centroids get the samples
+  /// (coarse to fine: 8 + 2·15 patches at most instead of 128). Measured neutral: mean over 7
+  /// sequences and seeds 1-4 0.548 with 2 against 0.550 with 0 (every candidate).
+  int candidate_refine_top = 2;
+  /// Spread of those samples as a fraction of the box width / height; 0 = σx, σy.
+  double candidate_spread = 0.0;
   /// The last estimate competes with the saliency candidates (scored the same way, with its
   /// candidate_samples): a candidate moves the search (cases 1 and 2) only when its θ* beats
   /// the last estimate's by last_margin; otherwise the local search stays at the last estimate.
@@ -67,7 +73,11 @@ struct Params {
   /// the candidates' θ* alone (false, the paper).
   bool learn_gate_includes_last = false;
   double tau_low = 0.3;              ///< τc: below, local search around the last estimate
-  double tau_high = 0.6;             ///< τ̄c: above, accept the candidate and skip local search
+  /// τ̄c: above, accept the candidate and skip local search. 0.8, the top of the paper's range:
+  /// an accepted candidate is one of candidate_samples coarse positions, no local search
+  /// refines it; at 0.6 that cost Boy 0.72 -> 0.61 (seeds 1, 2; mean over 7 sequences and
+  /// seeds 1-4: 0.528 at 0.6, 0.550 at 0.8, 0.55 at 0.95).
+  double tau_high = 0.8;
   double tau_weight = 0.45;          ///< τcw: above, re-learn w_S (τc < τcw < τ̄c)
 
   // ---- superpixel HSV matching and joint likelihood (paper §V-A) --------------------------

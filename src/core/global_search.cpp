@@ -45,16 +45,47 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
     // candidate is also tried at candidate_samples − 1 positions drawn around it (σx, σy).
     std::vector<AffineState> tried;
     std::normal_distribution<double> normal(0.0, 1.0);
+    // Spread of those positions: the motion model's σx, σy, or (candidate_spread > 0) that
+    // fraction of the box width and height, as the offset between a region's centroid and the
+    // box centre scales with the box.
+    const double box_w = state_.scale * p.template_size;
+    const double spread_x = p.candidate_spread > 0.0 ? p.candidate_spread * box_w : p.sigma_x;
+    const double spread_y =
+        p.candidate_spread > 0.0 ? p.candidate_spread * box_w * state_.aspect : p.sigma_y;
     auto addGroup = [&](const AffineState& c) {
       tried.push_back(c);
       for (int k = 1; k < p.candidate_samples; ++k) {
         AffineState s = c;
-        s.cx += p.sigma_x * normal(rng_);
-        s.cy += p.sigma_y * normal(rng_);
+        s.cx += spread_x * normal(rng_);
+        s.cy += spread_y * normal(rng_);
         tried.push_back(clampToFrame(s));
       }
     };
-    for (const AffineState& c : result->candidates) addGroup(c);
+    // Coarse to fine (candidate_refine_top = k > 0, fewer patches with several regions): the
+    // centroids alone are scored first and only the k best get the samples around them.
+    const int num_candidates = static_cast<int>(result->candidates.size());
+    if (p.candidate_refine_top > 0 && num_candidates > p.candidate_refine_top &&
+        p.candidate_samples > 1) {
+      Eigen::MatrixXf& centroid_patches = patches_;
+      samplePatches(grey_, result->candidates, p.template_size, &centroid_patches, &map_buffer_);
+      L2RlsScores centroid_scores;
+      model_.evaluate(centroid_patches, p, &centroid_scores);
+      std::vector<int> order(static_cast<size_t>(num_candidates));
+      for (int i = 0; i < num_candidates; ++i) order[static_cast<size_t>(i)] = i;
+      std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+        return centroid_scores.confidence(a) > centroid_scores.confidence(b);
+      });
+      for (int i = 0; i < num_candidates; ++i) {
+        const AffineState& c = result->candidates[static_cast<size_t>(order[static_cast<size_t>(i)])];
+        if (i < p.candidate_refine_top) {
+          addGroup(c);
+        } else {
+          tried.push_back(c);  // scored again below (same value): keeps one argmax over all
+        }
+      }
+    } else {
+      for (const AffineState& c : result->candidates) addGroup(c);
+    }
     const int num_candidate_patches = static_cast<int>(tried.size());
     // Gap in the paper: θ* is compared with absolute thresholds only, so a mediocre candidate
     // on a distractor (θ* just above τc) moves the local search away from a target that is
