@@ -58,20 +58,12 @@ struct Params {
   /// (coarse to fine: 8 + 2·15 patches at most instead of 128). Measured neutral: mean over 7
   /// sequences and seeds 1-4 0.548 with 2 against 0.550 with 0 (every candidate).
   int candidate_refine_top = 2;
-  /// Spread of those samples as a fraction of the box width / height; 0 = σx, σy.
-  double candidate_spread = 0.0;
-  /// The last estimate competes with the saliency candidates (scored the same way, with its
-  /// candidate_samples): a candidate moves the search (cases 1 and 2) only when its θ* beats
-  /// the last estimate's by last_margin; otherwise the local search stays at the last estimate.
-  bool last_competes = false;
   /// Case 2 with a candidate farther than dual_min_distance box widths from the last estimate:
   /// local search around both, the more confident estimate wins (see global_search.cpp).
+  /// Off: mean over 7 sequences, seeds 1-4, 0.549 on (distance 0) against 0.550 off (Boy
+  /// +0.03, Jogging and DragonBaby seed-dependent), and it doubles the local search there.
   bool dual_local_search = false;
   double dual_min_distance = 0.5;
-  double last_margin = 0.0;
-  /// The w_S re-learning gate τcw compares the best of candidates and last estimate (true) or
-  /// the candidates' θ* alone (false, the paper).
-  bool learn_gate_includes_last = false;
   double tau_low = 0.3;              ///< τc: below, local search around the last estimate
   /// τ̄c: above, accept the candidate and skip local search. 0.8, the top of the paper's range:
   /// an accepted candidate is one of candidate_samples coarse positions, no local search

@@ -38,26 +38,18 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
   result->timings_ms["saliency_maps"] = st.resize + st.band_maps + st.colour + st.normalise;
   result->timings_ms["saliency_regions"] = st.weighted + st.regions;
   result->timings_ms["saliency_scoring"] = 0.0;
-  double theta_last = -1.0;  // confidence of the last estimate's group (last_competes)
   if (!result->candidates.empty()) {
     t0 = Clock::now();
     // A region's centroid marks its salient part (a face, say), rarely the box centre: each
     // candidate is also tried at candidate_samples − 1 positions drawn around it (σx, σy).
     std::vector<AffineState> tried;
     std::normal_distribution<double> normal(0.0, 1.0);
-    // Spread of those positions: the motion model's σx, σy, or (candidate_spread > 0) that
-    // fraction of the box width and height, as the offset between a region's centroid and the
-    // box centre scales with the box.
-    const double box_w = state_.scale * p.template_size;
-    const double spread_x = p.candidate_spread > 0.0 ? p.candidate_spread * box_w : p.sigma_x;
-    const double spread_y =
-        p.candidate_spread > 0.0 ? p.candidate_spread * box_w * state_.aspect : p.sigma_y;
     auto addGroup = [&](const AffineState& c) {
       tried.push_back(c);
       for (int k = 1; k < p.candidate_samples; ++k) {
         AffineState s = c;
-        s.cx += spread_x * normal(rng_);
-        s.cy += spread_y * normal(rng_);
+        s.cx += p.sigma_x * normal(rng_);
+        s.cy += p.sigma_y * normal(rng_);
         tried.push_back(clampToFrame(s));
       }
     };
@@ -86,42 +78,25 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
     } else {
       for (const AffineState& c : result->candidates) addGroup(c);
     }
-    const int num_candidate_patches = static_cast<int>(tried.size());
-    // Gap in the paper: θ* is compared with absolute thresholds only, so a mediocre candidate
-    // on a distractor (θ* just above τc) moves the local search away from a target that is
-    // still where it was. With last_competes the last estimate is scored like a candidate
-    // (same number of samples, so the max over samples favours neither) and the search moves
-    // only when a saliency candidate beats it.
-    if (p.last_competes) addGroup(state_);
     // The local search's workspaces (it runs after, and refills them): no per-frame allocation.
     Eigen::MatrixXf& patches = patches_;
     samplePatches(grey_, tried, p.template_size, &patches, &map_buffer_);
     L2RlsScores scores;
     model_.evaluate(patches, p, &scores);
     int best = 0;
-    scores.confidence.head(num_candidate_patches).maxCoeff(&best);
+    scores.confidence.maxCoeff(&best);
     *theta_star = scores.confidence(best);  // θ* of the integration mechanism
     *best_candidate = tried[static_cast<size_t>(best)];
-    if (p.last_competes) {
-      theta_last =
-          scores.confidence.tail(static_cast<int>(tried.size()) - num_candidate_patches).maxCoeff();
-    }
     const double scoring = msSince(t0);
     result->timings_ms["saliency_scoring"] = scoring;
     result->timings_ms["saliency"] += scoring;
   }
   result->best_candidate_confidence = *theta_star;
-  // The three cases, τc < τcw < τ̄c (paper §IV); with last_competes, cases 1 and 2 need the
-  // candidate to beat the last estimate.
-  const bool beats_last = !p.last_competes || *theta_star > theta_last + p.last_margin;
-  const double gate = *theta_star;
-  if (p.learn_gate_includes_last) *theta_star = std::max(*theta_star, theta_last);
-  if (!beats_last) {
-    result->search_case = SearchCase::kLocalAtLast;
-  } else if (gate > p.tau_high) {
+  // The three cases, τc < τcw < τ̄c (paper §IV).
+  if (*theta_star > p.tau_high) {
     result->search_case = SearchCase::kAcceptCandidate;
     *skip_local = true;
-  } else if (gate > p.tau_low) {
+  } else if (*theta_star > p.tau_low) {
     result->search_case = SearchCase::kLocalAtCandidate;
     *centre = *best_candidate;
     // Gap in the paper: case 2 trusts a middling θ* enough to move the whole local search to
