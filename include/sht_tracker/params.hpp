@@ -62,8 +62,22 @@ struct Params {
   /// Patches scored per candidate (1 = the centroid only, as the paper). 16 measured: seven-
   /// sequence mean IoU 0.553 -> 0.584 (L2-RLS + global search), DragonBaby 0.40 -> 0.54.
   int candidate_samples = 16;
+  /// With more regions than this (> 0), only the this-many best centroids get the samples
+  /// (coarse to fine: 8 + 2·15 patches at most instead of 128). Measured neutral: mean over 7
+  /// sequences and seeds 1-4 0.548 with 2 against 0.550 with 0 (every candidate).
+  int candidate_refine_top = 2;
+  /// Case 2 with a candidate farther than dual_min_distance box widths from the last estimate:
+  /// local search around both, the more confident estimate wins (see global_search.cpp).
+  /// Off: mean over 7 sequences, seeds 1-4, 0.549 on (distance 0) against 0.550 off (Boy
+  /// +0.03, Jogging and DragonBaby seed-dependent), and it doubles the local search there.
+  bool dual_local_search = false;
+  double dual_min_distance = 0.5;
   double tau_low = 0.3;              ///< τc: below, local search around the last estimate
-  double tau_high = 0.6;             ///< τ̄c: above, accept the candidate and skip local search
+  /// τ̄c: above, accept the candidate and skip local search. 0.8, the top of the paper's range:
+  /// an accepted candidate is one of candidate_samples coarse positions, no local search
+  /// refines it; at 0.6 that cost Boy 0.72 -> 0.61 (seeds 1, 2; mean over 7 sequences and
+  /// seeds 1-4: 0.528 at 0.6, 0.550 at 0.8, 0.55 at 0.95).
+  double tau_high = 0.8;
   double tau_weight = 0.45;          ///< τcw: above, re-learn w_S (τc < τcw < τ̄c)
 
   // ---- superpixel HSV matching and joint likelihood (paper §V-A) --------------------------
