@@ -12,6 +12,7 @@ sigma_aspect: 0.005
 sigma_skew: 0.001
 seed: 1
 motion_prior_weight: 0.15
+local_keep_last_share: 0.5
 # ---- l2rls
 max_basis: 16
 update_interval: 5
@@ -33,20 +34,24 @@ binarize_threshold: 0.5
 min_region_area: 20
 max_candidates: 8
 candidate_samples: 16
+candidate_refine_top: 2
+dual_local_search: false
+dual_min_distance: 0.5
 tau_low: 0.3
-tau_high: 0.6
+tau_high: 0.8
 tau_weight: 0.45
 # ---- superpixel
 use_superpixel_matching: true
 num_superpixel_candidates: 70
 num_superpixels: 16
-slic_iterations: 5
+slic_iterations: 1
 superpixel_mode: 0
-superpixel_patch_size: 32
+superpixel_patch_size: 16
 histogram_sharpness: 10.0
 histogram_error_offset: 1.0
 template_rate: 0.95
 appearance_weight: 0.5
+joint_motion_prior: false
 # ---- refinement
 use_refinement: true
 num_refine: 5
@@ -54,6 +59,8 @@ refine_kappa: 0.005
 refine_ridge: 1.0e-06
 refine_max_iterations: 20
 refine_tolerance: 1.0e-06
+refine_mask_occlusion: true
+refine_guard: true
 # ---- status
 low_confidence_threshold: 0.35
 lost_threshold: 0.15

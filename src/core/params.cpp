@@ -158,7 +158,7 @@ std::vector<ParamInfo> buildTable() {
       row("refine_mask_occlusion", &P::refine_mask_occlusion, 0, 1, "refinement", false,
           "leave the pixels the square templates mark occluded out of the refinement"),
       row("refine_guard", &P::refine_guard, 0, 1, "refinement", false,
-          "keep the best particle when the refined state's L2-RLS cost is worse"),
+          "keep the best particle when the L2-RLS cost of the refined state is worse"),
 
       row("low_confidence_threshold", &P::low_confidence_threshold, 0.0, 1.0, "status", false,
           "confidence below which the status is low confidence"),

@@ -1,6 +1,7 @@
 // Sequence tests on the bundled real OTB sequence Bird2 (test/data/sequences/SOURCE.md):
 // determinism, input rejection and a mean-IoU floor set from measurement.
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,29 @@ TEST(SequenceTracking, SameSeedSameOutputTwice) {
     EXPECT_EQ(a.boxes[i].width, b.boxes[i].width) << "frame " << i;
     EXPECT_EQ(a.confidences[i], b.confidences[i]) << "frame " << i;
   }
+}
+
+// Mean-IoU floors on the whole bundled Bird2 (99 frames), default parameters (seed 1). The floor
+// is the value measured at the commit that set it minus a margin for small, deliberate changes;
+// a broken stage (a box that drifts off, a scale that collapses) falls far below it.
+TEST(SequenceTracking, L2RlsAloneMeanIouFloor) {
+  sht::Params params;
+  params.use_global_search = false;
+  params.use_superpixel_matching = false;
+  params.use_refinement = false;
+  const TrackRun run = track(params);
+  ASSERT_EQ(run.boxes.size(), 99u);
+  // Measured 0.487 (sht_track --set use_global_search=false ... on test/data/sequences/Bird2).
+  std::printf("L2-RLS alone, Bird2: mean IoU %.4f\n", run.scores.mean_iou);
+  EXPECT_GE(run.scores.mean_iou, 0.40) << "measured 0.487 when the floor was set";
+}
+
+TEST(SequenceTracking, FullShtMeanIouFloor) {
+  const TrackRun run = track(sht::Params());
+  ASSERT_EQ(run.boxes.size(), 99u);
+  // Measured 0.431 (seed 1; seeds 2 and 3 give 0.458 and 0.435).
+  std::printf("full SHT, Bird2: mean IoU %.4f\n", run.scores.mean_iou);
+  EXPECT_GE(run.scores.mean_iou, 0.35) << "measured 0.431 when the floor was set";
 }
 
 TEST(SequenceTracking, ConfidenceIsInUnitInterval) {

@@ -212,6 +212,8 @@ TEST(RejectionsParams, OddTemplateSize) {
 
 TEST(RejectionsParams, ThresholdOrders) {
   sht::Params p;
+  p.tau_low = 0.3;
+  p.tau_high = 0.6;  // set here so the message does not depend on the defaults
   p.tau_weight = 0.9;
   p.lost_threshold = 0.5;
   p.occlusion_ratio_add = 0.7;
