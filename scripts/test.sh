@@ -23,12 +23,14 @@ mkdir -p "$build_dir/test_results/ctest"
       "$name" >"$build_dir/test_results/ctest/$name.xml"
   done
 
-# Sanitizer (ASan + UBSan) build of the core and its tests, and the fuzz corpus as a regression
-# test: results land in $build_dir/test_results/sanitize. Opt-in (SHT_SANITIZE_TESTS=1) until the
-# step has been verified on a fresh clone within CI's time limit.
-if [ -x "$here/scripts/test_sanitized.sh" ] && [ "${SHT_SANITIZE_TESTS:-0}" = "1" ]; then
-  echo "test: sanitizer build and fuzz regression"
+# Sanitizer (ASan + UBSan) build of the core and its tests (the fuzz corpus replay included) and
+# whole sequences under it (docs/RELIABILITY.md): results land in $build_dir/test_results/sanitize
+# and count in the summary below. On by default; SHT_SANITIZE_TESTS=0 skips it (a second build:
+# about 10 min on an idle 2-core machine).
+if [ "${SHT_SANITIZE_TESTS:-1}" != "0" ]; then
+  echo "test: sanitizer build (ASan + UBSan), core gtests, fuzz corpus, sequences"
   mkdir -p "$build_dir/test_results/sanitize"
+  step_start=$(date +%s)
   if ! RESULTS_DIR="$build_dir/test_results/sanitize" "$here/scripts/test_sanitized.sh" \
       >"$build_dir/sanitize.log" 2>&1; then
     echo "test: sanitizer step failed (see $build_dir/sanitize.log)"
@@ -36,6 +38,8 @@ if [ -x "$here/scripts/test_sanitized.sh" ] && [ "${SHT_SANITIZE_TESTS:-0}" = "1
     printf '<testsuite name="sanitize"><testcase classname="sanitize" name="step"><failure message="test_sanitized.sh failed"/></testcase></testsuite>\n' \
       >"$build_dir/test_results/sanitize/step.xml"
   fi
+  grep -E "^sanitize: (done|.*FAILED)" "$build_dir/sanitize.log" || true
+  echo "test: sanitizer step took $(( $(date +%s) - step_start )) s"
 fi
 
 /usr/bin/python3 "$here/scripts/summarize_tests.py" "$build_dir/test_results"

@@ -4,7 +4,7 @@
 #      -DSHT_SANITIZE=ON -DSHT_BUILD_ROS=OFF, RelWithDebInfo;
 #   2. runs every core gtest registered with ctest there (this includes test_fuzz_corpus, the
 #      fuzz corpus replay), each writing $RESULTS_DIR/<name>.xml;
-#   3. runs sht_track over whole sequences (the bundled Bird2; more with
+#   3. runs sht_track over whole sequences (the bundled Bird2 and Jogging_occlusion; more with
 #      SANITIZE_SEQUENCES="DIR DIR ..."), one JUnit case per sequence in
 #      $RESULTS_DIR/sequence_<name>.xml.
 # Any sanitizer report (memory error, leak, undefined behaviour) stops the process with a
@@ -16,7 +16,7 @@ set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${SANITIZE_BUILD_DIR:-$here/build-asan}"
 results="${RESULTS_DIR:-$build_dir/test_results/sanitize}"
-sequences="$here/test/data/sequences/Bird2 ${SANITIZE_SEQUENCES:-}"
+sequences="$here/test/data/sequences/Bird2 $here/test/data/sequences/Jogging_occlusion ${SANITIZE_SEQUENCES:-}"
 jobs="${SANITIZE_JOBS:-2}"
 limit="${SANITIZE_TIMEOUT:-900}"  # seconds per test binary or sequence: a hang fails, not CI
 mkdir -p "$build_dir" "$results"
