@@ -58,6 +58,9 @@ struct TrackResult {
   /// Milliseconds per stage for this frame: "l2rls", "saliency", "saliency_update",
   /// "superpixel", "refinement", "total".
   std::map<std::string, double> timings_ms;
+  /// The same stages (not the saliency sub-steps) in CPU time of the calling thread: the cost on
+  /// one core, insensitive to other load on the machine.
+  std::map<std::string, double> cpu_timings_ms;
 };
 
 }  // namespace sht

@@ -7,22 +7,19 @@
 
 #include "sht_tracker/tracker.hpp"
 #include "sht_tracker/warp.hpp"
+#include "stage_timer.hpp"
 
 namespace sht {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using detail::StageTimer;
 
 }  // namespace
 
 void Tracker::globalSearch(TrackResult* result, AffineState* centre,
                            AffineState* best_candidate, double* theta_star, bool* skip_local) {
   const Params& p = active_;
-  auto t0 = Clock::now();
+  StageTimer t0;
   saliency_.computeFeatures(colour_ ? bgr_ : grey8_, p);
   const std::vector<cv::Point2d> centres = saliency_.findCandidates(state_, frame_size_, p);
   for (const cv::Point2d& c : centres) {
@@ -31,15 +28,16 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
     s.cy = c.y;
     result->candidates.push_back(clampToFrame(s));
   }
-  result->timings_ms["saliency"] = msSince(t0);
+  t0.setIn(result, "saliency");
   // Breakdown (the runner reports "saliency", their sum with the candidate scoring).
   const SaliencyTimings& st = saliency_.timings();
   result->timings_ms["saliency_pyramid"] = st.pyramid;
   result->timings_ms["saliency_maps"] = st.resize + st.band_maps + st.colour + st.normalise;
   result->timings_ms["saliency_regions"] = st.weighted + st.regions;
   result->timings_ms["saliency_scoring"] = 0.0;
+  result->cpu_timings_ms["saliency_scoring"] = 0.0;
   if (!result->candidates.empty()) {
-    t0 = Clock::now();
+    t0.restart();
     // A region's centroid marks its salient part (a face, say), rarely the box centre: each
     // candidate is also tried at candidate_samples − 1 positions drawn around it (σx, σy).
     std::vector<AffineState> tried;
@@ -87,9 +85,9 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
     scores.confidence.maxCoeff(&best);
     *theta_star = scores.confidence(best);  // θ* of the integration mechanism
     *best_candidate = tried[static_cast<size_t>(best)];
-    const double scoring = msSince(t0);
-    result->timings_ms["saliency_scoring"] = scoring;
-    result->timings_ms["saliency"] += scoring;
+    t0.setIn(result, "saliency_scoring");
+    result->timings_ms["saliency"] += result->timings_ms["saliency_scoring"];
+    result->cpu_timings_ms["saliency"] += result->cpu_timings_ms["saliency_scoring"];
   }
   result->best_candidate_confidence = *theta_star;
   // The three cases, τc < τcw < τ̄c (paper §IV).

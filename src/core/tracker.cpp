@@ -11,15 +11,12 @@
 #include "sht_tracker/particle_filter.hpp"
 #include "sht_tracker/refinement.hpp"
 #include "sht_tracker/warp.hpp"
+#include "stage_timer.hpp"
 
 namespace sht {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using detail::StageTimer;
 
 bool finiteState(const AffineState& s) {
   return std::isfinite(s.cx) && std::isfinite(s.cy) && std::isfinite(s.rotation) &&
@@ -161,7 +158,7 @@ TrackResult Tracker::init(const cv::Mat& image, const cv::Rect2d& box) {
 
 TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   TrackResult result;
-  const auto t0 = Clock::now();
+  StageTimer t0;
   std::string error;
   if (!prepareFrame(image, &error)) {
     result.error = error;
@@ -218,10 +215,10 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   if (active_.use_superpixel_matching) matcher_.init(bgr_, state_, active_);
   saliency_.reset();  // keeps the pyramid masks (about 16 ms to rebuild)
   if (active_.use_global_search) {
-    const auto ts = Clock::now();
+    StageTimer ts;
     saliency_.computeFeatures(colour_ ? bgr_ : grey8_, active_);
     saliency_.learnWeights(state_, active_.template_size, frame_size_, active_);
-    result.timings_ms["saliency_update"] = msSince(ts);
+    ts.setIn(&result, "saliency_update");
     result.saliency_weights_updated = true;
   }
   initialised_ = true;
@@ -233,7 +230,7 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   result.status = TrackStatus::kTracking;
   result.confidence = scores.confidence(0);
   fillResult(state_, &result);
-  result.timings_ms["total"] = msSince(t0);
+  t0.setIn(&result, "total");
   return result;
 }
 
@@ -246,7 +243,7 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
                                  Eigen::VectorXf* best_histogram,
                                  const AffineState* also_around) {
   const Params& p = active_;
-  auto t0 = Clock::now();
+  StageTimer t0;
   // Case (ii) of §IV moves the search to a saliency candidate whose θ* passed τc; with one
   // threshold set for every sequence θ* > τc also happens on a wrong region (Girl: a box at
   // the frame corner), and the paper's local search would then never return. The share
@@ -275,13 +272,13 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
         scores.error(static_cast<int>(i)) / p.likelihood_scale +
         p.motion_prior_weight * transitionCost(particles[i], *drawn_around[i], p));
   }
-  result->timings_ms["l2rls"] += msSince(t0);
+  t0.addTo(result, "l2rls");
 
   // Rank by L2-RLS; with superpixel matching, re-rank the Ns best by the joint likelihood.
   std::vector<int> order;
   Eigen::VectorXf likelihood;
   if (p.use_superpixel_matching && matcher_.initialised()) {
-    t0 = Clock::now();
+    t0.restart();
     order = smallestIndices(cost, p.num_superpixel_candidates);
     std::vector<AffineState> chosen;
     Eigen::VectorXf e1(static_cast<int>(order.size()));
@@ -315,7 +312,7 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
     }
     *best_histogram = histograms.col(by_joint[0]);
     order = reordered;
-    result->timings_ms["superpixel"] += msSince(t0);
+    t0.addTo(result, "superpixel");
   } else {
     const int keep = std::max(p.num_refine, 1);
     order = smallestIndices(cost, keep);
@@ -327,7 +324,7 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
 
   AffineState estimate = particles[static_cast<size_t>(order[0])];
   if (p.use_refinement && model_.basis().cols() > 0 && p.num_refine > 1 && order.size() > 1) {
-    t0 = Clock::now();
+    t0.restart();
     // The Nl best drawn around the same centre as the best: a combination of states from the
     // two clouds of drawParticlesAround would land between them, on neither.
     std::vector<int> pick;  // positions in `order`
@@ -378,14 +375,14 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
       }
       if (accept) estimate = combined;
     }
-    result->timings_ms["refinement"] += msSince(t0);
+    t0.addTo(result, "refinement");
   }
   return estimate;
 }
 
 TrackResult Tracker::update(const cv::Mat& image) {
   TrackResult result;
-  const auto t_start = Clock::now();
+  StageTimer t_start;
   if (!initialised_) {
     result.error = "not tracking: call init first";
     result.status = TrackStatus::kNoTarget;
@@ -409,6 +406,7 @@ TrackResult Tracker::update(const cv::Mat& image) {
   }
   const Params& p = active_;
   result.timings_ms["l2rls"] = 0.0;
+  result.cpu_timings_ms["l2rls"] = 0.0;
 
   // ---- global search and integration mechanism (paper §III-IV), src/core/global_search.cpp ----
   AffineState centre = state_;
@@ -429,7 +427,7 @@ TrackResult Tracker::update(const cv::Mat& image) {
   estimate = clampToFrame(estimate);
 
   // ---- confidence of the estimate and status ----
-  auto t0 = Clock::now();
+  StageTimer t0;
   Eigen::MatrixXf patch;
   samplePatches(grey_, {estimate}, p.template_size, &patch);
   L2RlsScores scores;
@@ -450,9 +448,9 @@ TrackResult Tracker::update(const cv::Mat& image) {
   if (learn) {
     model_.addTrackedPatch(patch.col(0), p);
   }
-  result.timings_ms["l2rls"] += msSince(t0);
+  t0.addTo(&result, "l2rls");
   if (p.use_superpixel_matching && matcher_.initialised() && learn) {
-    t0 = Clock::now();
+    t0.restart();
     if (best_histogram.size() != kHistogramLength) {
       Eigen::MatrixXf h;
       Eigen::VectorXf e;
@@ -460,20 +458,20 @@ TrackResult Tracker::update(const cv::Mat& image) {
       best_histogram = h.col(0);
     }
     matcher_.updateTemplate(best_histogram, p);
-    result.timings_ms["superpixel"] += msSince(t0);
+    t0.addTo(&result, "superpixel");
   }
   if (p.use_global_search && theta_star > p.tau_weight) {
-    t0 = Clock::now();
+    t0.restart();
     saliency_.learnWeights(estimate, p.template_size, frame_size_, p);
     result.saliency_weights_updated = true;
-    result.timings_ms["saliency_update"] = msSince(t0);
+    t0.setIn(&result, "saliency_update");
   }
 
   state_ = estimate;
   last_status_ = result.status;
   result.ok = true;
   fillResult(state_, &result);
-  result.timings_ms["total"] = msSince(t_start);
+  t_start.setIn(&result, "total");
   return result;
 }
 

@@ -33,6 +33,7 @@ class ShtEntry : public BenchTracker {
     }
     *box = r.box;
     stages_ = std::move(r.timings_ms);
+    for (const auto& kv : r.cpu_timings_ms) stages_["cpu_" + kv.first] = kv.second;
     return r.status != TrackStatus::kLost && r.status != TrackStatus::kNoTarget;
   }
   const std::map<std::string, double>& stageTimes() const override { return stages_; }

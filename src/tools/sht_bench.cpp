@@ -649,6 +649,7 @@ int main(int argc, char** argv) {
     out << "sequence,tracker,frames,mean_iou,auc,precision20,centre_error,fps,ms_per_frame,"
            "cpu_ms_per_frame,lost_frames";
     for (const char* k : kStageKeys) out << ",ms_" << k;
+    for (const char* k : kStageKeys) out << ",cpu_ms_" << k;
     out << "\n";
     auto row = [&](const std::string& seq, size_t ti, long frames, const sht::Scores& s, double fps,
                    double ms, double cpu_ms, long lost, const std::map<std::string, double>& st,
@@ -657,9 +658,11 @@ int main(int argc, char** argv) {
           << fixed(s.auc, 4) << "," << fixed(s.precision20, 4) << ","
           << fixed(s.mean_centre_error, 2) << "," << fixed(fps, 2) << "," << fixed(ms, 3) << ","
           << fixed(cpu_ms, 3) << "," << lost;
-      for (const char* k : kStageKeys) {
-        auto it = st.find(k);
-        out << "," << (it != st.end() && st_frames > 0 ? fixed(it->second / st_frames, 3) : "");
+      for (const char* prefix : {"", "cpu_"}) {
+        for (const char* k : kStageKeys) {
+          auto it = st.find(prefix + std::string(k));
+          out << "," << (it != st.end() && st_frames > 0 ? fixed(it->second / st_frames, 3) : "");
+        }
       }
       out << "\n";
     };
@@ -901,14 +904,24 @@ int main(int argc, char** argv) {
   for (size_t ti = 0; ti < nt; ++ti) {
     if (specs[ti].kind == TrackerKind::kSht) sht_entries.push_back(ti);
   }
-  if (!sht_entries.empty()) {
-    md << "\n## SHT per-stage times\n\n"
-          "Milliseconds per tracked frame (frames 2 onwards), from `TrackResult::timings_ms`: "
-          "wall clock measured inside the tracker, the mean over all tracked frames, a stage that "
-          "did not run on a frame counting 0 "
-          "(`saliency_update` runs only when w_S is re-learnt). `total` is the tracker's own "
-          "total, `measured` the benchmark's clock around `update()`. Per sequence for `SHT`, "
-          "over all frames for every SHT entry.\n\n| Entry | Sequence |";
+  // Two tables with the same layout: wall clock, then CPU time of the tracker's thread.
+  for (const char* prefix : {"", "cpu_"}) {
+    if (sht_entries.empty()) break;
+    const bool cpu = prefix[0] != '\0';
+    if (!cpu) {
+      md << "\n## SHT per-stage times\n\n"
+            "Milliseconds per tracked frame (frames 2 onwards), from `TrackResult::timings_ms` "
+            "(wall clock measured inside the tracker) and `TrackResult::cpu_timings_ms` (CPU time "
+            "of the tracker's thread: the cost on one core, which other load on the machine "
+            "inflates far less), the mean over all tracked frames, a stage that did not run on a "
+            "frame counting 0 (`saliency_update` runs only when w_S is re-learnt). `total` is the "
+            "tracker's own total, `measured` the benchmark's clock around `update()` (wall, or CPU "
+            "in the CPU table). Per sequence for `SHT`, over all frames for every SHT entry.\n\n"
+            "### Wall clock\n\n";
+    } else {
+      md << "\n### CPU time of the tracker's thread\n\n";
+    }
+    md << "| Entry | Sequence |";
     for (const char* k : kStageKeys) md << " " << k << " |";
     md << " measured |\n|---|---|";
     for (size_t k = 0; k <= sizeof(kStageKeys) / sizeof(kStageKeys[0]); ++k) md << "---|";
@@ -925,7 +938,8 @@ int main(int argc, char** argv) {
           const RunResult& r = results[si][ti];
           st = r.stage_sum;
           st_frames = r.stage_frames;
-          update_ms = r.total_ms - (r.ms.empty() ? 0.0 : r.ms.front());
+          update_ms = cpu ? r.total_cpu_ms - (r.cpu_ms.empty() ? 0.0 : r.cpu_ms.front())
+                          : r.total_ms - (r.ms.empty() ? 0.0 : r.ms.front());
           for (const auto& kv : st) all[kv.first] += kv.second;
           all_frames += st_frames;
           all_update_ms += update_ms;
@@ -938,7 +952,7 @@ int main(int argc, char** argv) {
         if (si < ns && specs[ti].name != "SHT") continue;
         md << "| " << specs[ti].name << " | " << (si < ns ? seqs[si].name : "**All**") << " |";
         for (const char* k : kStageKeys) {
-          auto it = st.find(k);
+          auto it = st.find(prefix + std::string(k));
           md << " " << (it != st.end() && st_frames > 0 ? fixed(it->second / st_frames, 2) : "–")
              << " |";
         }

@@ -6,7 +6,8 @@
 //
 // Boxes are written one "x,y,w,h" line per frame in the ground truth's own convention (OTB:
 // 1-based top-left; a video's --init box: 0-based). The last stdout line is space-separated
-// key=value pairs (frames, miou, auc, prec20, center_error, ms_per_frame, ms_<stage>).
+// key=value pairs (frames, miou, auc, prec20, center_error, ms_per_frame, ms_<stage>, then the
+// same times in CPU time of the tracking thread: cpu_ms_per_frame, cpu_ms_<stage>).
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -187,8 +188,8 @@ int main(int argc, char** argv) {
 
   sht::Tracker tracker(params);
   std::vector<cv::Rect2d> track;
-  std::map<std::string, double> stage_sum;
-  double total_ms = 0.0;
+  std::map<std::string, double> stage_sum, cpu_stage_sum;
+  double total_ms = 0.0, total_cpu_ms = 0.0;
   int timed = 0;
   cv::VideoWriter writer;
   const int total = frames.empty() ? int(capture.get(cv::CAP_PROP_FRAME_COUNT)) : int(frames.size());
@@ -236,8 +237,11 @@ int main(int argc, char** argv) {
         for (const char* s : kStages) {
           auto it = r.timings_ms.find(s);
           if (it != r.timings_ms.end()) stage_sum[s] += it->second;
+          auto ic = r.cpu_timings_ms.find(s);
+          if (ic != r.cpu_timings_ms.end()) cpu_stage_sum[s] += ic->second;
         }
         total_ms += r.timings_ms["total"];
+        total_cpu_ms += r.cpu_timings_ms["total"];
         ++timed;
       }
     }
@@ -303,6 +307,8 @@ int main(int argc, char** argv) {
   const double n = timed > 0 ? timed : 1;
   line << " ms_per_frame=" << total_ms / n;
   for (const char* s : kStages) line << " ms_" << s << "=" << stage_sum[s] / n;
+  line << " cpu_ms_per_frame=" << total_cpu_ms / n;
+  for (const char* s : kStages) line << " cpu_ms_" << s << "=" << cpu_stage_sum[s] / n;
   if (!quiet) {
     std::cout << "status counts: tracking=" << status_counts[1]
               << " low_confidence=" << status_counts[2] << " lost=" << status_counts[3]
