@@ -417,13 +417,22 @@ TrackResult Tracker::update(const cv::Mat& image) {
     globalSearch(&result, &centre, &best_candidate, &theta_star, &skip_local);
   }
 
+  // use_superpixel_matching is a live parameter: switched on after an init made without it, the
+  // HSV template H_t starts from the last estimate (as init starts it from the init box).
+  if (p.use_superpixel_matching && !matcher_.initialised()) matcher_.init(bgr_, state_, p);
+
   // ---- local search (paper §V) ----
+  // Particles stay around the last estimate (local_keep_last_share) only while that estimate was
+  // confident: after a low-confidence or lost frame it is most likely not on the target (it left
+  // the frame or was hidden), and holding particles there delays re-acquisition at the candidate
+  // (test_occlusion: target leaving a crop window, IoU after its return 0.27 without this gate).
+  const bool keep_last = result.search_case == SearchCase::kLocalAtCandidate &&
+                         last_status_ == TrackStatus::kTracking;
   Eigen::VectorXf best_histogram;
   AffineState estimate =
       skip_local ? best_candidate
                  : localSearch(centre, &result, &best_histogram,
-                               result.search_case == SearchCase::kLocalAtCandidate ? &state_
-                                                                                   : nullptr);
+                               keep_last ? &state_ : nullptr);
   estimate = clampToFrame(estimate);
 
   // ---- confidence of the estimate and status ----

@@ -86,9 +86,9 @@ TEST(SequenceTracking, L2RlsAloneMeanIouFloor) {
 TEST(SequenceTracking, FullShtMeanIouFloor) {
   const TrackRun run = track(sht::Params());
   ASSERT_EQ(run.boxes.size(), 99u);
-  // Measured 0.431 (seed 1; seeds 2 and 3 give 0.458 and 0.435).
+  // Measured 0.427 (seed 1; seeds 2 and 3 give 0.449 and 0.456).
   std::printf("full SHT, Bird2: mean IoU %.4f\n", run.scores.mean_iou);
-  EXPECT_GE(run.scores.mean_iou, 0.35) << "measured 0.431 when the floor was set";
+  EXPECT_GE(run.scores.mean_iou, 0.35) << "measured 0.427 when the floor was set";
 }
 
 TEST(SequenceTracking, ConfidenceIsInUnitInterval) {
@@ -197,4 +197,23 @@ TEST_F(TrackerInput, ReinitParametersWaitForInit) {
   EXPECT_EQ(t.params().num_particles, 200);  // applies live
   ASSERT_TRUE(t.init(frame, box).ok);
   EXPECT_EQ(t.params().template_size, 24);
+}
+
+// use_superpixel_matching is live: switched on after an init made without it, the next update
+// runs the superpixel stage (its timing appears and the segmentation is there to display).
+TEST_F(TrackerInput, SuperpixelMatchingSwitchedOnLiveRuns) {
+  sht::Params off;
+  off.use_superpixel_matching = false;
+  sht::Tracker t(off);
+  ASSERT_TRUE(t.init(frame, box).ok);
+  sht::TrackResult r = t.update(frame);
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.timings_ms.count("superpixel"), 0u);
+  sht::Params on = off;
+  on.use_superpixel_matching = true;
+  ASSERT_TRUE(t.setParams(on));
+  r = t.update(frame);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.timings_ms.count("superpixel"), 1u);
+  EXPECT_FALSE(t.superpixelImage().empty());
 }
