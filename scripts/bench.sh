@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Builds the package (scripts/setup.sh), runs sht_bench on the seven shared OTB sequences (Bird2,
-# Boy, Dog, DragonBaby, Girl, Jogging-1, MountainBike) with SHT, its NSGS/NSM/NLRS ablations and
-# OpenCV's trackers, writes everything to ${OUT:-out/bench} and copies the report, the plots and
+# Boy, Dog, DragonBaby, Girl, Jogging-1, MountainBike) with SHT, its NSGS/NSM/NLRS ablations,
+# L2-RLS alone, L2-RLS + global search, seeds 2 and 3 of those three (config/seeds) and OpenCV's
+# trackers, writes everything to ${OUT:-out/bench} and copies the report, the plots and
 # results.csv into docs/ (docs/BENCHMARK.md, docs/benchmark/). Extra arguments go to sht_bench,
-# e.g. --params L2-RLS=config/l2rls_only.yaml or --jobs 2 (sht_bench runs in the repository
+# e.g. --params NAME=FILE.yaml or --jobs 2 (sht_bench runs in the repository
 # root, so relative paths there are relative to it). DATA overrides the sequence folder, OUT the
 # output folder, BUILD_DIR the build folder.
 set -euo pipefail
@@ -45,6 +46,14 @@ cd "$here"  # the report names the parameter files relative to the repository
   --params "SHT-NSGS=config/ablation_nsgs.yaml" \
   --params "SHT-NSM=config/ablation_nsm.yaml" \
   --params "SHT-NLRS=config/ablation_nlrs.yaml" \
+  --params "L2-RLS=config/l2rls_only.yaml" \
+  --params "SHT-global-only=config/global_search_only.yaml" \
+  --params "SHT-seed2=config/seeds/sht_seed2.yaml" \
+  --params "SHT-seed3=config/seeds/sht_seed3.yaml" \
+  --params "L2-RLS-seed2=config/seeds/l2rls_seed2.yaml" \
+  --params "L2-RLS-seed3=config/seeds/l2rls_seed3.yaml" \
+  --params "SHT-global-only-seed2=config/seeds/global_only_seed2.yaml" \
+  --params "SHT-global-only-seed3=config/seeds/global_only_seed3.yaml" \
   --note "$note" "$@" "${sequences[@]}"
 echo "bench: sht_bench took $(( $(date +%s) - start )) s"
 
