@@ -24,13 +24,14 @@ double wrapAngle(double a) {
 }
 
 // Builds the remap grid of all states: map is (T·n) rows × T columns, CV_32FC2.
-void buildMap(const std::vector<AffineState>& states, int side, cv::Mat* map) {
-  map->create(side * static_cast<int>(states.size()), side, CV_32FC2);
+// Sampling grid of states[0..count): patch k occupies rows [k·side, (k+1)·side).
+void buildMap(const AffineState* states, int count, int side, cv::Mat* map) {
+  map->create(side * count, side, CV_32FC2);
   const double half = (side - 1) / 2.0;
-  for (size_t k = 0; k < states.size(); ++k) {
+  for (int k = 0; k < count; ++k) {
     const cv::Matx23d m = stateToMatrix(states[k]);
     for (int i = 0; i < side; ++i) {
-      cv::Vec2f* out = map->ptr<cv::Vec2f>(static_cast<int>(k) * side + i);
+      cv::Vec2f* out = map->ptr<cv::Vec2f>(k * side + i);
       const double v = i - half;
       const double bx = m(0, 1) * v + m(0, 2);
       const double by = m(1, 1) * v + m(1, 2);
@@ -40,6 +41,23 @@ void buildMap(const std::vector<AffineState>& states, int side, cv::Mat* map) {
         out[j][1] = static_cast<float>(m(1, 0) * u + by);
       }
     }
+  }
+}
+
+// Remaps every state's side × side patch of `src` into rows [k·side, (k+1)·side) of `out`, which
+// the caller has allocated (side·n rows, side columns, the output type): its data never moves.
+// cv::remap takes images of fewer than SHRT_MAX rows, so the states go in batches below that.
+void remapBatched(const cv::Mat& src, const std::vector<AffineState>& states, int side,
+                  int border, const cv::Scalar& border_value, cv::Mat* map, cv::Mat* out) {
+  const int n = static_cast<int>(states.size());
+  const int per_batch = std::max(1, (SHRT_MAX - 1) / side);
+  for (int start = 0; start < n; start += per_batch) {
+    const int count = std::min(per_batch, n - start);
+    buildMap(states.data() + start, count, side, map);
+    cv::Mat rows = out->rowRange(start * side, (start + count) * side);
+    const uchar* data = rows.data;
+    cv::remap(src, rows, *map, cv::noArray(), cv::INTER_LINEAR, border, border_value);
+    CV_Assert(rows.data == data);
   }
 }
 
@@ -147,20 +165,10 @@ void samplePatches(const cv::Mat& grey, const std::vector<AffineState>& states, 
   if (n == 0) return;
   cv::Mat local_map;
   cv::Mat& map = map_buffer ? *map_buffer : local_map;
-  // cv::remap takes images of fewer than SHRT_MAX rows: sample in batches below that.
-  const int per_batch = std::max(1, (SHRT_MAX - 1) / side);
-  for (int start = 0; start < n; start += per_batch) {
-    const int count = std::min(per_batch, n - start);
-    const std::vector<AffineState> batch(states.begin() + start, states.begin() + start + count);
-    buildMap(batch, side, &map);
-    // The remap output, (side·count) × side, is laid over the Eigen matrix: patch k occupies
-    // rows [k·side, (k+1)·side), contiguous, which is exactly column k of the column-major matrix.
-    float* dst = patches->data() + static_cast<size_t>(start) * side * side;
-    cv::Mat out(side * count, side, CV_32FC1, dst);
-    cv::remap(grey, out, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
-              cv::Scalar(kOutsideGrey));
-    CV_Assert(out.data == reinterpret_cast<uchar*>(dst));
-  }
+  // The remap output, (side·n) × side, is laid over the Eigen matrix: patch k occupies rows
+  // [k·side, (k+1)·side), contiguous, which is exactly column k of the column-major matrix.
+  cv::Mat out(side * n, side, CV_32FC1, patches->data());
+  remapBatched(grey, states, side, cv::BORDER_CONSTANT, cv::Scalar(kOutsideGrey), &map, &out);
 }
 
 void sampleColourPatches(const cv::Mat& bgr, const std::vector<AffineState>& states,
@@ -171,15 +179,8 @@ void sampleColourPatches(const cv::Mat& bgr, const std::vector<AffineState>& sta
   }
   const int n = static_cast<int>(states.size());
   stacked->create(patch_size * n, patch_size, bgr.type());
-  const int per_batch = std::max(1, (SHRT_MAX - 1) / patch_size);  // cv::remap's row limit
   cv::Mat map;
-  for (int start = 0; start < n; start += per_batch) {
-    const int count = std::min(per_batch, n - start);
-    const std::vector<AffineState> batch(states.begin() + start, states.begin() + start + count);
-    buildMap(batch, patch_size, &map);
-    cv::Mat out = stacked->rowRange(start * patch_size, (start + count) * patch_size);
-    cv::remap(bgr, out, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  }
+  remapBatched(bgr, states, patch_size, cv::BORDER_REPLICATE, cv::Scalar(), &map, stacked);
 }
 
 }  // namespace sht
