@@ -1,7 +1,6 @@
 // The global search and the integration mechanism of Tracker::update (paper §III-IV), kept in a
 // file of its own: the saliency candidates, their L2-RLS confidence θ*, and the three cases.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <random>
 
@@ -10,11 +9,8 @@
 #include "stage_timer.hpp"
 
 namespace sht {
-namespace {
 
 using detail::StageTimer;
-
-}  // namespace
 
 void Tracker::globalSearch(TrackResult* result, AffineState* centre,
                            AffineState* best_candidate, double* theta_star, bool* skip_local) {

@@ -167,15 +167,19 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   if (!finiteState(state) || state.scale <= 0.0 || state.aspect <= 0.0) {
     std::ostringstream os;
     os << "init state is not valid:";
-    const std::pair<const char*, double> fields[] = {
-        {"cx", state.cx},         {"cy", state.cy},         {"rotation", state.rotation},
-        {"scale", state.scale},   {"aspect", state.aspect}, {"skew", state.skew}};
-    for (const auto& f : fields) {
-      const bool positive_field = f.first == std::string("scale") || f.first == std::string("aspect");
-      if (!std::isfinite(f.second)) {
-        os << " " << f.first << " = " << f.second << " must be finite;";
-      } else if (positive_field && f.second <= 0.0) {
-        os << " " << f.first << " = " << f.second << " must be > 0 (non-positive);";
+    struct Field {
+      const char* name;
+      double value;
+      bool positive;  // must also be > 0
+    };
+    const Field fields[] = {{"cx", state.cx, false},       {"cy", state.cy, false},
+                            {"rotation", state.rotation, false}, {"scale", state.scale, true},
+                            {"aspect", state.aspect, true}, {"skew", state.skew, false}};
+    for (const Field& f : fields) {
+      if (!std::isfinite(f.value)) {
+        os << " " << f.name << " = " << f.value << " must be finite;";
+      } else if (f.positive && f.value <= 0.0) {
+        os << " " << f.name << " = " << f.value << " must be > 0 (non-positive);";
       }
     }
     result.error = os.str();
