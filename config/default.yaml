@@ -13,6 +13,8 @@ sigma_skew: 0.001
 seed: 1
 motion_prior_weight: 0.15
 local_keep_last_share: 0.5
+recovery_share: 0.5
+recovery_frames: 30
 # ---- l2rls
 max_basis: 16
 update_interval: 5

@@ -37,6 +37,21 @@ struct Params {
   /// IoU 0.533 -> 0.585, centre error 21.1 -> 14.5 px (Girl 0.47 -> 0.57, Jogging 0.61 -> 0.78);
   /// 0.3: 0.578.
   double local_keep_last_share = 0.5;
+  /// Re-acquisition memory (a gap: neither L2-RLS nor the paper says where to search after an
+  /// occlusion). While the last frame was not confident (status low confidence or lost), the
+  /// share recovery_share of the local search's particles is drawn around the last estimate
+  /// that was confident (status tracking), for at most recovery_frames frames after it; the
+  /// rest stay around the last estimate. A hidden target reappears near where it was last
+  /// seen, while the estimate, with nothing to follow, slides onto whatever the occluder
+  /// resembles (Jogging-1: the sign on the pole). 0 switches it off.
+  /// Measured (means over seeds 1-3, the seven OTB sequences): L2-RLS alone 0.471 -> 0.554
+  /// (Jogging-1 0.18 -> 0.77; Boy loses 0.05 over seeds 1-8, 0.62 -> 0.57), L2-RLS + global
+  /// search 0.564 -> 0.568, full SHT 0.563 -> 0.569 and centre error 17.2 -> 15.0 px. Share 0.3:
+  /// L2-RLS alone 0.532 (seed 1); drawn in addition to the 600 instead of in place: the same.
+  double recovery_share = 0.5;
+  /// 10 frames: too short for the pole (L2-RLS alone 0.470, Jogging-1 lost); 60: 0.513
+  /// (MountainBike 0.63 -> 0.37, the stale state wins).
+  int recovery_frames = 30;
 
   // ---- L2-RLS observation model (Xiao et al. 2014) ----------------------------------------
   int max_basis = 16;                ///< PCA basis vectors kept

@@ -64,11 +64,12 @@ class Tracker {
   void globalSearch(TrackResult* result, AffineState* centre, AffineState* best_candidate,
                     double* theta_star, bool* skip_local);
   // Local search (paper §V) around `centre`; fills best-histogram for the H_t update. With
-  // `also_around` (not null), the share local_keep_last_share of the particles is drawn around
-  // that state instead (the last estimate, when the search is centred on a saliency candidate).
+  // `also_around` (not null), the share `share` of the particles is drawn around that state
+  // instead (the last estimate when the search is centred on a saliency candidate, or the last
+  // confident estimate after an unconfident frame).
   AffineState localSearch(const AffineState& centre, TrackResult* result,
                           Eigen::VectorXf* best_histogram,
-                          const AffineState* also_around = nullptr);
+                          const AffineState* also_around = nullptr, double share = 0.0);
   void fillResult(const AffineState& estimate, TrackResult* result) const;
 
   Params active_;
@@ -81,6 +82,8 @@ class Tracker {
   AffineState state_;
   cv::Size frame_size_;
   TrackStatus last_status_ = TrackStatus::kNoTarget;
+  AffineState last_confident_;     // the last estimate with status tracking (recovery_share)
+  int frames_since_confident_ = 0; // frames since last_confident_
   cv::Mat grey_;  // CV_32F in [0, 1]
   cv::Mat bgr_;   // CV_8UC3
   cv::Mat grey8_; // CV_8UC1 (for the saliency maps of grey frames)

@@ -69,6 +69,10 @@ std::vector<ParamInfo> buildTable() {
           "weight of the transition prior in the MAP ranking of the particles"),
       row("local_keep_last_share", &P::local_keep_last_share, 0.0, 1.0, "particle_filter", false,
           "share of the particles kept around the last estimate when searching at a candidate"),
+      row("recovery_share", &P::recovery_share, 0.0, 1.0, "particle_filter", false,
+          "share of the particles drawn around the last confident estimate after an unconfident frame"),
+      row("recovery_frames", &P::recovery_frames, 0, 100000, "particle_filter", false,
+          "frames after the last confident estimate during which recovery particles are drawn"),
 
       row("max_basis", &P::max_basis, 1, 64, "l2rls", true, "PCA basis vectors kept"),
       row("update_interval", &P::update_interval, 1, 100, "l2rls", false,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -227,6 +228,8 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   }
   initialised_ = true;
   last_status_ = TrackStatus::kTracking;
+  last_confident_ = state_;
+  frames_since_confident_ = 0;
 
   L2RlsScores scores;
   model_.evaluate(patch, active_, &scores);
@@ -245,7 +248,7 @@ void Tracker::stop() {
 
 AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
                                  Eigen::VectorXf* best_histogram,
-                                 const AffineState* also_around) {
+                                 const AffineState* also_around, double share) {
   const Params& p = active_;
   StageTimer t0;
   // Case (ii) of §IV moves the search to a saliency candidate whose θ* passed τc; with one
@@ -256,8 +259,7 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
   // the centre it was drawn around.
   std::vector<int> origin;
   std::vector<AffineState> particles =
-      also_around ? drawParticlesAround(centre, *also_around, p.local_keep_last_share, p, &rng_,
-                                        &origin)
+      also_around ? drawParticlesAround(centre, *also_around, share, p, &rng_, &origin)
                   : drawParticles(centre, p, &rng_);
   origin.resize(particles.size(), 0);
   std::vector<const AffineState*> drawn_around(particles.size(), &centre);
@@ -430,13 +432,22 @@ TrackResult Tracker::update(const cv::Mat& image) {
   // confident: after a low-confidence or lost frame it is most likely not on the target (it left
   // the frame or was hidden), and holding particles there delays re-acquisition at the candidate
   // (test_occlusion: target leaving a crop window, IoU after its return 0.27 without this gate).
-  const bool keep_last = result.search_case == SearchCase::kLocalAtCandidate &&
-                         last_status_ == TrackStatus::kTracking;
+  const bool at_candidate = result.search_case == SearchCase::kLocalAtCandidate;
+  const AffineState* other = nullptr;
+  double share = 0.0;
+  if (at_candidate && last_status_ == TrackStatus::kTracking) {
+    other = &state_;
+    share = p.local_keep_last_share;
+  } else if (last_status_ != TrackStatus::kTracking && p.recovery_share > 0.0 &&
+             frames_since_confident_ <= p.recovery_frames) {
+    // After an unconfident frame, recovery_share of the particles goes back to the last
+    // confident estimate (params.hpp, recovery_share).
+    other = &last_confident_;
+    share = p.recovery_share;
+  }
   Eigen::VectorXf best_histogram;
-  AffineState estimate =
-      skip_local ? best_candidate
-                 : localSearch(centre, &result, &best_histogram,
-                               keep_last ? &state_ : nullptr);
+  AffineState estimate = skip_local ? best_candidate
+                                    : localSearch(centre, &result, &best_histogram, other, share);
   estimate = clampToFrame(estimate);
 
   // ---- confidence of the estimate and status ----
@@ -482,6 +493,12 @@ TrackResult Tracker::update(const cv::Mat& image) {
 
   state_ = estimate;
   last_status_ = result.status;
+  if (result.status == TrackStatus::kTracking) {
+    last_confident_ = estimate;
+    frames_since_confident_ = 0;
+  } else if (frames_since_confident_ < std::numeric_limits<int>::max()) {
+    ++frames_since_confident_;
+  }
   result.ok = true;
   fillResult(state_, &result);
   t_start.setIn(&result, "total");

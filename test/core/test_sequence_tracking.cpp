@@ -78,17 +78,18 @@ TEST(SequenceTracking, L2RlsAloneMeanIouFloor) {
   params.use_refinement = false;
   const TrackRun run = track(params);
   ASSERT_EQ(run.boxes.size(), 99u);
-  // Measured 0.487 (sht_track --set use_global_search=false ... on test/data/sequences/Bird2).
+  // Measured 0.472 (sht_track --set use_global_search=false ... on test/data/sequences/Bird2;
+  // 0.487 before the recovery particles).
   std::printf("L2-RLS alone, Bird2: mean IoU %.4f\n", run.scores.mean_iou);
-  EXPECT_GE(run.scores.mean_iou, 0.40) << "measured 0.487 when the floor was set";
+  EXPECT_GE(run.scores.mean_iou, 0.40) << "measured 0.472 when the floor was set (0.487 before)";
 }
 
 TEST(SequenceTracking, FullShtMeanIouFloor) {
   const TrackRun run = track(sht::Params());
   ASSERT_EQ(run.boxes.size(), 99u);
-  // Measured 0.427 (seed 1; seeds 2 and 3 give 0.449 and 0.456).
+  // Measured 0.489 with the recovery particles (seed 1; 0.427 before them, floor then 0.35).
   std::printf("full SHT, Bird2: mean IoU %.4f\n", run.scores.mean_iou);
-  EXPECT_GE(run.scores.mean_iou, 0.35) << "measured 0.427 when the floor was set";
+  EXPECT_GE(run.scores.mean_iou, 0.40) << "measured 0.489 when the floor was set";
 }
 
 TEST(SequenceTracking, ConfidenceIsInUnitInterval) {

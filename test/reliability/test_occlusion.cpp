@@ -29,6 +29,11 @@ namespace {
 //   0.671.
 constexpr double kOcclusionAfterFloor = 0.60;  // 0.717 - 0.117
 constexpr double kExitBackFloor = 0.55;        // 0.671 - 0.121
+// With the recovery particles (recovery_share 0.5, recovery_frames 30, the defaults; 2026-12-12)
+// the figures above are 5/5, 0.783 and 8/8, 0.666.
+// L2-RLS alone (no global search, superpixels or refinement): mean IoU frames 31-60 0.810 with
+// the recovery particles, 0.000 without (recovery_share 0: the track stays on the pole's sign).
+constexpr double kL2RlsAfterFloor = 0.65;  // 0.810 - 0.160
 
 const std::string kJogging = std::string(SHT_TEST_DATA) + "/sequences/Jogging_occlusion";
 
@@ -76,8 +81,9 @@ std::vector<Frame> loadJogging() {
 
 // Runs the default tracker from frames[0] (init on its ground truth); one record per frame and
 // a printed table (frame, status, confidence, occlusion ratio, IoU) for the report.
-std::vector<Record> run(const std::vector<Frame>& frames, const char* label) {
-  sht::Tracker tracker;
+std::vector<Record> run(const std::vector<Frame>& frames, const char* label,
+                        const sht::Params& params = sht::Params()) {
+  sht::Tracker tracker(params);
   std::vector<Record> out;
   for (size_t i = 0; i < frames.size(); ++i) {
     const sht::TrackResult r =
@@ -171,4 +177,27 @@ TEST(Occlusion, TargetLeavingTheFrameIsNotTrackedOnTheBackgroundAndIsFoundAgain)
               outside_first, outside_last, doubtful, outside, back);
   EXPECT_GE(doubtful, outside - 1) /* measured 8/8 */ << "the status stayed 'tracking' with the target outside";
   EXPECT_GE(back, kExitBackFloor);
+}
+
+// L2-RLS alone has no global search to re-find the runner: behind the pole the estimate slides
+// onto the dark sign on the pole, which the camera pan carries away from her. The recovery
+// particles (Params::recovery_share, drawn around the last confident estimate while the status
+// is not 'tracking') must bring the track back once she reappears next to the pole.
+TEST(Occlusion, L2RlsAloneReacquiresTheRunnerAfterThePoleWithRecoveryParticles) {
+  const std::vector<Frame> frames = loadJogging();
+  ASSERT_EQ(frames.size(), 60u);
+  sht::Params p;
+  p.use_global_search = false;
+  p.use_superpixel_matching = false;
+  p.use_refinement = false;
+  ASSERT_GT(p.recovery_share, 0.0);
+  const std::vector<Record> with = run(frames, "l2rls", p);
+  p.recovery_share = 0.0;
+  const std::vector<Record> without = run(frames, "l2rls-no-recovery", p);
+  const double after_with = meanIou(with, 31, 60);
+  const double after_without = meanIou(without, 31, 60);
+  std::printf("L2-RLS alone: mean IoU frames 31-60 %.3f with recovery particles, %.3f without\n",
+              after_with, after_without);
+  EXPECT_GE(notTracking(with, 21, 25), 4) << "the status stayed 'tracking' on the pole";
+  EXPECT_GE(after_with, kL2RlsAfterFloor);
 }
