@@ -23,6 +23,8 @@ string init_error               # non-empty: an init request was rejected (why);
 float64 confidence              # calibrated L2-RLS confidence of the estimate, in [0, 1]
 float64 best_candidate_confidence  # θ* of the saliency candidates (0 if none)
 float64 occlusion_ratio         # fraction of the estimate's pixels marked occluded
+bool recovery_search            # true: after an unconfident frame, part of the particles searched
+                                # around the last confident estimate (parameter recovery_share)
 
 AffineState state               # the estimate
 geometry_msgs/Point[4] corners  # warped template corners TL, TR, BR, BL (z = 0), pixels

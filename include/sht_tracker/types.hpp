@@ -55,6 +55,9 @@ struct TrackResult {
   double best_candidate_confidence = 0.0;  ///< θ* of the global search (0 if none)
   std::vector<AffineState> candidates;     ///< saliency candidates X_c of this frame
   bool saliency_weights_updated = false;
+  /// True when part of the local search's particles were drawn around the last confident
+  /// estimate because the previous frame was not confident (Params::recovery_share).
+  bool recovery_search = false;
   /// Milliseconds per stage for this frame: "l2rls", "saliency", "saliency_update",
   /// "superpixel", "refinement", "total".
   std::map<std::string, double> timings_ms;

@@ -444,6 +444,7 @@ TrackResult Tracker::update(const cv::Mat& image) {
     // confident estimate (params.hpp, recovery_share).
     other = &last_confident_;
     share = p.recovery_share;
+    result.recovery_search = !skip_local;
   }
   Eigen::VectorXf best_histogram;
   AffineState estimate = skip_local ? best_candidate

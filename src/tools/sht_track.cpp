@@ -204,7 +204,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     log << "frame,status,confidence,occlusion_ratio,search_case,best_candidate_confidence,"
-           "candidates,ms_total\n";
+           "candidates,ms_total,recovery_search\n";
   }
   for (int f = 0;; ++f) {
     cv::Mat frame;
@@ -250,7 +250,7 @@ int main(int argc, char** argv) {
       log << f + 1 << "," << sht::toString(r.status) << "," << r.confidence << ","
           << r.occlusion_ratio << "," << sht::toString(r.search_case) << ","
           << r.best_candidate_confidence << "," << r.candidates.size() << ","
-          << r.timings_ms["total"] << "\n";
+          << r.timings_ms["total"] << "," << (r.recovery_search ? 1 : 0) << "\n";
     }
     if (!video_out.empty() && !frame.empty()) {
       cv::Mat canvas;

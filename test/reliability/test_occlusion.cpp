@@ -47,6 +47,7 @@ struct Record {
   double confidence = 0.0;
   double occlusion_ratio = 0.0;
   double iou = 0.0;
+  bool recovery = false;
 };
 
 const char* statusName(sht::TrackStatus s) {
@@ -93,6 +94,7 @@ std::vector<Record> run(const std::vector<Frame>& frames, const char* label,
     rec.status = r.status;
     rec.confidence = r.confidence;
     rec.occlusion_ratio = r.occlusion_ratio;
+    rec.recovery = r.recovery_search;
     rec.iou = frames[i].truth.width > 0 ? sht::iou(r.box, frames[i].truth) : std::nan("");
     out.push_back(rec);
     std::printf("%s frame %2zu status %-14s confidence %.3f occlusion %.3f iou %.3f\n", label,
@@ -200,4 +202,11 @@ TEST(Occlusion, L2RlsAloneReacquiresTheRunnerAfterThePoleWithRecoveryParticles) 
               after_with, after_without);
   EXPECT_GE(notTracking(with, 21, 25), 4) << "the status stayed 'tracking' on the pole";
   EXPECT_GE(after_with, kL2RlsAfterFloor);
+  // The result says when the recovery particles ran: on every frame after an unconfident one
+  // (while within recovery_frames of the last confident estimate), never with recovery_share 0.
+  for (size_t i = 1; i < with.size(); ++i) {
+    const bool expected = with[i - 1].status != sht::TrackStatus::kTracking;
+    EXPECT_EQ(with[i].recovery, expected) << "frame " << i + 1;
+    EXPECT_FALSE(without[i].recovery) << "frame " << i + 1;
+  }
 }
