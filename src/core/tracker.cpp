@@ -251,12 +251,15 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
                                  const AffineState* also_around, double share) {
   const Params& p = active_;
   StageTimer t0;
-  // Case (ii) of §IV moves the search to a saliency candidate whose θ* passed τc; with one
-  // threshold set for every sequence θ* > τc also happens on a wrong region (Girl: a box at
-  // the frame corner), and the paper's local search would then never return. The share
-  // local_keep_last_share of the particles stays around the last estimate, so the candidate
-  // wins only if its particles score better. Each particle's transition prior is taken from
-  // the centre it was drawn around.
+  // The share `share` of the particles is drawn around `also_around` (see update()):
+  //  - case (ii) of §IV moves the search to a saliency candidate whose θ* passed τc; with one
+  //    threshold set for every sequence θ* > τc also happens on a wrong region (Girl: a box at
+  //    the frame corner), and the paper's local search would then never return. With
+  //    local_keep_last_share of the particles around the last estimate, the candidate wins only
+  //    if its particles score better;
+  //  - after an unconfident frame, recovery_share of them go back to the last confident
+  //    estimate.
+  // Each particle's transition prior is taken from the centre it was drawn around.
   std::vector<int> origin;
   std::vector<AffineState> particles =
       also_around ? drawParticlesAround(centre, *also_around, share, p, &rng_, &origin)
@@ -288,15 +291,17 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
     order = smallestIndices(cost, p.num_superpixel_candidates);
     std::vector<AffineState> chosen;
     Eigen::VectorXf e1(static_cast<int>(order.size()));
-    Eigen::VectorXf prior(static_cast<int>(order.size()));
+    // The transition prior of the chosen, needed only when it multiplies the joint likelihood.
+    Eigen::VectorXf prior = Eigen::VectorXf::Zero(static_cast<int>(order.size()));
     for (size_t i = 0; i < order.size(); ++i) {
       const AffineState& s = particles[static_cast<size_t>(order[i])];
       chosen.push_back(s);
-      prior(static_cast<int>(i)) =
-          static_cast<float>(p.motion_prior_weight * transitionCost(s, *drawn_around[order[i]], p));
+      if (p.joint_motion_prior) {
+        prior(static_cast<int>(i)) = static_cast<float>(
+            p.motion_prior_weight * transitionCost(s, *drawn_around[order[i]], p));
+      }
       // e_v1: the L2-RLS error alone when the prior multiplies the joint likelihood below.
-      e1(static_cast<int>(i)) = p.joint_motion_prior ? cost(order[i]) - prior(static_cast<int>(i))
-                                                     : cost(order[i]);
+      e1(static_cast<int>(i)) = cost(order[i]) - prior(static_cast<int>(i));
     }
     Eigen::MatrixXf histograms;
     Eigen::VectorXf e2;
