@@ -6,6 +6,7 @@
 // is scored by scoreTrack below, so all numbers come from the same code.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -31,6 +32,13 @@ struct Scores {
   double auc = 0.0;          ///< mean of the success curve over 21 thresholds 0, 0.05, .., 1
   double precision20 = 0.0;  ///< fraction of frames with centre error ≤ 20 px
   double mean_centre_error = 0.0;
+  /// Where the overlap is lost, position or size (diagnostics; neither feeds back into a
+  /// tracker). iou_true_size: mean IoU of a box of the truth's size placed at the tracker's
+  /// centre, i.e. the overlap the position alone would give (0 where there is no tracker box).
+  double iou_true_size = 0.0;
+  /// Geometric mean over the frames with a tracker box of sqrt(tracked area / true area): above
+  /// 1 the boxes are too large, below too small. NaN when no frame has a box.
+  double size_ratio = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> success;    ///< fraction with IoU > t, t = 0, 0.05, .., 1
   std::vector<double> precision;  ///< fraction with centre error ≤ t, t = 0, 1, .., 50
   /// Per input frame (index = frame): IoU and centre error, NaN where the ground truth is
@@ -51,7 +59,8 @@ Scores scoreTrack(const std::vector<cv::Rect2d>& track, const std::vector<cv::Re
                   cv::Size frame_size = cv::Size());
 
 /// Mean over sequences, as the OTB toolkit averages per-sequence curves: every scalar and every
-/// curve point is the unweighted mean of the inputs; frames and missing are summed; the
+/// curve point is the unweighted mean of the inputs (size_ratio: the geometric mean of the
+/// finite ones); frames and missing are summed; the
 /// per-frame vectors are left empty. An empty input gives zero curves.
 Scores averageScores(const std::vector<Scores>& per_sequence);
 

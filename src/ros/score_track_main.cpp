@@ -4,7 +4,8 @@
 //   sht_score --track FILE --groundtruth FILE
 //
 // Both files hold one x,y,w,h line a frame in the same convention (OTB: 1-based). Prints
-// "frames=N miou=.. auc=.. prec20=.. center_error=.." on one line.
+// "frames=N miou=.. auc=.. prec20=.. center_error=.. iou_true_size=.. size_ratio=.." on one
+// line (metrics.hpp says what the last two mean).
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -41,7 +42,10 @@ int main(int argc, char** argv) {
               << "\n";
   }
   const sht::Scores s = sht::scoreTrack(track, truth);
-  std::printf("frames=%zu miou=%.4f auc=%.4f prec20=%.4f center_error=%.4f\n", track.size(),
-              s.mean_iou, s.auc, s.precision20, s.mean_centre_error);
+  std::printf(
+      "frames=%zu miou=%.4f auc=%.4f prec20=%.4f center_error=%.4f iou_true_size=%.4f "
+      "size_ratio=%.4f\n",
+      track.size(), s.mean_iou, s.auc, s.precision20, s.mean_centre_error, s.iou_true_size,
+      s.size_ratio);
   return 0;
 }

@@ -51,11 +51,21 @@ Scores scoreTrack(const std::vector<cv::Rect2d>& track, const std::vector<cv::Re
     missing_error = std::hypot(w, h);
   }
 
-  double sum_iou = 0.0, sum_err = 0.0;
+  double sum_iou = 0.0, sum_err = 0.0, sum_iou_true_size = 0.0, sum_log_size = 0.0;
+  int sized = 0;
   for (size_t i = 0; i < n; ++i) {
     if (!validBox(truth[i])) continue;
     const bool has_box = validBox(track[i]);
     const double o = iou(track[i], truth[i]);
+    if (has_box) {
+      // The truth's box moved to the tracker's centre (the same centre convention as above).
+      const cv::Rect2d moved(track[i].x + (track[i].width - truth[i].width) / 2.0,
+                             track[i].y + (track[i].height - truth[i].height) / 2.0,
+                             truth[i].width, truth[i].height);
+      sum_iou_true_size += iou(moved, truth[i]);
+      sum_log_size += 0.5 * std::log(track[i].area() / truth[i].area());
+      ++sized;
+    }
     const double e = has_box ? centreError(track[i], truth[i]) : missing_error;
     s.frame_iou[i] = o;
     s.frame_centre_error[i] = e;
@@ -76,6 +86,8 @@ Scores scoreTrack(const std::vector<cv::Rect2d>& track, const std::vector<cv::Re
   for (double& v : s.precision) v /= s.frames;
   s.mean_iou = sum_iou / s.frames;
   s.mean_centre_error = sum_err / s.frames;
+  s.iou_true_size = sum_iou_true_size / s.frames;
+  if (sized > 0) s.size_ratio = std::exp(sum_log_size / sized);
   s.precision20 = s.precision[20];
   double auc = 0.0;
   for (double v : s.success) auc += v;
@@ -89,7 +101,14 @@ Scores averageScores(const std::vector<Scores>& per_sequence) {
   m.precision.assign(kPrecisionThresholds, 0.0);
   if (per_sequence.empty()) return m;
   const double k = static_cast<double>(per_sequence.size());
+  double sum_log_size = 0.0;
+  int sized = 0;
   for (const Scores& s : per_sequence) {
+    m.iou_true_size += s.iou_true_size / k;
+    if (std::isfinite(s.size_ratio) && s.size_ratio > 0.0) {
+      sum_log_size += std::log(s.size_ratio);
+      ++sized;
+    }
     m.frames += s.frames;
     m.missing += s.missing;
     m.mean_iou += s.mean_iou / k;
@@ -103,6 +122,7 @@ Scores averageScores(const std::vector<Scores>& per_sequence) {
       m.precision[t] += s.precision[t] / k;
     }
   }
+  if (sized > 0) m.size_ratio = std::exp(sum_log_size / sized);
   return m;
 }
 

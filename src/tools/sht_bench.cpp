@@ -546,6 +546,7 @@ struct MetricColumn {
   const char* title;
   bool higher_is_better;
   int decimals;
+  bool best_is_one = false;  ///< the best value is the one closest to 1 (a ratio)
 };
 
 }  // namespace
@@ -646,8 +647,8 @@ int main(int argc, char** argv) {
   {
     const fs::path p = plot_dir / "results.csv";
     std::ofstream out(p);
-    out << "sequence,tracker,frames,mean_iou,auc,precision20,centre_error,fps,ms_per_frame,"
-           "cpu_ms_per_frame,lost_frames";
+    out << "sequence,tracker,frames,mean_iou,auc,precision20,centre_error,iou_true_size,"
+           "size_ratio,fps,ms_per_frame,cpu_ms_per_frame,lost_frames";
     for (const char* k : kStageKeys) out << ",ms_" << k;
     for (const char* k : kStageKeys) out << ",cpu_ms_" << k;
     out << "\n";
@@ -656,7 +657,8 @@ int main(int argc, char** argv) {
                    int st_frames) {
       out << seq << "," << specs[ti].name << "," << frames << "," << fixed(s.mean_iou, 4) << ","
           << fixed(s.auc, 4) << "," << fixed(s.precision20, 4) << ","
-          << fixed(s.mean_centre_error, 2) << "," << fixed(fps, 2) << "," << fixed(ms, 3) << ","
+          << fixed(s.mean_centre_error, 2) << "," << fixed(s.iou_true_size, 4) << ","
+          << fixed(s.size_ratio, 3) << "," << fixed(fps, 2) << "," << fixed(ms, 3) << ","
           << fixed(cpu_ms, 3) << "," << lost;
       for (const char* prefix : {"", "cpu_"}) {
         for (const char* k : kStageKeys) {
@@ -849,6 +851,9 @@ int main(int argc, char** argv) {
                                   {"Mean IoU", true, 3},
                                   {"Precision at 20 px", true, 3},
                                   {"Mean centre error (px)", false, 1},
+                                  {"Mean IoU at the true size (position alone)", true, 3},
+                                  {"Size ratio (tracked side / true side, geometric mean)",
+                                   false, 2, true},
                                   {"Frames per second (wall clock)", true, 1},
                                   {"CPU milliseconds per frame", false, 2}};
   const int num_metrics = int(sizeof(metrics) / sizeof(metrics[0]));
@@ -870,6 +875,10 @@ int main(int argc, char** argv) {
         case 3:
           return s.mean_centre_error;
         case 4:
+          return s.iou_true_size;
+        case 5:
+          return s.size_ratio;
+        case 6:
           return si < ns ? fpsOf(si, ti) : overall_fps[ti];
         default: {
           const double cpu = si < ns ? results[si][ti].total_cpu_ms : total_cpu_ms[ti];
@@ -881,14 +890,22 @@ int main(int argc, char** argv) {
     };
     for (size_t si = 0; si <= ns; ++si) {
       double best = metrics[m].higher_is_better ? -1e300 : 1e300;
+      double best_distance = 1e300;  // best_is_one: |log v| of the best so far
       for (size_t ti = 0; ti < nt; ++ti) {
         const double v = value(si, ti);
-        if (std::isfinite(v))
+        if (!std::isfinite(v)) continue;
+        if (metrics[m].best_is_one) {
+          if (v > 0.0 && std::fabs(std::log(v)) < best_distance) {
+            best_distance = std::fabs(std::log(v));
+            best = v;
+          }
+        } else {
           best = metrics[m].higher_is_better ? std::max(best, v) : std::min(best, v);
+        }
       }
       md << "| "
          << (si < ns ? seqs[si].name
-                     : (m >= 4 ? std::string("**All frames**") : std::string("**Mean**")))
+                     : (m >= 6 ? std::string("**All frames**") : std::string("**Mean**")))
          << " |";
       for (size_t ti = 0; ti < nt; ++ti) {
         const std::string text = fixed(value(si, ti), metrics[m].decimals);

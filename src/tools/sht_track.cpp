@@ -6,8 +6,9 @@
 //
 // Boxes are written one "x,y,w,h" line per frame in the ground truth's own convention (OTB:
 // 1-based top-left; a video's --init box: 0-based). The last stdout line is space-separated
-// key=value pairs (frames, miou, auc, prec20, center_error, ms_per_frame, ms_<stage>, then the
-// same times in CPU time of the tracking thread: cpu_ms_per_frame, cpu_ms_<stage>).
+// key=value pairs (frames, miou, auc, prec20, center_error, iou_true_size, size_ratio (see
+// metrics.hpp), ms_per_frame, ms_<stage>, then the same times in CPU time of the tracking
+// thread: cpu_ms_per_frame, cpu_ms_<stage>).
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -300,9 +301,10 @@ int main(int argc, char** argv) {
   if (!truth.empty()) {
     const sht::Scores s = sht::scoreTrack(track, truth);
     line << " miou=" << s.mean_iou << " auc=" << s.auc << " prec20=" << s.precision20
-         << " center_error=" << s.mean_centre_error;
+         << " center_error=" << s.mean_centre_error << " iou_true_size=" << s.iou_true_size
+         << " size_ratio=" << s.size_ratio;
   } else {
-    line << " miou=nan auc=nan prec20=nan center_error=nan";
+    line << " miou=nan auc=nan prec20=nan center_error=nan iou_true_size=nan size_ratio=nan";
   }
   const double n = timed > 0 ? timed : 1;
   line << " ms_per_frame=" << total_ms / n;

@@ -127,7 +127,21 @@ TEST_F(BenchRun, ResultsTableAndReportCoverEveryTracker) {
   ASSERT_EQ(status_, 0) << stderr_;
   const std::vector<std::string> rows = readLines(out_ / "benchmark" / "results.csv");
   ASSERT_EQ(rows.size(), 1 + 2 * kEntries.size());  // header, Bird2 rows, ALL rows
-  EXPECT_EQ(rows[0].rfind("sequence,tracker,frames,mean_iou,auc,precision20,", 0), 0u);
+  EXPECT_EQ(rows[0].rfind("sequence,tracker,frames,mean_iou,auc,precision20,centre_error,"
+                          "iou_true_size,size_ratio,",
+                          0),
+            0u);
+  for (size_t i = 0; i < rows.size() - 1; ++i) {
+    // Every tracker gives a box on these 10 frames: the size ratio is a positive number and
+    // the overlap at the true size an IoU.
+    std::vector<std::string> f;
+    std::stringstream ss(rows[1 + i]);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    ASSERT_GE(f.size(), 9u) << rows[1 + i];
+    EXPECT_GT(std::stod(f[8]), 0.0) << rows[1 + i];
+    EXPECT_GE(std::stod(f[7]), 0.0) << rows[1 + i];
+    EXPECT_LE(std::stod(f[7]), 1.0) << rows[1 + i];
+  }
   for (size_t i = 0; i < kEntries.size(); ++i) {
     EXPECT_EQ(rows[1 + i].rfind("Bird2," + kEntries[i] + ",10,", 0), 0u) << rows[1 + i];
     EXPECT_EQ(rows[1 + kEntries.size() + i].rfind("ALL," + kEntries[i] + ",10,", 0), 0u);
@@ -136,7 +150,8 @@ TEST_F(BenchRun, ResultsTableAndReportCoverEveryTracker) {
   for (const char* needle :
        {"| SHT-NSGS |", "| MedianFlow |", "| KCF-noloss |", "Speed ratio SHT / CSRT",
         "## SHT per-stage times", "](benchmark/success.png)", "](benchmark/precision.png)",
-        "gtest run", "cv::setNumThreads(0)", "use_global_search=false", "| Bird2 | 10 | 720×400"}) {
+        "gtest run", "cv::setNumThreads(0)", "### Size ratio (tracked side / true side",
+        "### Mean IoU at the true size", "use_global_search=false", "| Bird2 | 10 | 720×400"}) {
     EXPECT_NE(report.find(needle), std::string::npos) << needle;
   }
 }

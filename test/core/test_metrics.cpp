@@ -115,6 +115,36 @@ TEST(Metrics, AverageScoresAveragesCurvesPerSequence) {
   EXPECT_DOUBLE_EQ(sht::averageScores({}).auc, 0.0);
 }
 
+TEST(Metrics, SizeRatioAndIouAtTheTrueSizeSeparatePositionFromSize) {
+  // Frame 1: twice the truth's side, same centre (5.5, 5.5): IoU 100/400, position perfect.
+  // Frame 2: the truth's size, 5 px to the right: IoU 1/3 both ways, size ratio 1.
+  // Frame 3: half the truth's side, same centre (10.5, 10.5): IoU 100/400, position perfect.
+  const std::vector<cv::Rect2d> truth = {{1, 1, 10, 10}, {11, 1, 10, 10}, {1, 1, 20, 20}};
+  const std::vector<cv::Rect2d> track = {{-4, -4, 20, 20}, {16, 1, 10, 10}, {6, 6, 10, 10}};
+  const sht::Scores s = sht::scoreTrack(track, truth);
+  EXPECT_NEAR(s.mean_iou, (0.25 + 1.0 / 3.0 + 0.25) / 3.0, 1e-12);
+  EXPECT_NEAR(s.iou_true_size, (1.0 + 1.0 / 3.0 + 1.0) / 3.0, 1e-12);
+  EXPECT_NEAR(s.size_ratio, 1.0, 1e-12);  // geometric mean of 2, 1 and 0.5
+  // Only frame 1: too large by 2. A frame without a box costs iou_true_size but not the ratio.
+  std::vector<cv::Rect2d> one_track = {track[0], {0, 0, 0, 0}};
+  const std::vector<cv::Rect2d> one_truth = {truth[0], truth[1]};
+  const sht::Scores big = sht::scoreTrack(one_track, one_truth);
+  EXPECT_NEAR(big.size_ratio, 2.0, 1e-12);
+  EXPECT_NEAR(big.iou_true_size, 0.5, 1e-12);
+  // No box at all: ratio undefined.
+  EXPECT_TRUE(std::isnan(sht::scoreTrack({{0, 0, 0, 0}}, {truth[0]}).size_ratio));
+  // Across sequences: geometric mean of the ratios (2 and 8 → 4), NaN ones left out.
+  sht::Scores a, b, c;
+  a.size_ratio = 2.0;
+  b.size_ratio = 8.0;
+  a.iou_true_size = 0.2;
+  b.iou_true_size = 0.6;
+  const sht::Scores m = sht::averageScores({a, b, c});
+  EXPECT_NEAR(m.size_ratio, 4.0, 1e-12);
+  EXPECT_NEAR(m.iou_true_size, 0.8 / 3.0, 1e-12);
+  EXPECT_TRUE(std::isnan(sht::averageScores({c}).size_ratio));
+}
+
 // ---- ground-truth parser ----------------------------------------------------------------------
 
 namespace {
