@@ -60,8 +60,8 @@ Scores scoreTrack(const std::vector<cv::Rect2d>& track, const std::vector<cv::Re
 
 /// Mean over sequences, as the OTB toolkit averages per-sequence curves: every scalar and every
 /// curve point is the unweighted mean of the inputs (size_ratio: the geometric mean of the
-/// finite ones); frames and missing are summed; the
-/// per-frame vectors are left empty. An empty input gives zero curves.
+/// finite ones); frames and missing are summed; the per-frame vectors are left empty. An empty
+/// input gives zero curves.
 Scores averageScores(const std::vector<Scores>& per_sequence);
 
 }  // namespace sht
