@@ -22,7 +22,7 @@ if(SHT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio ximgproc tracking video)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio ximgproc tracking video objdetect)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 
@@ -54,6 +54,7 @@ add_library(sht_tracker_core
   src/core/saliency.cpp
   src/core/superpixel_matching.cpp
   src/core/refinement.cpp
+  src/core/scale_filter.cpp
   src/core/global_search.cpp
   src/core/tracker.cpp)
 target_include_directories(sht_tracker_core PUBLIC

@@ -14,5 +14,6 @@ sht_core_test(test_core test/core/test_warp.cpp test/core/test_params.cpp test/c
 sht_core_test(test_saliency test/core/test_saliency.cpp)
 sht_core_test(test_superpixel test/core/test_superpixel.cpp)
 sht_core_test(test_refinement test/core/test_refinement.cpp)
+sht_core_test(test_scale_filter test/core/test_scale_filter.cpp)
 sht_core_test(test_metrics test/core/test_metrics.cpp)
 sht_core_test(test_sequence_tracking test/core/test_sequence_tracking.cpp)

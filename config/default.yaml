@@ -63,6 +63,13 @@ refine_max_iterations: 20
 refine_tolerance: 1.0e-06
 refine_mask_occlusion: true
 refine_guard: true
+use_scale_filter: true
+scale_filter_scales: 33
+scale_filter_step: 1.02
+scale_filter_cell: 4
+scale_filter_rate: 0.01
+scale_filter_lambda: 0.01
+scale_filter_sigma_scale: 0.005
 # ---- status
 low_confidence_threshold: 0.35
 lost_threshold: 0.15

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the package (scripts/setup.sh), runs sht_bench on the seven shared OTB sequences (Bird2,
 # Boy, Dog, DragonBaby, Girl, Jogging-1, MountainBike) with SHT, its NSGS/NSM/NLRS ablations,
-# L2-RLS alone, L2-RLS + global search, seeds 2 and 3 of those three (config/seeds) and OpenCV's
+# SHT without the scale filter (SHT-noscale: the paper's SHT), L2-RLS alone, L2-RLS + global
+# search, seeds 2 and 3 of SHT, L2-RLS and L2-RLS + global search (config/seeds) and OpenCV's
 # trackers, writes everything to ${OUT:-out/bench} and copies the report, the plots and
 # results.csv into docs/ (docs/BENCHMARK.md, docs/benchmark/). Extra arguments go to sht_bench,
 # e.g. --params NAME=FILE.yaml or --jobs 2 (sht_bench runs in the repository
@@ -46,6 +47,7 @@ cd "$here"  # the report names the parameter files relative to the repository
   --params "SHT-NSGS=config/ablation_nsgs.yaml" \
   --params "SHT-NSM=config/ablation_nsm.yaml" \
   --params "SHT-NLRS=config/ablation_nlrs.yaml" \
+  --params "SHT-noscale=config/ablation_noscale.yaml" \
   --params "L2-RLS=config/l2rls_only.yaml" \
   --params "SHT-global-only=config/global_search_only.yaml" \
   --params "SHT-seed2=config/seeds/sht_seed2.yaml" \

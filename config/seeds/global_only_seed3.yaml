@@ -2,4 +2,5 @@
 use_global_search: true
 use_superpixel_matching: false
 use_refinement: false
+use_scale_filter: false
 seed: 3

@@ -22,7 +22,9 @@ struct Params {
   double sigma_x = 8.0;           ///< random-walk std. dev. of cx, pixels (IVT: 4; 8 measured better)
   double sigma_y = 8.0;           ///< random-walk std. dev. of cy, pixels
   double sigma_rotation = 0.02;   ///< std. dev. of θ, radians
-  double sigma_scale = 0.02;      ///< std. dev. of log(s) (relative scale change)
+  /// std. dev. of log(s) (relative scale change); while the scale filter is on
+  /// (use_scale_filter) scale_filter_sigma_scale takes its place.
+  double sigma_scale = 0.02;
   double sigma_aspect = 0.005;    ///< std. dev. of log(a) (relative aspect change)
   double sigma_skew = 0.001;      ///< std. dev. of φ, radians
   int seed = 1;                   ///< seed of the particle generator (same seed, same output)
@@ -132,6 +134,31 @@ struct Params {
   /// paper combines patches but outputs a combination of states, whose patch it never checks
   /// (and notes the refinement "degrades the accuracy" on a minority of frames).
   bool refine_guard = true;
+
+  // ---- scale filter (not in the paper; scale_filter.hpp) -----------------------------------
+  /// After the local search, the estimate's scale is re-estimated by a discriminative
+  /// correlation filter over scales (DSST's scale filter, HOG features), trained on the
+  /// estimates that update the models. Gap: the L2-RLS likelihood favours too small a box
+  /// (docs/ACCURACY.md). Measured (full SHT, seven OTB sequences, means over 3 seeds):
+  /// seeds 1-3 0.569 -> 0.601, seeds 4-6 0.582 -> 0.592 (Dog 0.35 -> 0.49, Boy 0.74 -> 0.80,
+  /// Girl 0.51 -> 0.57; Bird2 0.49 -> 0.47, DragonBaby 0.53 -> 0.52). Seeds 1-3 otherwise:
+  /// rate 0.005 0.576 (MountainBike 0.44); rate 0.025 (DSST's) 0.585 (DragonBaby 0.46), and at
+  /// that rate scale_filter_sigma_scale 0.02 / 0.001 0.555 / 0.572, cell 8 with 17 scales at
+  /// 1.03 0.565.
+  bool use_scale_filter = true;
+  int scale_filter_scales = 33;      ///< scale samples (odd), as DSST
+  double scale_filter_step = 1.02;   ///< ratio between neighbouring samples, as DSST
+  int scale_filter_cell = 4;         ///< HOG cell on the 32×32 sample (2, 4, 8 or 16)
+  double scale_filter_rate = 0.01;   ///< learning rate (DSST: 0.025)
+  double scale_filter_lambda = 0.01; ///< regularisation λ, as DSST
+  /// std. dev. of log(s) of the particles, and of the transition prior, while the scale filter
+  /// is on: the filter sets the scale, the particles need to explore it only a little.
+  double scale_filter_sigma_scale = 0.005;
+  /// The σ of log-scale in force: scale_filter_sigma_scale with the scale filter, else
+  /// sigma_scale.
+  double effectiveSigmaScale() const {
+    return use_scale_filter ? scale_filter_sigma_scale : sigma_scale;
+  }
 
   // ---- reported status ---------------------------------------------------------------------
   double low_confidence_threshold = 0.35;  ///< confidence below: status kLowConfidence

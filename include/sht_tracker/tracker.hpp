@@ -9,6 +9,7 @@
 #include "sht_tracker/l2rls.hpp"
 #include "sht_tracker/params.hpp"
 #include "sht_tracker/saliency.hpp"
+#include "sht_tracker/scale_filter.hpp"
 #include "sht_tracker/superpixel_matching.hpp"
 #include "sht_tracker/types.hpp"
 
@@ -56,6 +57,8 @@ class Tracker {
  private:
   // Converts an accepted frame to grey float [0,1] (grey_) and BGR 8-bit (bgr_); false + error.
   bool prepareFrame(const cv::Mat& image, std::string* error);
+  // Trains the scale filter from scratch at `at` on the current frame.
+  void initScaleFilter(const AffineState& at);
   // Clamps a state to the frame so that a drifting estimate stays a valid warp.
   AffineState clampToFrame(const AffineState& s) const;
   // Global search and integration mechanism (paper §III-IV, src/core/global_search.cpp): fills
@@ -78,6 +81,7 @@ class Tracker {
   L2RlsModel model_;
   SaliencySearch saliency_;
   SuperpixelMatcher matcher_;
+  ScaleFilter scale_filter_;  // use_scale_filter (scale_filter.hpp)
   bool initialised_ = false;
   AffineState state_;
   cv::Size frame_size_;

@@ -59,7 +59,7 @@ struct TrackResult {
   /// estimate because the previous frame was not confident (Params::recovery_share).
   bool recovery_search = false;
   /// Milliseconds per stage for this frame: "l2rls", "saliency", "saliency_update",
-  /// "superpixel", "refinement", "total".
+  /// "superpixel", "refinement", "scale" (the scale filter), "total".
   std::map<std::string, double> timings_ms;
   /// The same stages (not the saliency sub-steps) in CPU time of the calling thread: the cost on
   /// one core, insensitive to other load on the machine.

@@ -164,6 +164,21 @@ std::vector<ParamInfo> buildTable() {
       row("refine_guard", &P::refine_guard, 0, 1, "refinement", false,
           "keep the best particle when the L2-RLS cost of the refined state is worse"),
 
+      row("use_scale_filter", &P::use_scale_filter, 0, 1, "refinement", false,
+          "re-estimate the scale of the estimate with a correlation filter over scales (DSST)"),
+      row("scale_filter_scales", &P::scale_filter_scales, 3, 129, "refinement", true,
+          "scale samples of the scale filter (odd)"),
+      row("scale_filter_step", &P::scale_filter_step, 1.001, 1.5, "refinement", true,
+          "ratio between neighbouring scale samples"),
+      row("scale_filter_cell", &P::scale_filter_cell, 2, 16, "refinement", true,
+          "HOG cell of the scale filter, pixels of its 32x32 sample (2, 4, 8 or 16)"),
+      row("scale_filter_rate", &P::scale_filter_rate, 0.0, 1.0, "refinement", false,
+          "learning rate of the scale filter"),
+      row("scale_filter_lambda", &P::scale_filter_lambda, 1e-9, 1e3, "refinement", false,
+          "regularisation of the scale filter"),
+      row("scale_filter_sigma_scale", &P::scale_filter_sigma_scale, 0.0, 0.5, "refinement",
+          false, "std. dev. of log(s) of the particles while the scale filter is on"),
+
       row("low_confidence_threshold", &P::low_confidence_threshold, 0.0, 1.0, "status", false,
           "confidence below which the status is low confidence"),
       row("lost_threshold", &P::lost_threshold, 0.0, 1.0, "status", false,
@@ -206,6 +221,15 @@ std::vector<std::string> Params::validate() const {
   if (template_size % 2 != 0) {
     errors.push_back("template_size = " + std::to_string(template_size) +
                      " must be even (the square templates are 2x2 blocks)");
+  }
+  if (scale_filter_cell != 2 && scale_filter_cell != 4 && scale_filter_cell != 8 &&
+      scale_filter_cell != 16) {
+    errors.push_back("scale_filter_cell = " + std::to_string(scale_filter_cell) +
+                     " must be 2, 4, 8 or 16 (it must divide the 32x32 HOG window)");
+  }
+  if (scale_filter_scales % 2 == 0) {
+    errors.push_back("scale_filter_scales = " + std::to_string(scale_filter_scales) +
+                     " must be odd (one sample at the current scale)");
   }
   if (!(tau_low < tau_weight && tau_weight < tau_high)) {
     std::ostringstream os;

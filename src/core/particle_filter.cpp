@@ -14,7 +14,7 @@ std::vector<AffineState> drawParticles(const AffineState& centre, const Params& 
     p.cx += params.sigma_x * normal(*rng);
     p.cy += params.sigma_y * normal(*rng);
     p.rotation += params.sigma_rotation * normal(*rng);
-    p.scale *= std::exp(params.sigma_scale * normal(*rng));
+    p.scale *= std::exp(params.effectiveSigmaScale() * normal(*rng));
     p.aspect *= std::exp(params.sigma_aspect * normal(*rng));
     p.skew += params.sigma_skew * normal(*rng);
   }
@@ -46,7 +46,7 @@ double transitionCost(const AffineState& x, const AffineState& c, const Params& 
   add(x.cx - c.cx, p.sigma_x);
   add(x.cy - c.cy, p.sigma_y);
   add(x.rotation - c.rotation, p.sigma_rotation);
-  add(std::log(x.scale / c.scale), p.sigma_scale);
+  add(std::log(x.scale / c.scale), p.effectiveSigmaScale());
   add(std::log(x.aspect / c.aspect), p.sigma_aspect);
   add(x.skew - c.skew, p.sigma_skew);
   return cost;

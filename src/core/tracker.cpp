@@ -112,9 +112,8 @@ bool Tracker::prepareFrame(const cv::Mat& image, std::string* error) {
     } else {
       bgr_ = eight;
     }
-    cv::Mat g;
-    cv::cvtColor(bgr_, g, cv::COLOR_BGR2GRAY);
-    g.convertTo(grey_, CV_32F, 1.0 / 255.0);
+    cv::cvtColor(bgr_, grey8_, cv::COLOR_BGR2GRAY);
+    grey8_.convertTo(grey_, CV_32F, 1.0 / 255.0);
   }
   return true;
 }
@@ -218,6 +217,8 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   model_.init(patch.col(0), active_.template_size, active_);
   matcher_ = SuperpixelMatcher();
   if (active_.use_superpixel_matching) matcher_.init(bgr_, state_, active_);
+  scale_filter_ = ScaleFilter();
+  if (active_.use_scale_filter) initScaleFilter(state_);
   saliency_.reset();  // keeps the pyramid masks (about 16 ms to rebuild)
   if (active_.use_global_search) {
     StageTimer ts;
@@ -239,6 +240,11 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   fillResult(state_, &result);
   t0.setIn(&result, "total");
   return result;
+}
+
+void Tracker::initScaleFilter(const AffineState& at) {
+  const cv::Rect2d box = stateBox(at, active_.template_size);
+  scale_filter_.init(grey8_, cv::Point2d(at.cx, at.cy), box.size(), active_);
 }
 
 void Tracker::stop() {
@@ -456,6 +462,23 @@ TrackResult Tracker::update(const cv::Mat& image) {
                                     : localSearch(centre, &result, &best_histogram, other, share);
   estimate = clampToFrame(estimate);
 
+  // ---- scale filter (not in the paper, params.hpp use_scale_filter): the scale of the estimate
+  // from a correlation filter over scales instead of the L2-RLS likelihood ----
+  if (p.use_scale_filter) {
+    StageTimer ts;
+    // Switched on after an init made without it: trained from the last estimate, as the HSV
+    // template above.
+    if (!scale_filter_.initialised()) initScaleFilter(state_);
+    const cv::Rect2d box = stateBox(estimate, p.template_size);
+    const double factor = scale_filter_.detect(grey8_, cv::Point2d(estimate.cx, estimate.cy),
+                                               box.size(), p);
+    estimate.scale *= factor;
+    estimate = clampToFrame(estimate);
+    ts.addTo(&result, "scale");
+  } else if (scale_filter_.initialised()) {
+    scale_filter_ = ScaleFilter();  // switched off: switched on again, it starts afresh
+  }
+
   // ---- confidence of the estimate and status ----
   StageTimer t0;
   Eigen::MatrixXf patch;
@@ -479,6 +502,12 @@ TrackResult Tracker::update(const cv::Mat& image) {
     model_.addTrackedPatch(patch.col(0), p);
   }
   t0.addTo(&result, "l2rls");
+  if (p.use_scale_filter && scale_filter_.initialised() && learn) {
+    t0.restart();
+    const cv::Rect2d box = stateBox(estimate, p.template_size);
+    scale_filter_.update(grey8_, cv::Point2d(estimate.cx, estimate.cy), box.size(), p);
+    t0.addTo(&result, "scale");
+  }
   if (p.use_superpixel_matching && matcher_.initialised() && learn) {
     t0.restart();
     if (best_histogram.size() != kHistogramLength) {

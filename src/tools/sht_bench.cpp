@@ -72,8 +72,8 @@ const char* kUsage =
     "  --quiet         no progress bar\n"
     "All frames of a sequence are decoded before any tracker runs; decoding is not timed.\n";
 
-const char* kStageKeys[] = {"l2rls",      "saliency",   "saliency_update",
-                            "superpixel", "refinement", "total"};
+const char* kStageKeys[] = {"l2rls",      "saliency",   "saliency_update", "superpixel",
+                            "refinement", "scale",      "total"};
 
 // ---- inputs ------------------------------------------------------------------------------------
 

@@ -37,7 +37,8 @@ const char* kUsage =
     "Stage switches: --set use_global_search=false (NSGS), use_superpixel_matching=false (NSM),\n"
     "use_refinement=false (NLRS). --list-params prints every parameter with its range.\n";
 
-const char* kStages[] = {"l2rls", "saliency", "saliency_update", "superpixel", "refinement"};
+const char* kStages[] = {"l2rls",      "saliency",   "saliency_update",
+                         "superpixel", "refinement", "scale"};
 
 bool parseBox(const std::string& text, cv::Rect2d* box) {
   const std::vector<cv::Rect2d> boxes = sht::parseGroundTruth(text);

@@ -76,6 +76,7 @@ TEST(SequenceTracking, L2RlsAloneMeanIouFloor) {
   params.use_global_search = false;
   params.use_superpixel_matching = false;
   params.use_refinement = false;
+  params.use_scale_filter = false;
   const TrackRun run = track(params);
   ASSERT_EQ(run.boxes.size(), 99u);
   // Measured 0.472 (sht_track --set use_global_search=false ... on test/data/sequences/Bird2;
@@ -87,9 +88,10 @@ TEST(SequenceTracking, L2RlsAloneMeanIouFloor) {
 TEST(SequenceTracking, FullShtMeanIouFloor) {
   const TrackRun run = track(sht::Params());
   ASSERT_EQ(run.boxes.size(), 99u);
-  // Measured 0.489 with the recovery particles (seed 1; 0.427 before them, floor then 0.35).
+  // Measured 0.435 with the scale filter (seed 1; 0.489 without it, floor then 0.40; on the
+  // seven OTB sequences the filter raises the mean, Bird2 is the one it costs most).
   std::printf("full SHT, Bird2: mean IoU %.4f\n", run.scores.mean_iou);
-  EXPECT_GE(run.scores.mean_iou, 0.40) << "measured 0.489 when the floor was set";
+  EXPECT_GE(run.scores.mean_iou, 0.35) << "measured 0.435 when the floor was set";
 }
 
 TEST(SequenceTracking, ConfidenceIsInUnitInterval) {

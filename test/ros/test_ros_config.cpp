@@ -122,6 +122,8 @@ TEST(ConfigConversion, RoundTripsEveryParameter) {
   changed.low_confidence_threshold = 0.3;
   changed.occlusion_ratio_add = 0.2;
   changed.occlusion_ratio_skip = 0.7;
+  changed.scale_filter_cell = 8;      // 2, 4, 8 or 16 (default 4)
+  changed.scale_filter_scales = 17;   // odd (default 33)
   ASSERT_TRUE(changed.valid());
 
   TrackerConfig config = TrackerConfig::__getDefault__();

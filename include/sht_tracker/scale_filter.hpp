@@ -1,0 +1,64 @@
+// Scale estimation by a one-dimensional discriminative correlation filter over scale (the scale
+// filter of DSST: Danelljan, Häger, Khan, Felsberg, "Accurate Scale Estimation for Robust Visual
+// Tracking", BMVC 2014). Not part of SHT: it fills a gap that docs/ACCURACY.md measures. The
+// L2-RLS likelihood has its minimum at too small a box (Girl shrinks to a few pixels once the
+// particles may change scale freely) and cannot follow a target that shrinks (Dog: sides 1.64×
+// too large). A filter trained discriminatively across scales, from samples at the wrong scales,
+// does not share that bias.
+//
+// Written here because no packaged library exposes it: OpenCV's CSRT contains a DSST scale
+// estimator, but only inside cv::TrackerCSRT, not as a reusable class. The parts come from
+// libraries: HOG features from cv::HOGDescriptor, patches from cv::getRectSubPix and cv::resize,
+// FFTs from cv::dft.
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/objdetect.hpp>
+
+#include "sht_tracker/params.hpp"
+
+namespace sht {
+
+class ScaleFilter {
+ public:
+  /// Trains the filter from scratch on the box of size w × h centred at (cx, cy) of `grey8`
+  /// (CV_8UC1). The number of scales, their step and the HOG cell come from `params` and stay
+  /// fixed until the next init.
+  void init(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
+            const Params& params);
+  bool initialised() const { return initialised_; }
+  /// The scale factor (one of step^k, |k| ≤ scales/2) whose samples best match the filter, for
+  /// the box of size w × h at (cx, cy). 1 when not initialised or the input is unusable.
+  double detect(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
+                const Params& params);
+  /// Blends the filter learnt at this box into the model with rate scale_filter_rate.
+  void update(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
+              const Params& params);
+  /// The response over scales of the last detect() (for tests and display).
+  const std::vector<float>& lastResponse() const { return response_; }
+  int numScales() const { return scales_; }
+  double step() const { return step_; }
+
+ private:
+  // HOG of every scale sample, one column per scale, weighted by a Hann window over scale.
+  bool features(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
+                cv::Mat* out);
+  void train(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
+             double rate);
+
+  bool initialised_ = false;
+  int scales_ = 0;
+  double step_ = 1.0;
+  int cell_ = 4;
+  double lambda_ = 0.01;
+  cv::HOGDescriptor hog_;
+  std::vector<float> window_;  // Hann window over scales
+  cv::Mat g_hat_;              // DFT of the desired Gaussian response, 1 × scales, CV_32FC2
+  cv::Mat numerator_;          // conj(G)·F per feature row, features × scales, CV_32FC2
+  cv::Mat denominator_;        // Σ_rows |F|², 1 × scales, CV_32F
+  std::vector<float> response_;
+};
+
+}  // namespace sht

@@ -1,0 +1,138 @@
+#include "sht_tracker/scale_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace sht {
+namespace {
+
+// Side of the square every scale sample is resized to before HOG (DSST resizes to a fixed
+// model size for the same reason: the features of all scales must have one length).
+constexpr int kModelSide = 32;
+constexpr int kHogBins = 9;
+constexpr double kPi = 3.14159265358979323846;
+
+bool usable(const cv::Mat& grey8, const cv::Point2d& c, const cv::Size2d& s) {
+  return !grey8.empty() && grey8.type() == CV_8UC1 && std::isfinite(c.x) && std::isfinite(c.y) &&
+         std::isfinite(s.width) && std::isfinite(s.height) && s.width > 0.0 && s.height > 0.0;
+}
+
+}  // namespace
+
+void ScaleFilter::init(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
+                       const Params& params) {
+  initialised_ = false;
+  scales_ = std::max(3, params.scale_filter_scales | 1);  // odd: one sample at the current scale
+  step_ = params.scale_filter_step;
+  cell_ = params.scale_filter_cell;
+  lambda_ = params.scale_filter_lambda;
+  hog_ = cv::HOGDescriptor(cv::Size(kModelSide, kModelSide), cv::Size(2 * cell_, 2 * cell_),
+                           cv::Size(cell_, cell_), cv::Size(cell_, cell_), kHogBins);
+  window_.resize(static_cast<size_t>(scales_));
+  for (int k = 0; k < scales_; ++k) {
+    window_[static_cast<size_t>(k)] =
+        static_cast<float>(0.5 * (1.0 - std::cos(2.0 * kPi * k / (scales_ - 1))));
+  }
+  // Desired response: a Gaussian over the scale index, σ = √S / 4 (DSST's scale_sigma_factor).
+  cv::Mat g(1, scales_, CV_32F);
+  const double sigma = std::sqrt(static_cast<double>(scales_)) / 4.0;
+  for (int k = 0; k < scales_; ++k) {
+    const double d = k - scales_ / 2;
+    g.at<float>(0, k) = static_cast<float>(std::exp(-0.5 * d * d / (sigma * sigma)));
+  }
+  cv::dft(g, g_hat_, cv::DFT_ROWS | cv::DFT_COMPLEX_OUTPUT);
+  numerator_.release();
+  denominator_.release();
+  if (!usable(grey8, centre, size)) return;
+  train(grey8, centre, size, 1.0);
+  initialised_ = !numerator_.empty();
+}
+
+bool ScaleFilter::features(const cv::Mat& grey8, const cv::Point2d& centre,
+                           const cv::Size2d& size, cv::Mat* out) {
+  out->release();
+  std::vector<float> d;
+  cv::Mat patch, small;
+  for (int k = 0; k < scales_; ++k) {
+    const double a = std::pow(step_, k - scales_ / 2);
+    const int w = std::max(4, static_cast<int>(std::lround(size.width * a)));
+    const int h = std::max(4, static_cast<int>(std::lround(size.height * a)));
+    // Outside the image getRectSubPix replicates the border.
+    cv::getRectSubPix(grey8, cv::Size(w, h),
+                      cv::Point2f(static_cast<float>(centre.x), static_cast<float>(centre.y)),
+                      patch);
+    cv::resize(patch, small, cv::Size(kModelSide, kModelSide), 0, 0, cv::INTER_AREA);
+    hog_.compute(small, d);
+    if (d.empty()) return false;
+    if (out->empty()) out->create(static_cast<int>(d.size()), scales_, CV_32F);
+    const float wk = window_[static_cast<size_t>(k)];
+    for (int i = 0; i < out->rows; ++i) out->at<float>(i, k) = d[static_cast<size_t>(i)] * wk;
+  }
+  return true;
+}
+
+void ScaleFilter::train(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
+                        double rate) {
+  cv::Mat f, fh;
+  if (!features(grey8, centre, size, &f)) return;
+  cv::dft(f, fh, cv::DFT_ROWS | cv::DFT_COMPLEX_OUTPUT);
+  cv::Mat num(fh.size(), CV_32FC2);
+  cv::Mat den = cv::Mat::zeros(1, scales_, CV_32F);
+  for (int i = 0; i < fh.rows; ++i) {
+    for (int k = 0; k < scales_; ++k) {
+      const cv::Vec2f F = fh.at<cv::Vec2f>(i, k);
+      const cv::Vec2f G = g_hat_.at<cv::Vec2f>(0, k);
+      num.at<cv::Vec2f>(i, k) = cv::Vec2f(G[0] * F[0] + G[1] * F[1], G[0] * F[1] - G[1] * F[0]);
+      den.at<float>(0, k) += F[0] * F[0] + F[1] * F[1];  // conj(G)·F above, |F|² here
+    }
+  }
+  if (numerator_.empty() || rate >= 1.0) {
+    numerator_ = num;
+    denominator_ = den;
+  } else {
+    const double r = std::min(std::max(rate, 0.0), 1.0);
+    numerator_ = (1.0 - r) * numerator_ + r * num;
+    denominator_ = (1.0 - r) * denominator_ + r * den;
+  }
+}
+
+double ScaleFilter::detect(const cv::Mat& grey8, const cv::Point2d& centre,
+                           const cv::Size2d& size, const Params& params) {
+  response_.clear();
+  if (!initialised_ || !usable(grey8, centre, size)) return 1.0;
+  lambda_ = params.scale_filter_lambda;
+  cv::Mat z, zh;
+  if (!features(grey8, centre, size, &z) || z.rows != numerator_.rows) return 1.0;
+  cv::dft(z, zh, cv::DFT_ROWS | cv::DFT_COMPLEX_OUTPUT);
+  // Response Y = IDFT(Σ_rows conj(A)·Z / (B + λ)), A = the numerator, B = the denominator.
+  cv::Mat y_hat = cv::Mat::zeros(1, scales_, CV_32FC2);
+  for (int i = 0; i < zh.rows; ++i) {
+    for (int k = 0; k < scales_; ++k) {
+      const cv::Vec2f A = numerator_.at<cv::Vec2f>(i, k);
+      const cv::Vec2f Z = zh.at<cv::Vec2f>(i, k);
+      y_hat.at<cv::Vec2f>(0, k) +=
+          cv::Vec2f(A[0] * Z[0] + A[1] * Z[1], A[0] * Z[1] - A[1] * Z[0]);
+    }
+  }
+  for (int k = 0; k < scales_; ++k) {
+    y_hat.at<cv::Vec2f>(0, k) *=
+        1.0f / (denominator_.at<float>(0, k) + static_cast<float>(lambda_));
+  }
+  cv::Mat y;
+  cv::dft(y_hat, y, cv::DFT_ROWS | cv::DFT_INVERSE | cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
+  response_.assign(y.ptr<float>(0), y.ptr<float>(0) + scales_);
+  cv::Point best;
+  cv::minMaxLoc(y, nullptr, nullptr, nullptr, &best);
+  const double factor = std::pow(step_, best.x - scales_ / 2);
+  return std::isfinite(factor) ? factor : 1.0;
+}
+
+void ScaleFilter::update(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
+                         const Params& params) {
+  if (!initialised_ || !usable(grey8, centre, size)) return;
+  train(grey8, centre, size, params.scale_filter_rate);
+}
+
+}  // namespace sht

@@ -1,0 +1,130 @@
+// The scale filter (scale_filter.hpp): it must find how much a textured target grew or shrank,
+// stay at 1 on an unchanged frame, refuse unusable input, and the tracker must run it, time it
+// and switch it off and on cleanly.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "sht_tracker/params.hpp"
+#include "sht_tracker/scale_filter.hpp"
+#include "sht_tracker/tracker.hpp"
+
+namespace {
+
+// A 240×240 frame with a smooth random texture (seeded) inside a 60×60 square at the centre
+// and a flat grey background.
+cv::Mat texturedFrame() {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> grey(0, 255);
+  cv::Mat noise(30, 30, CV_8UC1);
+  for (int y = 0; y < noise.rows; ++y) {
+    for (int x = 0; x < noise.cols; ++x) noise.at<uchar>(y, x) = static_cast<uchar>(grey(rng));
+  }
+  cv::Mat target;
+  cv::resize(noise, target, cv::Size(60, 60), 0, 0, cv::INTER_CUBIC);
+  cv::Mat frame(240, 240, CV_8UC1, cv::Scalar(128));
+  target.copyTo(frame(cv::Rect(90, 90, 60, 60)));
+  return frame;
+}
+
+// The frame scaled by `factor` about its centre (the target grows or shrinks in place).
+cv::Mat scaledAboutCentre(const cv::Mat& frame, double factor) {
+  const cv::Point2f c(119.5f, 119.5f);
+  const cv::Mat m = cv::getRotationMatrix2D(c, 0.0, factor);
+  cv::Mat out;
+  cv::warpAffine(frame, out, m, frame.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  return out;
+}
+
+const cv::Point2d kCentre(119.5, 119.5);
+const cv::Size2d kSize(60, 60);
+
+}  // namespace
+
+TEST(ScaleFilter, FindsHowMuchTheTargetGrewOrShrank) {
+  const sht::Params p;
+  const cv::Mat frame = texturedFrame();
+  for (double factor : {0.86, 0.92, 1.08, 1.16}) {
+    sht::ScaleFilter f;
+    f.init(frame, kCentre, kSize, p);
+    ASSERT_TRUE(f.initialised());
+    const double found = f.detect(scaledAboutCentre(frame, factor), kCentre, kSize, p);
+    // Within one step of the truth (the filter answers in steps of scale_filter_step).
+    EXPECT_LE(std::fabs(std::log(found / factor)), std::log(p.scale_filter_step) * 1.01)
+        << "scaled by " << factor << ", found " << found;
+    EXPECT_EQ(static_cast<int>(f.lastResponse().size()), p.scale_filter_scales);
+  }
+}
+
+TEST(ScaleFilter, UnchangedFrameGivesOneAndBadInputGivesOne) {
+  const sht::Params p;
+  const cv::Mat frame = texturedFrame();
+  sht::ScaleFilter f;
+  EXPECT_DOUBLE_EQ(f.detect(frame, kCentre, kSize, p), 1.0);  // not initialised
+  f.init(frame, kCentre, kSize, p);
+  EXPECT_DOUBLE_EQ(f.detect(frame, kCentre, kSize, p), 1.0);
+  EXPECT_DOUBLE_EQ(f.detect(cv::Mat(), kCentre, kSize, p), 1.0);
+  EXPECT_DOUBLE_EQ(f.detect(frame, cv::Point2d(NAN, 1.0), kSize, p), 1.0);
+  EXPECT_DOUBLE_EQ(f.detect(frame, kCentre, cv::Size2d(0, 60), p), 1.0);
+  cv::Mat colour;
+  cv::cvtColor(frame, colour, cv::COLOR_GRAY2BGR);
+  EXPECT_DOUBLE_EQ(f.detect(colour, kCentre, kSize, p), 1.0);  // wants CV_8UC1
+  sht::ScaleFilter g;
+  g.init(cv::Mat(), kCentre, kSize, p);
+  EXPECT_FALSE(g.initialised());
+  // A box far outside the frame (border replicated) still gives a finite step.
+  const double outside = f.detect(frame, cv::Point2d(-500, -500), kSize, p);
+  EXPECT_TRUE(std::isfinite(outside));
+  EXPECT_GT(outside, 0.0);
+}
+
+TEST(ScaleFilter, UpdateKeepsTheAnswerOnTheTrainedFrame) {
+  const sht::Params p;
+  const cv::Mat frame = texturedFrame();
+  sht::ScaleFilter f;
+  f.init(frame, kCentre, kSize, p);
+  const cv::Mat bigger = scaledAboutCentre(frame, 1.1);
+  for (int i = 0; i < 20; ++i) f.update(frame, kCentre, kSize, p);
+  EXPECT_DOUBLE_EQ(f.detect(frame, kCentre, kSize, p), 1.0);
+  EXPECT_GT(f.detect(bigger, kCentre, kSize, p), 1.05);
+}
+
+TEST(ScaleFilter, ParametersAreValidated) {
+  sht::Params p;
+  EXPECT_TRUE(p.valid());
+  p.scale_filter_cell = 3;
+  EXPECT_FALSE(p.valid());
+  p.scale_filter_cell = 8;
+  p.scale_filter_scales = 32;
+  EXPECT_FALSE(p.valid());
+  p.scale_filter_scales = 17;
+  EXPECT_TRUE(p.valid());
+  // The scale spread of the particles follows the switch.
+  EXPECT_DOUBLE_EQ(p.effectiveSigmaScale(), p.scale_filter_sigma_scale);
+  p.use_scale_filter = false;
+  EXPECT_DOUBLE_EQ(p.effectiveSigmaScale(), p.sigma_scale);
+}
+
+TEST(ScaleFilter, TrackerTimesItAndSwitchesItOffAndOn) {
+  cv::Mat frame;
+  cv::cvtColor(texturedFrame(), frame, cv::COLOR_GRAY2BGR);
+  sht::Tracker t;
+  ASSERT_TRUE(t.init(frame, cv::Rect2d(90, 90, 60, 60)).ok);
+  sht::TrackResult r = t.update(scaledAboutCentre(frame, 1.0));
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.timings_ms.count("scale"), 1u);
+  sht::Params off = t.params();
+  off.use_scale_filter = false;
+  ASSERT_TRUE(t.setParams(off));
+  r = t.update(frame);
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.timings_ms.count("scale"), 0u);
+  off.use_scale_filter = true;
+  ASSERT_TRUE(t.setParams(off));
+  r = t.update(frame);
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.timings_ms.count("scale"), 1u);
+  EXPECT_TRUE(std::isfinite(r.box.width));
+}
