@@ -33,7 +33,9 @@ class ScaleFilter {
   /// the box of size w × h at (cx, cy). 1 when not initialised or the input is unusable.
   double detect(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
                 const Params& params);
-  /// Blends the filter learnt at this box into the model with rate scale_filter_rate.
+  /// Blends the filter learnt at this box into the model with rate scale_filter_rate. Call it
+  /// on the frame of the last detect(): when the box is the one detect() sampled, its samples
+  /// are reused instead of computed again.
   void update(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
               const Params& params);
   /// The response over scales of the last detect() (for tests and display).
@@ -42,23 +44,28 @@ class ScaleFilter {
   double step() const { return step_; }
 
  private:
-  // HOG of every scale sample, one column per scale, weighted by a Hann window over scale.
-  bool features(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
+  // DFT over scales (row by row) of the HOG of every scale sample, one column per scale,
+  // weighted by a Hann window over scale.
+  bool spectrum(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
                 cv::Mat* out);
-  void train(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
-             double rate);
+  // Blends the filter of the spectrum `fh` into the model (rate 1: replaces it).
+  void train(const cv::Mat& fh, double rate);
 
   bool initialised_ = false;
   int scales_ = 0;
   double step_ = 1.0;
   int cell_ = 4;
-  double lambda_ = 0.01;
   cv::HOGDescriptor hog_;
   std::vector<float> window_;  // Hann window over scales
   cv::Mat g_hat_;              // DFT of the desired Gaussian response, 1 × scales, CV_32FC2
   cv::Mat numerator_;          // conj(G)·F per feature row, features × scales, CV_32FC2
   cv::Mat denominator_;        // Σ_rows |F|², 1 × scales, CV_32F
   std::vector<float> response_;
+  // The spectrum of the last detect() and its box, for update() on the same frame.
+  cv::Mat last_spectrum_;
+  cv::Point2d last_centre_;
+  cv::Size2d last_size_;
+  bool has_last_ = false;
 };
 
 }  // namespace sht

@@ -27,7 +27,7 @@ void ScaleFilter::init(const cv::Mat& grey8, const cv::Point2d& centre, const cv
   scales_ = std::max(3, params.scale_filter_scales | 1);  // odd: one sample at the current scale
   step_ = params.scale_filter_step;
   cell_ = params.scale_filter_cell;
-  lambda_ = params.scale_filter_lambda;
+  has_last_ = false;
   hog_ = cv::HOGDescriptor(cv::Size(kModelSide, kModelSide), cv::Size(2 * cell_, 2 * cell_),
                            cv::Size(cell_, cell_), cv::Size(cell_, cell_), kHogBins);
   window_.resize(static_cast<size_t>(scales_));
@@ -46,13 +46,15 @@ void ScaleFilter::init(const cv::Mat& grey8, const cv::Point2d& centre, const cv
   numerator_.release();
   denominator_.release();
   if (!usable(grey8, centre, size)) return;
-  train(grey8, centre, size, 1.0);
+  cv::Mat fh;
+  if (spectrum(grey8, centre, size, &fh)) train(fh, 1.0);
   initialised_ = !numerator_.empty();
 }
 
-bool ScaleFilter::features(const cv::Mat& grey8, const cv::Point2d& centre,
+bool ScaleFilter::spectrum(const cv::Mat& grey8, const cv::Point2d& centre,
                            const cv::Size2d& size, cv::Mat* out) {
   out->release();
+  cv::Mat f;
   std::vector<float> d;
   cv::Mat patch, small;
   for (int k = 0; k < scales_; ++k) {
@@ -66,18 +68,15 @@ bool ScaleFilter::features(const cv::Mat& grey8, const cv::Point2d& centre,
     cv::resize(patch, small, cv::Size(kModelSide, kModelSide), 0, 0, cv::INTER_AREA);
     hog_.compute(small, d);
     if (d.empty()) return false;
-    if (out->empty()) out->create(static_cast<int>(d.size()), scales_, CV_32F);
+    if (f.empty()) f.create(static_cast<int>(d.size()), scales_, CV_32F);
     const float wk = window_[static_cast<size_t>(k)];
-    for (int i = 0; i < out->rows; ++i) out->at<float>(i, k) = d[static_cast<size_t>(i)] * wk;
+    for (int i = 0; i < f.rows; ++i) f.at<float>(i, k) = d[static_cast<size_t>(i)] * wk;
   }
+  cv::dft(f, *out, cv::DFT_ROWS | cv::DFT_COMPLEX_OUTPUT);
   return true;
 }
 
-void ScaleFilter::train(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
-                        double rate) {
-  cv::Mat f, fh;
-  if (!features(grey8, centre, size, &f)) return;
-  cv::dft(f, fh, cv::DFT_ROWS | cv::DFT_COMPLEX_OUTPUT);
+void ScaleFilter::train(const cv::Mat& fh, double rate) {
   cv::Mat num(fh.size(), CV_32FC2);
   cv::Mat den = cv::Mat::zeros(1, scales_, CV_32F);
   for (int i = 0; i < fh.rows; ++i) {
@@ -101,11 +100,13 @@ void ScaleFilter::train(const cv::Mat& grey8, const cv::Point2d& centre, const c
 double ScaleFilter::detect(const cv::Mat& grey8, const cv::Point2d& centre,
                            const cv::Size2d& size, const Params& params) {
   response_.clear();
+  has_last_ = false;
   if (!initialised_ || !usable(grey8, centre, size)) return 1.0;
-  lambda_ = params.scale_filter_lambda;
-  cv::Mat z, zh;
-  if (!features(grey8, centre, size, &z) || z.rows != numerator_.rows) return 1.0;
-  cv::dft(z, zh, cv::DFT_ROWS | cv::DFT_COMPLEX_OUTPUT);
+  cv::Mat& zh = last_spectrum_;
+  if (!spectrum(grey8, centre, size, &zh) || zh.rows != numerator_.rows) return 1.0;
+  has_last_ = true;
+  last_centre_ = centre;
+  last_size_ = size;
   // Response Y = IDFT(Σ_rows conj(A)·Z / (B + λ)), A = the numerator, B = the denominator.
   cv::Mat y_hat = cv::Mat::zeros(1, scales_, CV_32FC2);
   for (int i = 0; i < zh.rows; ++i) {
@@ -118,7 +119,7 @@ double ScaleFilter::detect(const cv::Mat& grey8, const cv::Point2d& centre,
   }
   for (int k = 0; k < scales_; ++k) {
     y_hat.at<cv::Vec2f>(0, k) *=
-        1.0f / (denominator_.at<float>(0, k) + static_cast<float>(lambda_));
+        1.0f / (denominator_.at<float>(0, k) + static_cast<float>(params.scale_filter_lambda));
   }
   cv::Mat y;
   cv::dft(y_hat, y, cv::DFT_ROWS | cv::DFT_INVERSE | cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
@@ -132,7 +133,15 @@ double ScaleFilter::detect(const cv::Mat& grey8, const cv::Point2d& centre,
 void ScaleFilter::update(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
                          const Params& params) {
   if (!initialised_ || !usable(grey8, centre, size)) return;
-  train(grey8, centre, size, params.scale_filter_rate);
+  // The box detect() just sampled (the scale filter kept the scale): its spectrum is reused.
+  const bool same = has_last_ && centre == last_centre_ && size == last_size_;
+  has_last_ = false;
+  cv::Mat fresh;
+  if (same) {
+    train(last_spectrum_, params.scale_filter_rate);
+  } else if (spectrum(grey8, centre, size, &fresh)) {
+    train(fresh, params.scale_filter_rate);
+  }
 }
 
 }  // namespace sht
