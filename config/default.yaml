@@ -39,7 +39,7 @@ candidate_samples: 16
 candidate_refine_top: 2
 dual_local_search: false
 dual_min_distance: 0.5
-tau_low: 0.3
+tau_low: 0.25
 tau_high: 0.8
 tau_weight: 0.45
 # ---- superpixel

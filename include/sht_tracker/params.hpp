@@ -89,7 +89,16 @@ struct Params {
   /// +0.03, Jogging and DragonBaby seed-dependent), and it doubles the local search there.
   bool dual_local_search = false;
   double dual_min_distance = 0.5;
-  double tau_low = 0.3;              ///< τc: below, local search around the last estimate
+  /// τc: below, local search around the last estimate; above, case 2 (around the candidate).
+  /// 0.25, inside the paper's range [0.2, 0.45]. Full SHT, 7 sequences, mean IoU over seeds 1-3:
+  /// 0.608 / 0.612 / 0.624 / 0.606 / 0.601 / 0.587 at 0.20 / 0.22 / 0.25 / 0.27 / 0.30 / 0.35;
+  /// seeds 4-6: 0.619 at 0.25 against 0.592 at 0.30 (Bird2 and DragonBaby gain most: a candidate
+  /// moves the search more often, and the superpixel matching ranks its particles against those
+  /// kept around the last estimate). Without the superpixel matching the L2-RLS confidence alone
+  /// must vouch for the candidate, and 0.25 is too low: L2-RLS + global search 0.536 at 0.25
+  /// against 0.568 at 0.30 (Boy 0.74 -> 0.54, Dog 0.34 -> 0.26), so config/global_search_only.yaml
+  /// keeps 0.30.
+  double tau_low = 0.25;
   /// τ̄c: above, accept the candidate and skip local search. 0.8, the top of the paper's range:
   /// an accepted candidate is one of candidate_samples coarse positions, no local search
   /// refines it; at 0.6 that cost Boy 0.72 -> 0.61 (seeds 1, 2; mean over 7 sequences and

@@ -88,10 +88,10 @@ TEST(SequenceTracking, L2RlsAloneMeanIouFloor) {
 TEST(SequenceTracking, FullShtMeanIouFloor) {
   const TrackRun run = track(sht::Params());
   ASSERT_EQ(run.boxes.size(), 99u);
-  // Measured 0.435 with the scale filter (seed 1; 0.489 without it, floor then 0.40; on the
-  // seven OTB sequences the filter raises the mean, Bird2 is the one it costs most).
+  // Measured 0.514 with tau_low 0.25 (seed 1); 0.435 at tau_low 0.30 with the scale filter
+  // (floor then 0.35), 0.489 without the filter (floor then 0.40).
   std::printf("full SHT, Bird2: mean IoU %.4f\n", run.scores.mean_iou);
-  EXPECT_GE(run.scores.mean_iou, 0.35) << "measured 0.435 when the floor was set";
+  EXPECT_GE(run.scores.mean_iou, 0.42) << "measured 0.514 when the floor was set";
 }
 
 TEST(SequenceTracking, ConfidenceIsInUnitInterval) {
