@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "sht_tracker/tracker.hpp"
 #include "sht_tracker/warp.hpp"
@@ -48,7 +49,9 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
       }
     };
     // Coarse to fine (candidate_refine_top = k > 0, fewer patches with several regions): the
-    // centroids alone are scored first and only the k best get the samples around them.
+    // centroids alone are scored first and only the k best get the samples around them; the
+    // others keep the confidence their centroid already has.
+    std::vector<std::pair<const AffineState*, float>> centroids_only;
     const int num_candidates = static_cast<int>(result->candidates.size());
     if (p.candidate_refine_top > 0 && num_candidates > p.candidate_refine_top &&
         p.candidate_samples > 1) {
@@ -62,11 +65,12 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
         return centroid_scores.confidence(a) > centroid_scores.confidence(b);
       });
       for (int i = 0; i < num_candidates; ++i) {
-        const AffineState& c = result->candidates[static_cast<size_t>(order[static_cast<size_t>(i)])];
+        const int k = order[static_cast<size_t>(i)];
+        const AffineState& c = result->candidates[static_cast<size_t>(k)];
         if (i < p.candidate_refine_top) {
           addGroup(c);
         } else {
-          tried.push_back(c);  // scored again below (same value): keeps one argmax over all
+          centroids_only.emplace_back(&c, centroid_scores.confidence(k));
         }
       }
     } else {
@@ -81,6 +85,12 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
     scores.confidence.maxCoeff(&best);
     *theta_star = scores.confidence(best);  // θ* of the integration mechanism
     *best_candidate = tried[static_cast<size_t>(best)];
+    for (const auto& c : centroids_only) {  // after the groups: a tie keeps the group's patch
+      if (c.second > *theta_star) {
+        *theta_star = c.second;
+        *best_candidate = *c.first;
+      }
+    }
     t0.setIn(result, "saliency_scoring");
     result->timings_ms["saliency"] += result->timings_ms["saliency_scoring"];
     result->cpu_timings_ms["saliency"] += result->cpu_timings_ms["saliency_scoring"];

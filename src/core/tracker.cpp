@@ -36,6 +36,15 @@ std::vector<int> smallestIndices(const Eigen::VectorXf& values, int count) {
   return idx;
 }
 
+// The scale filter works on a state's axis-aligned box: its centre and its size.
+struct CentreSize {
+  cv::Point2d centre;
+  cv::Size2d size;
+};
+CentreSize centreSize(const AffineState& s, int template_size) {
+  return {cv::Point2d(s.cx, s.cy), stateBox(s, template_size).size()};
+}
+
 }  // namespace
 
 Tracker::Tracker(const Params& params) : active_(params), pending_(params) {
@@ -243,8 +252,8 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
 }
 
 void Tracker::initScaleFilter(const AffineState& at) {
-  const cv::Rect2d box = stateBox(at, active_.template_size);
-  scale_filter_.init(grey8_, cv::Point2d(at.cx, at.cy), box.size(), active_);
+  const CentreSize b = centreSize(at, active_.template_size);
+  scale_filter_.init(grey8_, b.centre, b.size, active_);
 }
 
 void Tracker::stop() {
@@ -469,9 +478,8 @@ TrackResult Tracker::update(const cv::Mat& image) {
     // Switched on after an init made without it: trained from the last estimate, as the HSV
     // template above.
     if (!scale_filter_.initialised()) initScaleFilter(state_);
-    const cv::Rect2d box = stateBox(estimate, p.template_size);
-    const double factor = scale_filter_.detect(grey8_, cv::Point2d(estimate.cx, estimate.cy),
-                                               box.size(), p);
+    const CentreSize b = centreSize(estimate, p.template_size);
+    const double factor = scale_filter_.detect(grey8_, b.centre, b.size, p);
     estimate.scale *= factor;
     estimate = clampToFrame(estimate);
     ts.addTo(&result, "scale");
@@ -504,8 +512,8 @@ TrackResult Tracker::update(const cv::Mat& image) {
   t0.addTo(&result, "l2rls");
   if (p.use_scale_filter && scale_filter_.initialised() && learn) {
     t0.restart();
-    const cv::Rect2d box = stateBox(estimate, p.template_size);
-    scale_filter_.update(grey8_, cv::Point2d(estimate.cx, estimate.cy), box.size(), p);
+    const CentreSize b = centreSize(estimate, p.template_size);
+    scale_filter_.update(grey8_, b.centre, b.size, p);
     t0.addTo(&result, "scale");
   }
   if (p.use_superpixel_matching && matcher_.initialised() && learn) {
