@@ -11,7 +11,7 @@ sigma_scale: 0.02
 sigma_aspect: 0.005
 sigma_skew: 0.001
 seed: 1
-motion_prior_weight: 0.15
+motion_prior_weight: 0.195
 local_keep_last_share: 0.5
 recovery_share: 0.5
 recovery_frames: 30
@@ -26,7 +26,7 @@ occlusion_penalty: 1.0
 likelihood_scale: 0.1
 occlusion_ratio_add: 0.1
 occlusion_ratio_skip: 0.6
-update_min_confidence: 0.3
+update_min_confidence: 0.21
 # ---- global_search
 use_global_search: true
 saliency_size: 200
@@ -39,7 +39,7 @@ candidate_samples: 16
 candidate_refine_top: 2
 dual_local_search: false
 dual_min_distance: 0.5
-tau_low: 0.25
+tau_low: 0.165
 tau_high: 0.8
 tau_weight: 0.45
 # ---- superpixel

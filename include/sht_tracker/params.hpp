@@ -30,7 +30,9 @@ struct Params {
   int seed = 1;                   ///< seed of the particle generator (same seed, same output)
   /// Weight of the transition prior p(x_t|x_{t−1}) in the MAP of paper eq. (2): particles are
   /// ranked by error/σ_L + w·½Σ((x − x_{t−1})/σ)². 0 ranks by the likelihood alone.
-  double motion_prior_weight = 0.15;
+  /// 0.195 with the full SHT (set with tau_low, see there); 0.15 before, which
+  /// config/l2rls_only.yaml and config/global_search_only.yaml keep.
+  double motion_prior_weight = 0.195;
   /// Share of the particles drawn around the last estimate when the global search centres the
   /// local search on a saliency candidate (case (ii) of §IV); 0 = all around the candidate, as
   /// the paper. Gap: the paper's thresholds were tuned per sequence; with one set, a wrong
@@ -66,7 +68,11 @@ struct Params {
   double likelihood_scale = 0.1;     ///< σ_L: per-pixel error that divides the exponent (calibration)
   double occlusion_ratio_add = 0.1;  ///< below: patch enters the PCA update unchanged
   double occlusion_ratio_skip = 0.6; ///< above: patch is left out of the PCA update
-  double update_min_confidence = 0.3; ///< the estimate updates the models only above this
+  /// The estimate updates the models only above this confidence. 0.21 with the full SHT (set
+  /// with tau_low, see there; 0.3 before). L2-RLS alone needs 0.3: at 0.21 with motion prior
+  /// weight 0.195 it falls from 0.554 to 0.454 mean IoU over seeds 1-3 (Jogging-1 0.77 -> 0.38:
+  /// without the colour cue, the model learns the drift), so config/l2rls_only.yaml keeps 0.3.
+  double update_min_confidence = 0.21;
 
   // ---- saliency-guided global search (paper §III, §IV) ------------------------------------
   bool use_global_search = true;     ///< false = the paper's NSGS ablation
@@ -90,15 +96,28 @@ struct Params {
   bool dual_local_search = false;
   double dual_min_distance = 0.5;
   /// τc: below, local search around the last estimate; above, case 2 (around the candidate).
-  /// 0.25, inside the paper's range [0.2, 0.45]. Full SHT, 7 sequences, mean IoU over seeds 1-3:
-  /// 0.608 / 0.612 / 0.624 / 0.606 / 0.601 / 0.587 at 0.20 / 0.22 / 0.25 / 0.27 / 0.30 / 0.35;
-  /// seeds 4-6: 0.619 at 0.25 against 0.592 at 0.30 (Bird2 and DragonBaby gain most: a candidate
-  /// moves the search more often, and the superpixel matching ranks its particles against those
-  /// kept around the last estimate). Without the superpixel matching the L2-RLS confidence alone
-  /// must vouch for the candidate, and 0.25 is too low: L2-RLS + global search 0.536 at 0.25
-  /// against 0.568 at 0.30 (Boy 0.74 -> 0.54, Dog 0.34 -> 0.26), so config/global_search_only.yaml
-  /// keeps 0.30.
-  double tau_low = 0.25;
+  /// 0.165, set with update_min_confidence 0.21 and motion_prior_weight 0.195 (see there): the
+  /// three values σ_L = 0.13 would give at σ_L = 0.1 (a confidence c at σ_L 0.13 is c^1.3 at 0.1,
+  /// the prior weighs 1.3× as much), with the status thresholds left where they are. Full SHT,
+  /// 7 sequences, mean IoU, seeds 1-3 / 4-6:
+  ///   τc 0.30, gate 0.3, weight 0.15 (before):  0.601 / 0.592
+  ///   τc 0.25 alone:                            0.624 / 0.619 (0.20: 0.608, 0.22: 0.612,
+  ///                                             0.27: 0.606, 0.35: 0.587 over seeds 1-3)
+  ///   σ_L 0.12 / 0.13 / 0.15 / 0.17 with τc 0.25: 0.617 / 0.629 / 0.620 / 0.565
+  ///   τc 0.165, gate 0.21, weight 0.195:        0.640 / 0.631
+  ///   the same with τcw 0.354, τ̄c 0.75:        0.640; with τc 0.13 / 0.20 / 0.25 then:
+  ///                                             0.639 / 0.627 / 0.614
+  ///   τc 0.165 (τcw 0.354, τ̄c 0.75) alone:      0.618
+  ///   gate 0.21 and weight 0.195 at τc 0.25:    0.618
+  ///   rounded to τc 0.15, gate 0.2, weight 0.2: 0.627 / 0.632
+  /// The paper gives τc ∈ [0.2, 0.45] for its own confidence scale, which this package's
+  /// calibration (σ_L, l2rls.cpp) does not reproduce. A low τc moves the search to a candidate
+  /// more often; the superpixel matching then ranks the candidate's particles against those kept
+  /// around the last estimate. Without the superpixel matching the L2-RLS confidence alone must
+  /// vouch for the candidate and a low τc loses the target: L2-RLS + global search 0.536 at
+  /// τc 0.25 against 0.568 at 0.30 (Boy 0.74 -> 0.54), so config/global_search_only.yaml keeps
+  /// the values its figures were measured with (τc 0.30, gate 0.3, weight 0.15).
+  double tau_low = 0.165;
   /// τ̄c: above, accept the candidate and skip local search. 0.8, the top of the paper's range:
   /// an accepted candidate is one of candidate_samples coarse positions, no local search
   /// refines it; at 0.6 that cost Boy 0.72 -> 0.61 (seeds 1, 2; mean over 7 sequences and

@@ -77,6 +77,8 @@ TEST(SequenceTracking, L2RlsAloneMeanIouFloor) {
   params.use_superpixel_matching = false;
   params.use_refinement = false;
   params.use_scale_filter = false;
+  params.update_min_confidence = 0.3;  // as config/l2rls_only.yaml (the defaults suit the full SHT)
+  params.motion_prior_weight = 0.15;
   const TrackRun run = track(params);
   ASSERT_EQ(run.boxes.size(), 99u);
   // Measured 0.472 (sht_track --set use_global_search=false ... on test/data/sequences/Bird2;
@@ -88,10 +90,11 @@ TEST(SequenceTracking, L2RlsAloneMeanIouFloor) {
 TEST(SequenceTracking, FullShtMeanIouFloor) {
   const TrackRun run = track(sht::Params());
   ASSERT_EQ(run.boxes.size(), 99u);
-  // Measured 0.514 with tau_low 0.25 (seed 1); 0.435 at tau_low 0.30 with the scale filter
-  // (floor then 0.35), 0.489 without the filter (floor then 0.40).
+  // Measured 0.531 with tau_low 0.165, update_min_confidence 0.21, motion_prior_weight 0.195
+  // (seed 1); 0.435 at 0.30, 0.3, 0.15 with the scale filter (floor then 0.35), 0.489 without
+  // the filter (floor then 0.40).
   std::printf("full SHT, Bird2: mean IoU %.4f\n", run.scores.mean_iou);
-  EXPECT_GE(run.scores.mean_iou, 0.42) << "measured 0.514 when the floor was set";
+  EXPECT_GE(run.scores.mean_iou, 0.44) << "measured 0.531 when the floor was set";
 }
 
 TEST(SequenceTracking, ConfidenceIsInUnitInterval) {

@@ -28,12 +28,12 @@ namespace {
 //   exit: frames 11-18 (outside) not 'tracking' 8/8 (confidence 0.205-0.294); mean IoU 25-31
 //   0.671.
 constexpr double kOcclusionAfterFloor = 0.60;  // 0.717 - 0.117
-constexpr double kExitBackFloor = 0.55;        // 0.659 - 0.109 (tau_low 0.25, below)
+constexpr double kExitBackFloor = 0.55;        // 0.629 - 0.079 (tau_low 0.165, below)
 // With the recovery particles (recovery_share 0.5, recovery_frames 30, the defaults; 2026-12-12)
 // the figures above are 5/5, 0.783 and 8/8, 0.666; with the scale filter as well
 // (use_scale_filter, the default since 2026-12-12) 5/5, 0.812 and 8/8, 0.580 (floor 0.50 then);
-// with tau_low (τc) 0.25 instead of 0.30 as well (the default since 2026-12-12, later) 5/5, 0.778
-// and 8/8, 0.659.
+// with tau_low (τc) 0.165, update_min_confidence 0.21 and motion_prior_weight 0.195 instead of
+// 0.30, 0.3 and 0.15 as well (the defaults since 2026-12-12, later) 5/5, 0.765 and 8/8, 0.629.
 // L2-RLS alone (no global search, superpixels or refinement): mean IoU frames 31-60 0.810 with
 // the recovery particles, 0.000 without (recovery_share 0: the track stays on the pole's sign).
 constexpr double kL2RlsAfterFloor = 0.65;  // 0.810 - 0.160
@@ -196,6 +196,8 @@ TEST(Occlusion, L2RlsAloneReacquiresTheRunnerAfterThePoleWithRecoveryParticles) 
   p.use_superpixel_matching = false;
   p.use_refinement = false;
   p.use_scale_filter = false;
+  p.update_min_confidence = 0.3;  // as config/l2rls_only.yaml (the defaults suit the full SHT)
+  p.motion_prior_weight = 0.15;
   ASSERT_GT(p.recovery_share, 0.0);
   const std::vector<Record> with = run(frames, "l2rls", p);
   p.recovery_share = 0.0;

@@ -59,7 +59,7 @@ class ReconfigureReinitTest(unittest.TestCase):
 
         # ---- an invalid set is refused and the values in force are reported back ----
         config = client.update_configuration({"tau_low": 0.9})  # needs tau_low < tau_weight
-        self.assertAlmostEqual(config["tau_low"], 0.25)
+        self.assertAlmostEqual(config["tau_low"], 0.165)
         self.play(player, frames, 14, 15, first_id)
 
         # ---- a value that needs a re-init waits for it ----
