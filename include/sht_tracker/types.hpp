@@ -41,6 +41,11 @@ enum class SearchCase : int {
 const char* toString(TrackStatus status);
 const char* toString(SearchCase search_case);
 
+/// The stages TrackResult::timings_ms and cpu_timings_ms time, in pipeline order (each is
+/// absent or 0 on a frame it did not run). scripts/bag_player.py keeps the same list in Python.
+inline constexpr const char* kStageNames[] = {"l2rls",      "saliency", "saliency_update",
+                                              "superpixel", "refinement", "scale"};
+
 /// Result of Tracker::update (and of init, for frame 0).
 struct TrackResult {
   bool ok = false;                 ///< false: input rejected, see error; state unchanged
@@ -58,8 +63,8 @@ struct TrackResult {
   /// True when part of the local search's particles were drawn around the last confident
   /// estimate because the previous frame was not confident (Params::recovery_share).
   bool recovery_search = false;
-  /// Milliseconds per stage for this frame: "l2rls", "saliency", "saliency_update",
-  /// "superpixel", "refinement", "scale" (the scale filter), "total".
+  /// Milliseconds per stage for this frame: the kStageNames above ("scale" is the scale
+  /// filter), the saliency sub-steps, and "total".
   std::map<std::string, double> timings_ms;
   /// The same stages (not the saliency sub-steps) in CPU time of the calling thread: the cost on
   /// one core, insensitive to other load on the machine.

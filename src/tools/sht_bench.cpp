@@ -19,6 +19,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <set>
@@ -37,6 +38,7 @@
 #include "sht_tracker/metrics.hpp"
 #include "sht_tracker/params_io.hpp"
 #include "sht_tracker/sequence.hpp"
+#include "sht_tracker/types.hpp"
 
 #ifndef SHT_BUILD_TYPE
 #define SHT_BUILD_TYPE "unknown"
@@ -72,8 +74,12 @@ const char* kUsage =
     "  --quiet         no progress bar\n"
     "All frames of a sequence are decoded before any tracker runs; decoding is not timed.\n";
 
-const char* kStageKeys[] = {"l2rls",      "saliency",   "saliency_update", "superpixel",
-                            "refinement", "scale",      "total"};
+// The tracker's stages (types.hpp) and its total.
+const std::vector<std::string> kStageKeys = [] {
+  std::vector<std::string> keys(std::begin(sht::kStageNames), std::end(sht::kStageNames));
+  keys.push_back("total");
+  return keys;
+}();
 
 // ---- inputs ------------------------------------------------------------------------------------
 
@@ -649,8 +655,8 @@ int main(int argc, char** argv) {
     std::ofstream out(p);
     out << "sequence,tracker,frames,mean_iou,auc,precision20,centre_error,iou_true_size,"
            "size_ratio,fps,ms_per_frame,cpu_ms_per_frame,lost_frames";
-    for (const char* k : kStageKeys) out << ",ms_" << k;
-    for (const char* k : kStageKeys) out << ",cpu_ms_" << k;
+    for (const std::string& k : kStageKeys) out << ",ms_" << k;
+    for (const std::string& k : kStageKeys) out << ",cpu_ms_" << k;
     out << "\n";
     auto row = [&](const std::string& seq, size_t ti, long frames, const sht::Scores& s, double fps,
                    double ms, double cpu_ms, long lost, const std::map<std::string, double>& st,
@@ -661,8 +667,8 @@ int main(int argc, char** argv) {
           << fixed(s.size_ratio, 3) << "," << fixed(fps, 2) << "," << fixed(ms, 3) << ","
           << fixed(cpu_ms, 3) << "," << lost;
       for (const char* prefix : {"", "cpu_"}) {
-        for (const char* k : kStageKeys) {
-          auto it = st.find(prefix + std::string(k));
+        for (const std::string& k : kStageKeys) {
+          auto it = st.find(prefix + k);
           out << "," << (it != st.end() && st_frames > 0 ? fixed(it->second / st_frames, 3) : "");
         }
       }
@@ -939,9 +945,9 @@ int main(int argc, char** argv) {
       md << "\n### CPU time of the tracker's thread\n\n";
     }
     md << "| Entry | Sequence |";
-    for (const char* k : kStageKeys) md << " " << k << " |";
+    for (const std::string& k : kStageKeys) md << " " << k << " |";
     md << " measured |\n|---|---|";
-    for (size_t k = 0; k <= sizeof(kStageKeys) / sizeof(kStageKeys[0]); ++k) md << "---|";
+    for (size_t k = 0; k <= kStageKeys.size(); ++k) md << "---|";
     md << "\n";
     for (size_t ti : sht_entries) {
       std::map<std::string, double> all;
@@ -968,8 +974,8 @@ int main(int argc, char** argv) {
         // Per-sequence rows only for the default entry; one overall row for each entry.
         if (si < ns && specs[ti].name != "SHT") continue;
         md << "| " << specs[ti].name << " | " << (si < ns ? seqs[si].name : "**All**") << " |";
-        for (const char* k : kStageKeys) {
-          auto it = st.find(prefix + std::string(k));
+        for (const std::string& k : kStageKeys) {
+          auto it = st.find(prefix + k);
           md << " " << (it != st.end() && st_frames > 0 ? fixed(it->second / st_frames, 2) : "–")
              << " |";
         }

@@ -37,9 +37,6 @@ const char* kUsage =
     "Stage switches: --set use_global_search=false (NSGS), use_superpixel_matching=false (NSM),\n"
     "use_refinement=false (NLRS). --list-params prints every parameter with its range.\n";
 
-const char* kStages[] = {"l2rls",      "saliency",   "saliency_update",
-                         "superpixel", "refinement", "scale"};
-
 bool parseBox(const std::string& text, cv::Rect2d* box) {
   const std::vector<cv::Rect2d> boxes = sht::parseGroundTruth(text);
   if (boxes.size() != 1 || !std::isfinite(boxes[0].x)) return false;
@@ -236,7 +233,7 @@ int main(int argc, char** argv) {
                                : cv::Rect2d(0, 0, 0, 0);
       track.emplace_back(b.x + offset, b.y + offset, b.width, b.height);
       if (r.ok) {
-        for (const char* s : kStages) {
+        for (const char* s : sht::kStageNames) {
           auto it = r.timings_ms.find(s);
           if (it != r.timings_ms.end()) stage_sum[s] += it->second;
           auto ic = r.cpu_timings_ms.find(s);
@@ -309,9 +306,9 @@ int main(int argc, char** argv) {
   }
   const double n = timed > 0 ? timed : 1;
   line << " ms_per_frame=" << total_ms / n;
-  for (const char* s : kStages) line << " ms_" << s << "=" << stage_sum[s] / n;
+  for (const char* s : sht::kStageNames) line << " ms_" << s << "=" << stage_sum[s] / n;
   line << " cpu_ms_per_frame=" << total_cpu_ms / n;
-  for (const char* s : kStages) line << " cpu_ms_" << s << "=" << cpu_stage_sum[s] / n;
+  for (const char* s : sht::kStageNames) line << " cpu_ms_" << s << "=" << cpu_stage_sum[s] / n;
   if (!quiet) {
     std::cout << "status counts: tracking=" << status_counts[1]
               << " low_confidence=" << status_counts[2] << " lost=" << status_counts[3]
