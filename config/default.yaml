@@ -52,6 +52,7 @@ superpixel_patch_size: 16
 histogram_sharpness: 10.0
 histogram_error_offset: 1.0
 template_rate: 0.95
+template_anchor: 0.6
 appearance_weight: 0.5
 joint_motion_prior: false
 # ---- refinement

@@ -77,11 +77,14 @@ class SuperpixelMatcher {
   void score(const cv::Mat& bgr, const std::vector<AffineState>& states, const Params& params,
              Eigen::MatrixXf* histograms, Eigen::VectorXf* errors);
 
-  /// H_t ← γ H_t + (1 − γ) H* (eq. htupdate, γ = template_rate). Ignores a histogram of the
-  /// wrong size or with non-finite values.
+  /// H_t ← γ H_t + (1 − γ) ((1 − ρ) H* + ρ H_1) (eq. htupdate, γ = template_rate, with the
+  /// first histogram H_1 mixed in at ρ = template_anchor; ρ = 0 is the paper's update). Ignores
+  /// a histogram of the wrong size or with non-finite values.
   void updateTemplate(const Eigen::VectorXf& best, const Params& params);
 
   const Eigen::VectorXf& histogramTemplate() const { return template_; }
+  /// H_1, the histogram init() started H_t from.
+  const Eigen::VectorXf& initialTemplate() const { return initial_; }
   /// Superpixel segmentation of the best-scored patch (highest L_h) of the last score() call,
   /// drawn as a CV_8UC3 image with the SLIC contours (getLabelContourMask) in yellow, enlarged
   /// by an integer factor (nearest neighbour) to at least 96 pixels a side, for display.
@@ -101,6 +104,7 @@ class SuperpixelMatcher {
                   Eigen::MatrixXf* histograms);
 
   Eigen::VectorXf template_;
+  Eigen::VectorXf initial_;  // H_1
   cv::Mat last_segmentation_;
   // Per-call buffers kept to avoid reallocation (the SLIC objects themselves cannot be reused:
   // OpenCV binds each one to its image at construction).

@@ -142,6 +142,8 @@ std::vector<ParamInfo> buildTable() {
           "k_h of the histogram error 1/(k_h + L_h)"),
       row("template_rate", &P::template_rate, 0.0, 1.0, "superpixel", false,
           "gamma of the HSV template update"),
+      row("template_anchor", &P::template_anchor, 0.0, 1.0, "superpixel", false,
+          "rho, share of the first-frame HSV histogram in each template update (0 = paper)"),
       row("appearance_weight", &P::appearance_weight, 0.0, 1.0, "superpixel", false,
           "mu1, weight of the L2-RLS error in the joint likelihood (mu2 = 1 - mu1)"),
       row("joint_motion_prior", &P::joint_motion_prior, 0, 1, "superpixel", false,

@@ -163,13 +163,17 @@ std::vector<cv::Vec3f> SuperpixelMatcher::superpixelColours(const cv::Mat& bgr_p
 
 void SuperpixelMatcher::init(const cv::Mat& bgr, const AffineState& target, const Params& params) {
   template_.resize(0);
+  initial_.resize(0);
   last_segmentation_.release();
   if (bgr.empty() || bgr.type() != CV_8UC3 || !finiteState(target)) return;
   Eigen::MatrixXf histograms;
   Eigen::VectorXf errors;
   score(bgr, {target}, params, &histograms, &errors);
   // H_t starts from the init box; a zero histogram (no pixel in the image) leaves it unset.
-  if (histograms.cols() == 1 && histograms.col(0).norm() > 0.0f) template_ = histograms.col(0);
+  if (histograms.cols() == 1 && histograms.col(0).norm() > 0.0f) {
+    template_ = histograms.col(0);
+    initial_ = template_;
+  }
 }
 
 void SuperpixelMatcher::score(const cv::Mat& bgr, const std::vector<AffineState>& states,
@@ -355,7 +359,10 @@ void SuperpixelMatcher::updateTemplate(const Eigen::VectorXf& best, const Params
     return;
   }
   const float gamma = static_cast<float>(std::min(std::max(params.template_rate, 0.0), 1.0));
-  template_ = gamma * template_ + (1.0f - gamma) * best;  // eq. (htupdate)
+  const float rho = static_cast<float>(std::min(std::max(params.template_anchor, 0.0), 1.0));
+  // eq. (htupdate), with the first frame's histogram mixed into what is learnt (params.hpp,
+  // template_anchor): H_t keeps a share ρ of H_1 however long the box sits off the target.
+  template_ = gamma * template_ + (1.0f - gamma) * ((1.0f - rho) * best + rho * initial_);
 }
 
 Eigen::VectorXf jointLikelihood(const Eigen::VectorXf& e1, const Eigen::VectorXf& e2, double mu1) {

@@ -234,6 +234,7 @@ TEST(Superpixels, HalfRedHalfBlueThroughTheWholePath) {
 
 TEST(Superpixels, TemplateFromInitAndUpdate) {
   sht::Params p;
+  p.template_anchor = 0.0;  // the paper's eq. (htupdate)
   const cv::Mat img = redBlueImage();
   const sht::AffineState on_red = sht::boxToState(cv::Rect2d(10, 50, 60, 60), p.template_size);
   const sht::AffineState on_blue = sht::boxToState(cv::Rect2d(130, 50, 60, 60), p.template_size);
@@ -259,6 +260,34 @@ TEST(Superpixels, TemplateFromInitAndUpdate) {
   nan_h(2) = std::nanf("");
   matcher.updateTemplate(nan_h, p);
   EXPECT_LT((matcher.histogramTemplate() - expected).norm(), 1e-5);
+}
+
+TEST(Superpixels, AnchoredTemplateKeepsTheFirstHistogram) {
+  const cv::Mat img = redBlueImage();
+  sht::Params p;
+  const sht::AffineState on_red = sht::boxToState(cv::Rect2d(10, 50, 60, 60), p.template_size);
+  const sht::AffineState on_blue = sht::boxToState(cv::Rect2d(130, 50, 60, 60), p.template_size);
+  Eigen::MatrixXf h;
+  Eigen::VectorXf e;
+  for (double rho : {0.0, 0.3, 0.8, 1.0}) {
+    p.template_anchor = rho;
+    sht::SuperpixelMatcher matcher;
+    matcher.init(img, on_red, p);
+    ASSERT_TRUE(matcher.initialised());
+    matcher.score(img, {on_red, on_blue}, p, &h, &e);
+    const Eigen::VectorXf red = h.col(0), blue = h.col(1);
+    EXPECT_LT((matcher.initialTemplate() - red).norm(), 1e-5);
+    // One update: H_t ← γH_t + (1 − γ)((1 − ρ)H* + ρH_1), H_t = H_1 = red before it.
+    matcher.updateTemplate(blue, p);
+    const float r = static_cast<float>(rho);
+    const Eigen::VectorXf one = 0.95f * red + 0.05f * ((1.0f - r) * blue + r * red);
+    EXPECT_LT((matcher.histogramTemplate() - one).norm(), 1e-5) << "rho " << rho;
+    // Learning blue for ever converges to (1 − ρ)·blue + ρ·red, not to blue.
+    for (int i = 0; i < 2000; ++i) matcher.updateTemplate(blue, p);
+    const Eigen::VectorXf limit = (1.0f - r) * blue + r * red;
+    EXPECT_LT((matcher.histogramTemplate() - limit).norm(), 1e-3 * limit.norm()) << "rho " << rho;
+    EXPECT_LT((matcher.initialTemplate() - red).norm(), 1e-5);  // H_1 itself never moves
+  }
 }
 
 TEST(Superpixels, PerPatchAndUnionAgreeRoughly) {

@@ -33,7 +33,9 @@ constexpr double kExitBackFloor = 0.55;        // 0.629 - 0.079 (tau_low 0.165, 
 // the figures above are 5/5, 0.783 and 8/8, 0.666; with the scale filter as well
 // (use_scale_filter, the default since 2026-12-12) 5/5, 0.812 and 8/8, 0.580 (floor 0.50 then);
 // with tau_low (τc) 0.165, update_min_confidence 0.21 and motion_prior_weight 0.195 instead of
-// 0.30, 0.3 and 0.15 as well (the defaults since 2026-12-12, later) 5/5, 0.765 and 8/8, 0.629.
+// 0.30, 0.3 and 0.15 as well (the defaults since 2026-12-12, later) 5/5, 0.765 and 8/8, 0.629;
+// with template_anchor 0.6 as well (the HSV template keeps part of the first frame's) 5/5,
+// 0.752 (2-18: 0.658) and 8/8, 0.695.
 // L2-RLS alone (no global search, superpixels or refinement): mean IoU frames 31-60 0.810 with
 // the recovery particles, 0.000 without (recovery_share 0: the track stays on the pole's sign).
 constexpr double kL2RlsAfterFloor = 0.65;  // 0.810 - 0.160
