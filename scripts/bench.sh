@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the package (scripts/setup.sh), runs sht_bench on the seven shared OTB sequences (Bird2,
 # Boy, Dog, DragonBaby, Girl, Jogging-1, MountainBike) with SHT, its NSGS/NSM/NLRS ablations,
-# SHT without the scale filter (SHT-noscale: the paper's SHT), L2-RLS alone, L2-RLS + global
+# SHT without the scale filter (SHT-noscale), L2-RLS alone, L2-RLS + global
 # search, seeds 2 and 3 of SHT, L2-RLS and L2-RLS + global search (config/seeds) and OpenCV's
 # trackers, writes everything to ${OUT:-out/bench} and copies the report, the plots and
 # results.csv into docs/ (docs/BENCHMARK.md, docs/benchmark/). Extra arguments go to sht_bench,
