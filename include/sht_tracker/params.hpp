@@ -141,8 +141,8 @@ struct Params {
   /// ρ: share of the first frame's histogram H_1 in what each H_t update learns,
   /// H_t ← γ H_t + (1 − γ)((1 − ρ) H* + ρ H_1); 0 = the paper's eq. (htupdate). Gap: with ρ = 0
   /// H_t forgets H_1 at rate γ and learns whatever the box sits on. On Girl the box shrinks onto
-  /// the face (frames 180-240), H_t becomes the skin alone, and the colour cue then pulls the box
-  /// down off the hair onto chin and neck (10-15 px too low from frame 280; Girl 0.536 with
+  /// the face (frames 201-241), H_t becomes the skin alone, and the colour cue then pulls the box
+  /// down off the hair onto chin and neck (top edge 10-16 px low from frame 281; Girl 0.536 with
   /// seed 1, 0.681 without the colour cue). Full SHT, 7 sequences, mean IoU over seeds 1-3 /
   /// 4-6 / all six:
   ///   ρ 0 (the paper): 0.640 / 0.631 / 0.635   ρ 0.3: 0.637 / 0.648 / 0.643
