@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sht_tracker/metrics.hpp"
+#include "sht_tracker/params_io.hpp"
 #include "sht_tracker/sequence.hpp"
 #include "sht_tracker/tracker.hpp"
 
@@ -72,13 +73,10 @@ TEST(SequenceTracking, SameSeedSameOutputTwice) {
 // is the value measured at the commit that set it minus a margin for small, deliberate changes;
 // a broken stage (a box that drifts off, a scale that collapses) falls far below it.
 TEST(SequenceTracking, L2RlsAloneMeanIouFloor) {
-  sht::Params params;
-  params.use_global_search = false;
-  params.use_superpixel_matching = false;
-  params.use_refinement = false;
-  params.use_scale_filter = false;
-  params.update_min_confidence = 0.3;  // as config/l2rls_only.yaml (the defaults suit the full SHT)
-  params.motion_prior_weight = 0.15;
+  sht::Params params;  // the L2-RLS baseline's configuration, as the benchmark runs it
+  std::string error;
+  ASSERT_TRUE(sht::loadParamsYaml(std::string(SHT_CONFIG_DIR) + "/l2rls_only.yaml", &params, &error))
+      << error;
   const TrackRun run = track(params);
   ASSERT_EQ(run.boxes.size(), 99u);
   // Measured 0.472 (sht_track --set use_global_search=false ... on test/data/sequences/Bird2;

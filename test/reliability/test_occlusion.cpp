@@ -16,6 +16,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "sht_tracker/metrics.hpp"
+#include "sht_tracker/params_io.hpp"
 #include "sht_tracker/sequence.hpp"
 #include "sht_tracker/tracker.hpp"
 
@@ -193,13 +194,10 @@ TEST(Occlusion, TargetLeavingTheFrameIsNotTrackedOnTheBackgroundAndIsFoundAgain)
 TEST(Occlusion, L2RlsAloneReacquiresTheRunnerAfterThePoleWithRecoveryParticles) {
   const std::vector<Frame> frames = loadJogging();
   ASSERT_EQ(frames.size(), 60u);
-  sht::Params p;
-  p.use_global_search = false;
-  p.use_superpixel_matching = false;
-  p.use_refinement = false;
-  p.use_scale_filter = false;
-  p.update_min_confidence = 0.3;  // as config/l2rls_only.yaml (the defaults suit the full SHT)
-  p.motion_prior_weight = 0.15;
+  sht::Params p;  // the L2-RLS baseline's configuration, as the benchmark runs it
+  std::string error;
+  ASSERT_TRUE(sht::loadParamsYaml(std::string(SHT_CONFIG_DIR) + "/l2rls_only.yaml", &p, &error))
+      << error;
   ASSERT_GT(p.recovery_share, 0.0);
   const std::vector<Record> with = run(frames, "l2rls", p);
   p.recovery_share = 0.0;
