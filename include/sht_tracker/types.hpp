@@ -45,6 +45,11 @@ const char* toString(SearchCase search_case);
 /// absent or 0 on a frame it did not run). scripts/bag_player.py keeps the same list in Python.
 inline constexpr const char* kStageNames[] = {"l2rls",      "saliency", "saliency_update",
                                               "superpixel", "refinement", "scale"};
+/// The sub-steps of "saliency" (wall clock, in TrackResult::timings_ms only; "saliency" is their
+/// sum): the 13 pyramid subbands; resize, subband maps, colour maps and normalisation; weighted
+/// map, distance prior and regions; the L2-RLS scoring of the candidates.
+inline constexpr const char* kSaliencySteps[] = {"saliency_pyramid", "saliency_maps",
+                                                 "saliency_regions", "saliency_scoring"};
 
 /// Result of Tracker::update (and of init, for frame 0).
 struct TrackResult {

@@ -984,6 +984,44 @@ int main(int argc, char** argv) {
     }
   }
 
+  // The global search's own steps (wall clock; the sub-steps have no CPU-time twin).
+  {
+    std::ostringstream rows;
+    for (size_t ti : sht_entries) {
+      std::map<std::string, double> all;
+      int all_frames = 0;
+      for (size_t si = 0; si < ns; ++si) {
+        for (const auto& kv : results[si][ti].stage_sum) all[kv.first] += kv.second;
+        all_frames += results[si][ti].stage_frames;
+      }
+      auto saliency = all.find("saliency");
+      if (all_frames == 0 || saliency == all.end() || saliency->second <= 0.0) continue;
+      rows << "| " << specs[ti].name << " |";
+      for (const char* k : sht::kSaliencySteps) {
+        auto it = all.find(k);
+        rows << " " << (it != all.end() ? fixed(it->second / all_frames, 2) : "–") << " |";
+      }
+      rows << " " << fixed(saliency->second / all_frames, 2) << " |";
+      auto update = all.find("saliency_update");
+      rows << " " << (update != all.end() ? fixed(update->second / all_frames, 2) : "–")
+           << " |\n";
+    }
+    if (!rows.str().empty()) {
+      md << "\n## Global search steps\n\n"
+            "Wall-clock milliseconds per tracked frame over all sequences, from the same run: "
+            "`saliency` above split into the 13 steerable-pyramid subbands (`saliency_pyramid`), "
+            "the frame resized to the map grid with the subband, colour and intensity maps and "
+            "their normalisation (`saliency_maps`), the weighted map with the distance prior, "
+            "binarisation and connected regions (`saliency_regions`), and the L2-RLS scoring of "
+            "the candidates (`saliency_scoring`). The weight update (`saliency_update`) is not "
+            "part of `saliency`.\n\n| Entry |";
+      for (const char* k : sht::kSaliencySteps) md << " " << k << " |";
+      md << " saliency | saliency_update |\n|---|";
+      for (size_t k = 0; k < std::size(sht::kSaliencySteps) + 2; ++k) md << "---|";
+      md << "\n" << rows.str();
+    }
+  }
+
   md << "\n## Files\n\n"
         "- `benchmark/success.png`, `benchmark/precision.png`: the plots above.\n"
         "- `benchmark/results.csv`: every number of the tables, one row per sequence and "

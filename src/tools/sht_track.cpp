@@ -239,6 +239,10 @@ int main(int argc, char** argv) {
           auto ic = r.cpu_timings_ms.find(s);
           if (ic != r.cpu_timings_ms.end()) cpu_stage_sum[s] += ic->second;
         }
+        for (const char* s : sht::kSaliencySteps) {
+          auto it = r.timings_ms.find(s);
+          if (it != r.timings_ms.end()) stage_sum[s] += it->second;
+        }
         total_ms += r.timings_ms["total"];
         total_cpu_ms += r.cpu_timings_ms["total"];
         ++timed;
@@ -307,6 +311,7 @@ int main(int argc, char** argv) {
   const double n = timed > 0 ? timed : 1;
   line << " ms_per_frame=" << total_ms / n;
   for (const char* s : sht::kStageNames) line << " ms_" << s << "=" << stage_sum[s] / n;
+  for (const char* s : sht::kSaliencySteps) line << " ms_" << s << "=" << stage_sum[s] / n;
   line << " cpu_ms_per_frame=" << total_cpu_ms / n;
   for (const char* s : sht::kStageNames) line << " cpu_ms_" << s << "=" << cpu_stage_sum[s] / n;
   if (!quiet) {

@@ -156,6 +156,34 @@ TEST_F(BenchRun, ResultsTableAndReportCoverEveryTracker) {
   }
 }
 
+TEST_F(BenchRun, GlobalSearchStepsAddUpToTheSaliencyStage) {
+  ASSERT_EQ(status_, 0) << stderr_;
+  const std::string report = readText(out_ / "BENCHMARK.md");
+  const size_t start = report.find("## Global search steps");
+  ASSERT_NE(start, std::string::npos);
+  const size_t end = report.find("\n## ", start + 1);
+  const std::string section = report.substr(start, end - start);
+  // SHT-NSGS has no global search, so no row.
+  EXPECT_EQ(section.find("| SHT-NSGS |"), std::string::npos) << section;
+  const size_t row = section.find("\n| SHT |");
+  ASSERT_NE(row, std::string::npos) << section;
+  const std::vector<std::string> cells =
+      split(section.substr(row + 1, section.find('\n', row + 1) - row - 1), '|');
+  // "", "SHT", pyramid, maps, regions, scoring, saliency, saliency_update, "".
+  ASSERT_GE(cells.size(), 8u) << section;
+  double steps = 0.0;
+  for (size_t i = 2; i < 6; ++i) {
+    const double v = std::stod(cells[i]);
+    EXPECT_GT(v, 0.0) << "step " << i - 2 << " of " << section;
+    steps += v;
+  }
+  const double saliency = std::stod(cells[6]);
+  // The steps are timed inside the intervals that make up `saliency`: their sum is at most
+  // it (plus the rounding of five 2-decimal cells) and misses only the bookkeeping between.
+  EXPECT_LE(steps, saliency + 0.03) << section;
+  EXPECT_GE(steps, 0.8 * saliency - 0.03) << section;
+}
+
 TEST(BenchTargets, ColonPicksOneTargetOfAMultiTargetFolder) {
   const fs::path seq = tempRoot() / "targets" / "Two";
   fs::remove_all(seq);
