@@ -71,6 +71,7 @@ scale_filter_cell: 4
 scale_filter_rate: 0.01
 scale_filter_lambda: 0.01
 scale_filter_sigma_scale: 0.005
+use_aspect_filter: false
 # ---- status
 low_confidence_threshold: 0.35
 lost_threshold: 0.15

@@ -196,6 +196,20 @@ struct Params {
   /// std. dev. of log(s) of the particles, and of the transition prior, while the scale filter
   /// is on: the filter sets the scale, the particles need to explore it only a little.
   double scale_filter_sigma_scale = 0.005;
+  /// After the scale filter, the aspect ratio (height/width) is re-estimated by the same filter
+  /// run over aspect at a constant area (ScaleFilter::Axis::kAspect; its samples, step, HOG
+  /// cell, rate and λ are the scale filter's). Gap: the particles explore the aspect only with
+  /// σ_a 0.005 (IVT's), and the scale filter changes width and height together, so a target
+  /// whose shape changes keeps the first frame's ratio (Dog: the ground truth's width/height
+  /// goes between 0.93 and 1.38). Works with or without the scale filter.
+  /// Off: measured (full SHT, seven OTB sequences, mean IoU) 0.644 / 0.652 over seeds 1-3 / 4-6
+  /// against 0.642 / 0.655 without it. It mends Dog (0.486 -> 0.539 and 0.536 -> 0.568) and
+  /// costs MountainBike as much (0.646 -> 0.612 and 0.646 -> 0.608). Its answer leans to 1
+  /// when the box's size is off: on a 60×60 target stretched 1.166×, a 60×60 box is answered
+  /// 1.149, a 62×64.8 box 1.0 (true change 1.116); in the tracker the scale filter's errors
+  /// come first (test_scale_filter.cpp follows a stretch with the scale filter off). With 17
+  /// samples at 1.03: 0.643 (seeds 1-3); the factor applied half-way: 0.634.
+  bool use_aspect_filter = false;
   /// The σ of log-scale in force: scale_filter_sigma_scale with the scale filter, else
   /// sigma_scale.
   double effectiveSigmaScale() const {

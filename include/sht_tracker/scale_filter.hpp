@@ -10,6 +10,10 @@
 // estimator, but only inside cv::TrackerCSRT, not as a reusable class. The parts come from
 // libraries: HOG features from cv::HOGDescriptor, patches from cv::getRectSubPix and cv::resize,
 // FFTs from cv::dft.
+//
+// The same filter also runs over aspect ratio (Axis::kAspect, not in DSST): sample k is the box
+// with its height/width ratio multiplied by step^k at a constant area, so the filter finds how
+// the target's shape changed where the scale filter finds only how its size did.
 #pragma once
 
 #include <vector>
@@ -23,6 +27,10 @@ namespace sht {
 
 class ScaleFilter {
  public:
+  /// What the samples vary: the box's size (DSST), or its aspect ratio at a constant area.
+  enum class Axis { kScale, kAspect };
+  explicit ScaleFilter(Axis axis = Axis::kScale) : axis_(axis) {}
+  Axis axis() const { return axis_; }
   /// Trains the filter from scratch on the box of size w × h centred at (cx, cy) of `grey8`
   /// (CV_8UC1). The number of scales, their step and the HOG cell come from `params` and stay
   /// fixed until the next init.
@@ -30,7 +38,8 @@ class ScaleFilter {
             const Params& params);
   bool initialised() const { return initialised_; }
   /// The scale factor (one of step^k, |k| ≤ scales/2) whose samples best match the filter, for
-  /// the box of size w × h at (cx, cy). 1 when not initialised or the input is unusable.
+  /// the box of size w × h at (cx, cy); with Axis::kAspect, the factor of the height/width ratio
+  /// (width / √factor, height · √factor). 1 when not initialised or the input is unusable.
   double detect(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
                 const Params& params);
   /// Blends the filter learnt at this box into the model with rate scale_filter_rate. Call it
@@ -51,6 +60,7 @@ class ScaleFilter {
   // Blends the filter of the spectrum `fh` into the model (rate 1: replaces it).
   void train(const cv::Mat& fh, double rate);
 
+  Axis axis_ = Axis::kScale;
   bool initialised_ = false;
   int scales_ = 0;
   double step_ = 1.0;

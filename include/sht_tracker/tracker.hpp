@@ -59,6 +59,8 @@ class Tracker {
   bool prepareFrame(const cv::Mat& image, std::string* error);
   // Trains the scale filter from scratch at `at` on the current frame.
   void initScaleFilter(const AffineState& at);
+  // Trains the aspect filter from scratch at `at` on the current frame.
+  void initAspectFilter(const AffineState& at);
   // Clamps a state to the frame so that a drifting estimate stays a valid warp.
   AffineState clampToFrame(const AffineState& s) const;
   // Global search and integration mechanism (paper §III-IV, src/core/global_search.cpp): fills
@@ -82,6 +84,7 @@ class Tracker {
   SaliencySearch saliency_;
   SuperpixelMatcher matcher_;
   ScaleFilter scale_filter_;  // use_scale_filter (scale_filter.hpp)
+  ScaleFilter aspect_filter_{ScaleFilter::Axis::kAspect};  // use_aspect_filter
   bool initialised_ = false;
   AffineState state_;
   cv::Size frame_size_;

@@ -69,7 +69,7 @@ struct TrackResult {
   /// estimate because the previous frame was not confident (Params::recovery_share).
   bool recovery_search = false;
   /// Milliseconds per stage for this frame: the kStageNames above ("scale" is the scale
-  /// filter), the saliency sub-steps, and "total".
+  /// filter and the aspect filter), the saliency sub-steps, and "total".
   std::map<std::string, double> timings_ms;
   /// The same stages (not the saliency sub-steps) in CPU time of the calling thread: the cost on
   /// one core, insensitive to other load on the machine.

@@ -180,6 +180,8 @@ std::vector<ParamInfo> buildTable() {
           "regularisation of the scale filter"),
       row("scale_filter_sigma_scale", &P::scale_filter_sigma_scale, 0.0, 0.5, "refinement",
           false, "std. dev. of log(s) of the particles while the scale filter is on"),
+      row("use_aspect_filter", &P::use_aspect_filter, 0, 1, "refinement", false,
+          "re-estimate the aspect ratio with the same filter over height/width at constant area"),
 
       row("low_confidence_threshold", &P::low_confidence_threshold, 0.0, 1.0, "status", false,
           "confidence below which the status is low confidence"),

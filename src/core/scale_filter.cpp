@@ -59,8 +59,11 @@ bool ScaleFilter::spectrum(const cv::Mat& grey8, const cv::Point2d& centre,
   cv::Mat patch, small;
   for (int k = 0; k < scales_; ++k) {
     const double a = std::pow(step_, k - scales_ / 2);
-    const int w = std::max(4, static_cast<int>(std::lround(size.width * a)));
-    const int h = std::max(4, static_cast<int>(std::lround(size.height * a)));
+    // kScale: both sides × a. kAspect: height/width × a at the same area.
+    const double aw = axis_ == Axis::kScale ? a : 1.0 / std::sqrt(a);
+    const double ah = axis_ == Axis::kScale ? a : std::sqrt(a);
+    const int w = std::max(4, static_cast<int>(std::lround(size.width * aw)));
+    const int h = std::max(4, static_cast<int>(std::lround(size.height * ah)));
     // Outside the image getRectSubPix replicates the border.
     cv::getRectSubPix(grey8, cv::Size(w, h),
                       cv::Point2f(static_cast<float>(centre.x), static_cast<float>(centre.y)),

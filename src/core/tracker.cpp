@@ -228,6 +228,8 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   if (active_.use_superpixel_matching) matcher_.init(bgr_, state_, active_);
   scale_filter_ = ScaleFilter();
   if (active_.use_scale_filter) initScaleFilter(state_);
+  aspect_filter_ = ScaleFilter(ScaleFilter::Axis::kAspect);
+  if (active_.use_aspect_filter) initAspectFilter(state_);
   saliency_.reset();  // keeps the pyramid masks (about 16 ms to rebuild)
   if (active_.use_global_search) {
     StageTimer ts;
@@ -254,6 +256,11 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
 void Tracker::initScaleFilter(const AffineState& at) {
   const CentreSize b = centreSize(at, active_.template_size);
   scale_filter_.init(grey8_, b.centre, b.size, active_);
+}
+
+void Tracker::initAspectFilter(const AffineState& at) {
+  const CentreSize b = centreSize(at, active_.template_size);
+  aspect_filter_.init(grey8_, b.centre, b.size, active_);
 }
 
 void Tracker::stop() {
@@ -486,6 +493,20 @@ TrackResult Tracker::update(const cv::Mat& image) {
   } else if (scale_filter_.initialised()) {
     scale_filter_ = ScaleFilter();  // switched off: switched on again, it starts afresh
   }
+  // ---- aspect filter (not in the paper, params.hpp use_aspect_filter): the same filter over the
+  // height/width ratio at a constant area, after the scale ----
+  if (p.use_aspect_filter) {
+    StageTimer ts;
+    if (!aspect_filter_.initialised()) initAspectFilter(state_);
+    const CentreSize b = centreSize(estimate, p.template_size);
+    const double factor = aspect_filter_.detect(grey8_, b.centre, b.size, p);
+    estimate.aspect *= factor;         // height × √factor, width / √factor: the area is kept
+    estimate.scale /= std::sqrt(factor);
+    estimate = clampToFrame(estimate);
+    ts.addTo(&result, "scale");
+  } else if (aspect_filter_.initialised()) {
+    aspect_filter_ = ScaleFilter(ScaleFilter::Axis::kAspect);
+  }
 
   // ---- confidence of the estimate and status ----
   StageTimer t0;
@@ -514,6 +535,12 @@ TrackResult Tracker::update(const cv::Mat& image) {
     t0.restart();
     const CentreSize b = centreSize(estimate, p.template_size);
     scale_filter_.update(grey8_, b.centre, b.size, p);
+    t0.addTo(&result, "scale");
+  }
+  if (p.use_aspect_filter && aspect_filter_.initialised() && learn) {
+    t0.restart();
+    const CentreSize b = centreSize(estimate, p.template_size);
+    aspect_filter_.update(grey8_, b.centre, b.size, p);
     t0.addTo(&result, "scale");
   }
   if (p.use_superpixel_matching && matcher_.initialised() && learn) {

@@ -38,6 +38,17 @@ cv::Mat scaledAboutCentre(const cv::Mat& frame, double factor) {
   return out;
 }
 
+// The frame stretched about its centre: heights × √factor, widths / √factor (the target's
+// height/width ratio × factor at the same area).
+cv::Mat stretchedAboutCentre(const cv::Mat& frame, double factor) {
+  const double sx = 1.0 / std::sqrt(factor), sy = std::sqrt(factor);
+  const double c = 119.5;
+  const cv::Matx23d m(sx, 0.0, c - sx * c, 0.0, sy, c - sy * c);
+  cv::Mat out;
+  cv::warpAffine(frame, out, cv::Mat(m), frame.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  return out;
+}
+
 const cv::Point2d kCentre(119.5, 119.5);
 const cv::Size2d kSize(60, 60);
 
@@ -56,6 +67,26 @@ TEST(ScaleFilter, FindsHowMuchTheTargetGrewOrShrank) {
         << "scaled by " << factor << ", found " << found;
     EXPECT_EQ(static_cast<int>(f.lastResponse().size()), p.scale_filter_scales);
   }
+}
+
+TEST(ScaleFilter, AspectAxisFindsHowMuchTheShapeChanged) {
+  const sht::Params p;
+  const cv::Mat frame = texturedFrame();
+  for (double factor : {0.86, 0.92, 1.08, 1.16}) {
+    sht::ScaleFilter f(sht::ScaleFilter::Axis::kAspect);
+    EXPECT_EQ(f.axis(), sht::ScaleFilter::Axis::kAspect);
+    f.init(frame, kCentre, kSize, p);
+    ASSERT_TRUE(f.initialised());
+    const double found = f.detect(stretchedAboutCentre(frame, factor), kCentre, kSize, p);
+    EXPECT_LE(std::fabs(std::log(found / factor)), std::log(p.scale_filter_step) * 1.01)
+        << "aspect × " << factor << ", found " << found;
+    // A pure change of size is no change of shape: the aspect filter stays near 1 (one step),
+    // where the scale filter sees it.
+    const double grown = f.detect(scaledAboutCentre(frame, 1.12), kCentre, kSize, p);
+    EXPECT_LE(std::fabs(std::log(grown)), std::log(p.scale_filter_step) * 1.01)
+        << "scaled by 1.12, aspect filter found " << grown;
+  }
+  EXPECT_DOUBLE_EQ(sht::ScaleFilter().detect(frame, kCentre, kSize, p), 1.0);
 }
 
 TEST(ScaleFilter, UnchangedFrameGivesOneAndBadInputGivesOne) {
@@ -117,6 +148,7 @@ TEST(ScaleFilter, TrackerTimesItAndSwitchesItOffAndOn) {
   EXPECT_EQ(r.timings_ms.count("scale"), 1u);
   sht::Params off = t.params();
   off.use_scale_filter = false;
+  off.use_aspect_filter = false;  // it is timed as "scale" too
   ASSERT_TRUE(t.setParams(off));
   r = t.update(frame);
   ASSERT_TRUE(r.ok);
@@ -127,4 +159,50 @@ TEST(ScaleFilter, TrackerTimesItAndSwitchesItOffAndOn) {
   ASSERT_TRUE(r.ok);
   EXPECT_EQ(r.timings_ms.count("scale"), 1u);
   EXPECT_TRUE(std::isfinite(r.box.width));
+}
+
+TEST(ScaleFilter, TrackerFollowsAStretchedTargetWithTheAspectFilter) {
+  // The target's height/width ratio grows by 8 % a frame for three frames (about 1.26 in all),
+  // its area unchanged; the particles explore the aspect only with σ_a 0.005. The scale filter
+  // is off: its errors in size mislead the aspect filter (params.hpp, use_aspect_filter).
+  cv::Mat frame;
+  cv::cvtColor(texturedFrame(), frame, cv::COLOR_GRAY2BGR);
+  const cv::Rect2d init(90, 90, 60, 60);
+  double ratio[2] = {0.0, 0.0};
+  for (int on = 0; on < 2; ++on) {
+    sht::Params p;
+    p.use_aspect_filter = on == 1;
+    p.use_scale_filter = false;
+    p.use_global_search = false;  // the flat background has nothing for it to find
+    sht::Tracker t(p);
+    ASSERT_TRUE(t.init(frame, init).ok);
+    sht::TrackResult r;
+    for (int k = 1; k <= 3; ++k) {
+      r = t.update(stretchedAboutCentre(frame, std::pow(1.08, k)));
+      ASSERT_TRUE(r.ok);
+      EXPECT_EQ(r.timings_ms.count("scale"), on == 1 ? 1u : 0u);
+    }
+    ratio[on] = r.box.height / r.box.width;
+  }
+  const double truth = std::pow(1.08, 3);
+  EXPECT_LT(std::fabs(std::log(ratio[1] / truth)), 0.06) << "with the filter: " << ratio[1];
+  EXPECT_GT(std::fabs(std::log(ratio[0] / truth)), std::fabs(std::log(ratio[1] / truth)))
+      << "without " << ratio[0] << ", with " << ratio[1];
+  // Switched off and on again mid-track: it restarts from the last estimate, no crash.
+  sht::Params p;
+  p.use_aspect_filter = true;
+  sht::Tracker t(p);
+  ASSERT_TRUE(t.init(frame, init).ok);
+  p.use_aspect_filter = false;
+  p.use_scale_filter = false;
+  ASSERT_TRUE(t.setParams(p));
+  sht::TrackResult r = t.update(frame);
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.timings_ms.count("scale"), 0u);
+  p.use_aspect_filter = true;
+  ASSERT_TRUE(t.setParams(p));
+  r = t.update(frame);
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.timings_ms.count("scale"), 1u);
+  EXPECT_TRUE(std::isfinite(r.box.height));
 }
