@@ -138,27 +138,33 @@ TEST(ScaleFilter, ParametersAreValidated) {
   EXPECT_DOUBLE_EQ(p.effectiveSigmaScale(), p.sigma_scale);
 }
 
-TEST(ScaleFilter, TrackerTimesItAndSwitchesItOffAndOn) {
+namespace {
+
+// A tracker started with the filter `flag` on (the other one off), then switched off and on
+// again mid-track: the stage time "scale" (both filters) must follow, the box stay finite.
+void checkSwitchesOffAndOn(bool sht::Params::*flag) {
   cv::Mat frame;
   cv::cvtColor(texturedFrame(), frame, cv::COLOR_GRAY2BGR);
-  sht::Tracker t;
+  sht::Params p;
+  p.use_scale_filter = false;
+  p.use_aspect_filter = false;
+  p.*flag = true;
+  sht::Tracker t(p);
   ASSERT_TRUE(t.init(frame, cv::Rect2d(90, 90, 60, 60)).ok);
-  sht::TrackResult r = t.update(scaledAboutCentre(frame, 1.0));
-  ASSERT_TRUE(r.ok);
-  EXPECT_EQ(r.timings_ms.count("scale"), 1u);
-  sht::Params off = t.params();
-  off.use_scale_filter = false;
-  off.use_aspect_filter = false;  // it is timed as "scale" too
-  ASSERT_TRUE(t.setParams(off));
-  r = t.update(frame);
-  ASSERT_TRUE(r.ok);
-  EXPECT_EQ(r.timings_ms.count("scale"), 0u);
-  off.use_scale_filter = true;
-  ASSERT_TRUE(t.setParams(off));
-  r = t.update(frame);
-  ASSERT_TRUE(r.ok);
-  EXPECT_EQ(r.timings_ms.count("scale"), 1u);
-  EXPECT_TRUE(std::isfinite(r.box.width));
+  for (bool on : {true, false, true}) {
+    p.*flag = on;
+    ASSERT_TRUE(t.setParams(p));
+    const sht::TrackResult r = t.update(frame);
+    ASSERT_TRUE(r.ok);
+    EXPECT_EQ(r.timings_ms.count("scale"), on ? 1u : 0u);
+    EXPECT_TRUE(std::isfinite(r.box.width) && std::isfinite(r.box.height));
+  }
+}
+
+}  // namespace
+
+TEST(ScaleFilter, TrackerTimesItAndSwitchesItOffAndOn) {
+  checkSwitchesOffAndOn(&sht::Params::use_scale_filter);
 }
 
 TEST(ScaleFilter, TrackerFollowsAStretchedTargetWithTheAspectFilter) {
@@ -189,20 +195,5 @@ TEST(ScaleFilter, TrackerFollowsAStretchedTargetWithTheAspectFilter) {
   EXPECT_GT(std::fabs(std::log(ratio[0] / truth)), std::fabs(std::log(ratio[1] / truth)))
       << "without " << ratio[0] << ", with " << ratio[1];
   // Switched off and on again mid-track: it restarts from the last estimate, no crash.
-  sht::Params p;
-  p.use_aspect_filter = true;
-  sht::Tracker t(p);
-  ASSERT_TRUE(t.init(frame, init).ok);
-  p.use_aspect_filter = false;
-  p.use_scale_filter = false;
-  ASSERT_TRUE(t.setParams(p));
-  sht::TrackResult r = t.update(frame);
-  ASSERT_TRUE(r.ok);
-  EXPECT_EQ(r.timings_ms.count("scale"), 0u);
-  p.use_aspect_filter = true;
-  ASSERT_TRUE(t.setParams(p));
-  r = t.update(frame);
-  ASSERT_TRUE(r.ok);
-  EXPECT_EQ(r.timings_ms.count("scale"), 1u);
-  EXPECT_TRUE(std::isfinite(r.box.height));
+  checkSwitchesOffAndOn(&sht::Params::use_aspect_filter);
 }
