@@ -648,6 +648,15 @@ int main(int argc, char** argv) {
     const RunResult& r = results[si][ti];
     return r.total_ms > 0 ? 1000.0 * double(r.boxes.size()) / r.total_ms : NAN;
   };
+  // Stage times of entry ti summed over every sequence, and the frames they cover.
+  auto overallStages = [&](size_t ti, std::map<std::string, double>* sum, int* frames) {
+    sum->clear();
+    *frames = 0;
+    for (size_t si = 0; si < ns; ++si) {
+      for (const auto& kv : results[si][ti].stage_sum) (*sum)[kv.first] += kv.second;
+      *frames += results[si][ti].stage_frames;
+    }
+  };
 
   // ---- results.csv ----
   {
@@ -685,10 +694,7 @@ int main(int argc, char** argv) {
     for (size_t ti = 0; ti < nt; ++ti) {
       std::map<std::string, double> st;
       int st_frames = 0;
-      for (size_t si = 0; si < ns; ++si) {
-        for (const auto& kv : results[si][ti].stage_sum) st[kv.first] += kv.second;
-        st_frames += results[si][ti].stage_frames;
-      }
+      overallStages(ti, &st, &st_frames);
       row("ALL", ti, frames_run[ti], overall[ti], overall_fps[ti],
           total_ms[ti] / double(std::max(1L, frames_run[ti])),
           total_cpu_ms[ti] / double(std::max(1L, frames_run[ti])), lost_frames[ti], st, st_frames);
@@ -990,10 +996,7 @@ int main(int argc, char** argv) {
     for (size_t ti : sht_entries) {
       std::map<std::string, double> all;
       int all_frames = 0;
-      for (size_t si = 0; si < ns; ++si) {
-        for (const auto& kv : results[si][ti].stage_sum) all[kv.first] += kv.second;
-        all_frames += results[si][ti].stage_frames;
-      }
+      overallStages(ti, &all, &all_frames);
       auto saliency = all.find("saliency");
       if (all_frames == 0 || saliency == all.end() || saliency->second <= 0.0) continue;
       rows << "| " << specs[ti].name << " |";
