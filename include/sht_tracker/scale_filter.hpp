@@ -37,6 +37,8 @@ class ScaleFilter {
   void init(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
             const Params& params);
   bool initialised() const { return initialised_; }
+  /// Forgets the trained filter (initialised() becomes false); the axis stays.
+  void reset();
   /// The scale factor (one of step^k, |k| ≤ scales/2) whose samples best match the filter, for
   /// the box of size w × h at (cx, cy); with Axis::kAspect, the factor of the height/width ratio
   /// (width / √factor, height · √factor). 1 when not initialised or the input is unusable.

@@ -57,10 +57,8 @@ class Tracker {
  private:
   // Converts an accepted frame to grey float [0,1] (grey_) and BGR 8-bit (bgr_); false + error.
   bool prepareFrame(const cv::Mat& image, std::string* error);
-  // Trains the scale filter from scratch at `at` on the current frame.
-  void initScaleFilter(const AffineState& at);
-  // Trains the aspect filter from scratch at `at` on the current frame.
-  void initAspectFilter(const AffineState& at);
+  // Trains the scale or aspect filter from scratch at `at` on the current frame.
+  void initShapeFilter(ScaleFilter* filter, const AffineState& at);
   // Clamps a state to the frame so that a drifting estimate stays a valid warp.
   AffineState clampToFrame(const AffineState& s) const;
   // Global search and integration mechanism (paper §III-IV, src/core/global_search.cpp): fills

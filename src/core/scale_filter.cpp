@@ -51,6 +51,14 @@ void ScaleFilter::init(const cv::Mat& grey8, const cv::Point2d& centre, const cv
   initialised_ = !numerator_.empty();
 }
 
+void ScaleFilter::reset() {
+  initialised_ = false;
+  has_last_ = false;
+  numerator_.release();
+  denominator_.release();
+  response_.clear();
+}
+
 bool ScaleFilter::spectrum(const cv::Mat& grey8, const cv::Point2d& centre,
                            const cv::Size2d& size, cv::Mat* out) {
   out->release();

@@ -226,10 +226,10 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   model_.init(patch.col(0), active_.template_size, active_);
   matcher_ = SuperpixelMatcher();
   if (active_.use_superpixel_matching) matcher_.init(bgr_, state_, active_);
-  scale_filter_ = ScaleFilter();
-  if (active_.use_scale_filter) initScaleFilter(state_);
-  aspect_filter_ = ScaleFilter(ScaleFilter::Axis::kAspect);
-  if (active_.use_aspect_filter) initAspectFilter(state_);
+  scale_filter_.reset();
+  if (active_.use_scale_filter) initShapeFilter(&scale_filter_, state_);
+  aspect_filter_.reset();
+  if (active_.use_aspect_filter) initShapeFilter(&aspect_filter_, state_);
   saliency_.reset();  // keeps the pyramid masks (about 16 ms to rebuild)
   if (active_.use_global_search) {
     StageTimer ts;
@@ -253,14 +253,9 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   return result;
 }
 
-void Tracker::initScaleFilter(const AffineState& at) {
+void Tracker::initShapeFilter(ScaleFilter* filter, const AffineState& at) {
   const CentreSize b = centreSize(at, active_.template_size);
-  scale_filter_.init(grey8_, b.centre, b.size, active_);
-}
-
-void Tracker::initAspectFilter(const AffineState& at) {
-  const CentreSize b = centreSize(at, active_.template_size);
-  aspect_filter_.init(grey8_, b.centre, b.size, active_);
+  filter->init(grey8_, b.centre, b.size, active_);
 }
 
 void Tracker::stop() {
@@ -484,28 +479,28 @@ TrackResult Tracker::update(const cv::Mat& image) {
     StageTimer ts;
     // Switched on after an init made without it: trained from the last estimate, as the HSV
     // template above.
-    if (!scale_filter_.initialised()) initScaleFilter(state_);
+    if (!scale_filter_.initialised()) initShapeFilter(&scale_filter_, state_);
     const CentreSize b = centreSize(estimate, p.template_size);
     const double factor = scale_filter_.detect(grey8_, b.centre, b.size, p);
     estimate.scale *= factor;
     estimate = clampToFrame(estimate);
     ts.addTo(&result, "scale");
-  } else if (scale_filter_.initialised()) {
-    scale_filter_ = ScaleFilter();  // switched off: switched on again, it starts afresh
+  } else {
+    scale_filter_.reset();  // switched off: switched on again, it starts afresh
   }
   // ---- aspect filter (not in the paper, params.hpp use_aspect_filter): the same filter over the
   // height/width ratio at a constant area, after the scale ----
   if (p.use_aspect_filter) {
     StageTimer ts;
-    if (!aspect_filter_.initialised()) initAspectFilter(state_);
+    if (!aspect_filter_.initialised()) initShapeFilter(&aspect_filter_, state_);
     const CentreSize b = centreSize(estimate, p.template_size);
     const double factor = aspect_filter_.detect(grey8_, b.centre, b.size, p);
     estimate.aspect *= factor;         // height × √factor, width / √factor: the area is kept
     estimate.scale /= std::sqrt(factor);
     estimate = clampToFrame(estimate);
     ts.addTo(&result, "scale");
-  } else if (aspect_filter_.initialised()) {
-    aspect_filter_ = ScaleFilter(ScaleFilter::Axis::kAspect);
+  } else {
+    aspect_filter_.reset();
   }
 
   // ---- confidence of the estimate and status ----
@@ -531,16 +526,12 @@ TrackResult Tracker::update(const cv::Mat& image) {
     model_.addTrackedPatch(patch.col(0), p);
   }
   t0.addTo(&result, "l2rls");
-  if (p.use_scale_filter && scale_filter_.initialised() && learn) {
+  // Off, a filter was reset above and is not initialised.
+  if (learn && (scale_filter_.initialised() || aspect_filter_.initialised())) {
     t0.restart();
     const CentreSize b = centreSize(estimate, p.template_size);
-    scale_filter_.update(grey8_, b.centre, b.size, p);
-    t0.addTo(&result, "scale");
-  }
-  if (p.use_aspect_filter && aspect_filter_.initialised() && learn) {
-    t0.restart();
-    const CentreSize b = centreSize(estimate, p.template_size);
-    aspect_filter_.update(grey8_, b.centre, b.size, p);
+    if (scale_filter_.initialised()) scale_filter_.update(grey8_, b.centre, b.size, p);
+    if (aspect_filter_.initialised()) aspect_filter_.update(grey8_, b.centre, b.size, p);
     t0.addTo(&result, "scale");
   }
   if (p.use_superpixel_matching && matcher_.initialised() && learn) {
