@@ -13,6 +13,9 @@ sigma_skew: 0.001
 seed: 1
 motion_prior_weight: 0.195
 local_keep_last_share: 0.5
+jump_penalty: 0.5
+jump_free_distance: 0.3
+jump_max_distance: 0.0
 recovery_share: 0.5
 recovery_frames: 30
 # ---- l2rls

@@ -12,3 +12,7 @@ use_scale_filter: false
 tau_low: 0.3
 update_min_confidence: 0.3
 motion_prior_weight: 0.15
+# No jump penalty: with this configuration it gives Bird2 0.476 against 0.428 and DragonBaby
+# 0.501 against 0.530 (mean IoU, seeds 1-6), seven-sequence mean 0.571 against 0.573
+# (docs/ACCURACY.md).
+jump_penalty: 0.0

@@ -9,3 +9,6 @@ use_scale_filter: false
 # they cost L2-RLS alone 0.554 -> 0.454 mean IoU over seeds 1-3 (params.hpp, tau_low).
 update_min_confidence: 0.3
 motion_prior_weight: 0.15
+# No jump penalty (jump_penalty, set for the full SHT; measured with the paper's unpenalised
+# search): the L2-RLS figures stay those of issue 2.
+jump_penalty: 0.0

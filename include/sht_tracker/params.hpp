@@ -41,6 +41,40 @@ struct Params {
   /// IoU 0.533 -> 0.585, centre error 21.1 -> 14.5 px (Girl 0.47 -> 0.57, Jogging 0.61 -> 0.78);
   /// 0.3: 0.578.
   double local_keep_last_share = 0.5;
+  /// Jump penalty (a gap of the paper: case (ii) of §IV moves the local search to a candidate
+  /// whatever its distance, and the particles drawn there take their transition prior from the
+  /// candidate, so the MAP of eq. (2) never weighs the jump itself). Whenever the local search
+  /// also draws particles around another centre (local_keep_last_share, recovery_share), each
+  /// particle drawn around the search centre pays
+  ///   jump_penalty · max(0, min(d/w, jump_max_distance) − jump_free_distance)
+  /// on top of its MAP cost, d its distance from the last estimate and w the last box's width
+  /// (jump_max_distance 0: no cap). A candidate within jump_free_distance box widths moves the
+  /// estimate freely; farther, it must fit better than the particles of the other cloud by the
+  /// penalty. After an unconfident frame with no candidate the search centre is the last
+  /// estimate itself, and the penalty only adds to the prior of particles that strayed beyond
+  /// the free distance. 0 = off (the paper; config/l2rls_only.yaml and
+  /// config/global_search_only.yaml keep it off).
+  /// Cost: a far jump in case (ii) needs a fit better by the penalty, so a target that jumps 3
+  /// box widths with its look changed (θ* 0.64) is not followed while the other cloud exists
+  /// (test_integration.cpp); a candidate above τ̄c (case (i)) is still accepted anywhere.
+  /// Measured (full SHT, seven OTB sequences, mean IoU over seeds 1-6 / 7-12 / 13-24; without
+  /// it: 0.648 / 0.649 / 0.641, 24-seed mean 0.645):
+  ///   0.5 beyond 0.3, no cap (adopted): 0.659 / 0.653 / 0.647, mean 0.651; Bird2 (24 seeds)
+  ///   0.505 -> 0.521;
+  ///   the same capped at 1 box width: 0.655 / 0.652 / 0.644, mean 0.649, and the runner's
+  ///   re-acquisition in test_occlusion's exit case falls to 0.317 (floor 0.55; 0.614 uncapped,
+  ///   0.695 without the penalty);
+  ///   only after a confident frame (not in the recovery search): 0.641 (seeds 1-12) / 0.640;
+  ///   uncapped, 0.25 beyond 0.3: 0.648 (seeds 1-6); 0.5 beyond 0.5: 0.653; 1 beyond 0.3:
+  ///   0.647 / 0.645 (seeds 1-6 / 7-12).
+  /// docs/ACCURACY.md, "A jump penalty".
+  double jump_penalty = 0.5;
+  /// Distance (in last-box widths) within which a candidate moves the estimate without penalty.
+  double jump_free_distance = 0.3;
+  /// Distance (in last-box widths) beyond which the penalty stops growing; 0 = no cap. A cap
+  /// lets a target that truly jumps far pay at most jump_penalty·(jump_max_distance −
+  /// jump_free_distance) (1 follows the 3-box-width jump above).
+  double jump_max_distance = 0.0;
   /// Re-acquisition memory (a gap: neither L2-RLS nor the paper says where to search after an
   /// occlusion). While the last frame was not confident (status low confidence or lost), the
   /// share recovery_share of the local search's particles is drawn around the last estimate

@@ -298,6 +298,22 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
         scores.error(static_cast<int>(i)) / p.likelihood_scale +
         p.motion_prior_weight * transitionCost(particles[i], *drawn_around[i], p));
   }
+  // The jump penalty (params.hpp, jump_penalty): with a second cloud, the particles drawn
+  // around `centre` pay for their distance from the last estimate beyond the free distance. In
+  // case (ii) `centre` is the candidate; after an unconfident frame without one it is the last
+  // estimate itself, and the penalty then adds to the transition prior of the particles that
+  // strayed farther than the free distance. The refine guard below compares the combination's
+  // cost with the best particle's, penalty included.
+  if (also_around && p.jump_penalty > 0.0) {
+    const double width = state_.scale * p.template_size;
+    for (size_t i = 0; i < particles.size(); ++i) {
+      if (origin[i] == 1) continue;
+      const double d = std::hypot(particles[i].cx - state_.cx, particles[i].cy - state_.cy) / width;
+      const double capped = p.jump_max_distance > 0.0 ? std::min(d, p.jump_max_distance) : d;
+      cost(static_cast<int>(i)) +=
+          static_cast<float>(p.jump_penalty * std::max(0.0, capped - p.jump_free_distance));
+    }
+  }
   t0.addTo(result, "l2rls");
 
   // Rank by L2-RLS; with superpixel matching, re-rank the Ns best by the joint likelihood.

@@ -3,6 +3,9 @@
 //   (i)   θ* > τ̄c, candidate accepted: the target jumps far beyond the local search unchanged;
 //   (ii)  τc < θ* < τ̄c, local search at the candidate: it jumps again, with its look changed;
 //   (iii) θ* < τc, local search at the last estimate: the target is gone.
+// And the jump penalty (params.hpp, jump_penalty) keeps the estimate on a slightly changed
+// target when a look-alike that fits a little better appears far from it, at the price of a far
+// jump of the target itself with its look changed, which only a cap on the penalty follows.
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -59,7 +62,10 @@ double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
 }
 
 TEST(Integration, EachOfTheThreeCasesIsReachedByWhatTheFrameShows) {
-  const sht::Params params;  // the defaults: τc 0.165, τ̄c 0.8
+  sht::Params params;  // the defaults: τc 0.165, τ̄c 0.8
+  // The paper's integration: the jump penalty (the tests below) would hold the box back from
+  // the 2.7-box-width jump of case (ii).
+  params.jump_penalty = 0.0;
   sht::Tracker tracker(params);
   const cv::Mat bg = background();
   const cv::Point start(80, 110), first_jump(240, 140), second_jump(120, 160);
@@ -110,6 +116,86 @@ TEST(Integration, EachOfTheThreeCasesIsReachedByWhatTheFrameShows) {
   EXPECT_EQ(r.search_case, sht::SearchCase::kLocalAtLast);
   EXPECT_LE(r.best_candidate_confidence, params.tau_low);
   EXPECT_NE(r.status, sht::TrackStatus::kTracking);
+}
+
+// Where the box ends after one frame showing the target (look `target_look`) where it was and a
+// look-alike (`other_look`) 1.5 box widths to its right, after a few frames of the target alone.
+struct JumpRun {
+  sht::TrackResult result;
+  double iou_target = 0.0;
+  double iou_other = 0.0;
+};
+JumpRun runLookalike(const sht::Params& params, double target_look, double other_look) {
+  sht::Tracker tracker(params);
+  const cv::Mat bg = background();
+  const cv::Point at(100, 120), other(172, 120);
+  cv::Mat frame = bg.clone();
+  drawTarget(&frame, at, 1.0);
+  JumpRun run;
+  if (!tracker.init(frame, boxAt(at)).ok) return run;
+  for (int f = 0; f < 4; ++f) tracker.update(frame);
+  frame = bg.clone();
+  drawTarget(&frame, at, target_look);
+  drawTarget(&frame, other, other_look);
+  run.result = tracker.update(frame);
+  run.iou_target = iou(run.result.box, boxAt(at));
+  run.iou_other = iou(run.result.box, boxAt(other));
+  std::printf("jump_penalty %.2f: theta* %.3f, case %s, IoU with the target %.3f, look-alike %.3f\n",
+              params.jump_penalty, run.result.best_candidate_confidence,
+              sht::toString(run.result.search_case), run.iou_target, run.iou_other);
+  return run;
+}
+
+TEST(Integration, JumpPenaltyKeepsTheEstimateOnTheTargetAgainstAFarLookalike) {
+  const double target_look = 0.76, other_look = 0.8;
+  sht::Params off;
+  off.jump_penalty = 0.0;  // the paper: the look-alike's better fit moves the estimate
+  const JumpRun jumped = runLookalike(off, target_look, other_look);
+  ASSERT_TRUE(jumped.result.ok) << jumped.result.error;
+  EXPECT_EQ(jumped.result.search_case, sht::SearchCase::kLocalAtCandidate);
+  EXPECT_GT(jumped.iou_other, 0.6);
+
+  const sht::Params defaults;  // jump_penalty 0.5 beyond 0.3 box widths: 0.6 here
+  const JumpRun kept = runLookalike(defaults, target_look, other_look);
+  ASSERT_TRUE(kept.result.ok) << kept.result.error;
+  EXPECT_EQ(kept.result.search_case, sht::SearchCase::kLocalAtCandidate);
+  EXPECT_GT(kept.iou_target, 0.6);
+}
+
+// The target learnt for a few frames, then 165 px away (3.4 box widths) with its look changed
+// (θ* about 0.6: case (ii)). Returns that frame's result.
+sht::TrackResult farJumpWithChangedLook(const sht::Params& params, cv::Rect2d* truth) {
+  sht::Tracker tracker(params);
+  const cv::Mat bg = background();
+  const cv::Point start(80, 110), jump(240, 140);
+  cv::Mat frame = bg.clone();
+  drawTarget(&frame, start, 1.0);
+  sht::TrackResult r = tracker.init(frame, boxAt(start));
+  if (!r.ok) return r;
+  for (int f = 0; f < 4; ++f) tracker.update(frame);
+  frame = bg.clone();
+  drawTarget(&frame, jump, 0.6);
+  r = tracker.update(frame);
+  *truth = boxAt(jump);
+  std::printf("jump_max_distance %.1f: theta* %.3f, case %s, IoU %.3f\n", params.jump_max_distance,
+              r.best_candidate_confidence, sht::toString(r.search_case), iou(r.box, *truth));
+  return r;
+}
+
+TEST(Integration, JumpPenaltyRefusesAFarJumpWithItsLookChangedUnlessCapped) {
+  cv::Rect2d truth;
+  const sht::Params defaults;  // no cap: 0.5·(3.4 − 0.3) = 1.55, more than the better fit
+  const sht::TrackResult refused = farJumpWithChangedLook(defaults, &truth);
+  ASSERT_TRUE(refused.ok) << refused.error;
+  EXPECT_EQ(refused.search_case, sht::SearchCase::kLocalAtCandidate);
+  EXPECT_LT(iou(refused.box, truth), 0.1);
+
+  sht::Params capped;
+  capped.jump_max_distance = 1.0;  // at most 0.5·(1 − 0.3) = 0.35: the jump is followed
+  const sht::TrackResult followed = farJumpWithChangedLook(capped, &truth);
+  ASSERT_TRUE(followed.ok) << followed.error;
+  EXPECT_EQ(followed.search_case, sht::SearchCase::kLocalAtCandidate);
+  EXPECT_GT(iou(followed.box, truth), 0.6);
 }
 
 }  // namespace

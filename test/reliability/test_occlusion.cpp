@@ -36,7 +36,9 @@ constexpr double kExitBackFloor = 0.55;        // 0.629 - 0.079 (tau_low 0.165, 
 // with tau_low (τc) 0.165, update_min_confidence 0.21 and motion_prior_weight 0.195 instead of
 // 0.30, 0.3 and 0.15 as well (the defaults since 2026-12-12, later) 5/5, 0.765 and 8/8, 0.629;
 // with template_anchor 0.6 as well (the HSV template keeps part of the first frame's) 5/5,
-// 0.752 (2-18: 0.658) and 8/8, 0.695.
+// 0.752 (2-18: 0.658) and 8/8, 0.695; with jump_penalty 0.5 as well (a far candidate must fit
+// better by the penalty; the default since 2026-12-13) 5/5, 0.792 (2-18: 0.785) and 8/8, 0.614
+// (0.317 with the penalty capped at one box width, which is why it is not capped).
 // L2-RLS alone (no global search, superpixels or refinement): mean IoU frames 31-60 0.810 with
 // the recovery particles, 0.000 without (recovery_share 0: the track stays on the pole's sign).
 constexpr double kL2RlsAfterFloor = 0.65;  // 0.810 - 0.160
