@@ -12,3 +12,5 @@ seed: 2
 tau_low: 0.3
 update_min_confidence: 0.3
 motion_prior_weight: 0.15
+# No jump penalty, as config/global_search_only.yaml.
+jump_penalty: 0.0

@@ -9,3 +9,5 @@ seed: 2
 # they cost L2-RLS alone 0.554 -> 0.454 mean IoU over seeds 1-3 (params.hpp, tau_low).
 update_min_confidence: 0.3
 motion_prior_weight: 0.15
+# No jump penalty, as config/l2rls_only.yaml.
+jump_penalty: 0.0

@@ -1,9 +1,11 @@
 #include <cmath>
 #include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "sht_tracker/params.hpp"
+#include "sht_tracker/params_io.hpp"
 
 TEST(Params, DefaultsAreValid) {
   const sht::Params p;
@@ -63,4 +65,34 @@ TEST(Params, TableCoversEveryFieldOnce) {
     EXPECT_LE(v, info.max_value) << info.name;
   }
   EXPECT_GE(names.size(), 40u);
+}
+
+// The benchmark's seed entries (config/seeds/*.yaml) restate their configuration with another
+// seed: every other value must be the configuration's (a setting added to one file only would
+// otherwise make seeds 2 and 3 measure something else).
+TEST(Params, SeedConfigurationsDifferFromTheirBaseOnlyInTheSeed) {
+  const std::string dir = SHT_CONFIG_DIR;
+  const struct {
+    const char* seeded;
+    const char* base;  // empty: the defaults
+  } pairs[] = {{"sht_seed2", ""},
+               {"sht_seed3", ""},
+               {"l2rls_seed2", "l2rls_only"},
+               {"l2rls_seed3", "l2rls_only"},
+               {"global_only_seed2", "global_search_only"},
+               {"global_only_seed3", "global_search_only"}};
+  for (const auto& pair : pairs) {
+    sht::Params seeded, base;
+    std::string error;
+    ASSERT_TRUE(sht::loadParamsYaml(dir + "/seeds/" + pair.seeded + ".yaml", &seeded, &error))
+        << error;
+    if (*pair.base) {
+      ASSERT_TRUE(sht::loadParamsYaml(dir + "/" + pair.base + ".yaml", &base, &error)) << error;
+    }
+    EXPECT_NE(seeded.seed, base.seed) << pair.seeded;
+    for (const sht::ParamInfo& info : sht::paramTable()) {
+      if (info.name == "seed") continue;
+      EXPECT_EQ(info.read(seeded), info.read(base)) << pair.seeded << ": " << info.name;
+    }
+  }
 }
