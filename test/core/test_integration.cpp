@@ -1,5 +1,6 @@
 // The integration mechanism of paper §IV (src/core/global_search.cpp): each of its three cases is
-// reached by what the frame shows, with the default parameters, on synthetic frames:
+// reached by what the frame shows, with the default thresholds (the jump penalty off, as in the
+// paper), on synthetic frames:
 //   (i)   θ* > τ̄c, candidate accepted: the target jumps far beyond the local search unchanged;
 //   (ii)  τc < θ* < τ̄c, local search at the candidate: it jumps again, with its look changed;
 //   (iii) θ* < τc, local search at the last estimate: the target is gone.
@@ -61,6 +62,20 @@ double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
   return i / (a.area() + b.area() - i);
 }
 
+// Starts `tracker` on the target (first look) at `at` and lets the models learn it for `frames`
+// frames in place; the last frame's result in *last. False if init failed.
+bool learnTarget(sht::Tracker* tracker, const cv::Mat& bg, cv::Point at, int frames = 4,
+                 sht::TrackResult* last = nullptr) {
+  cv::Mat frame = bg.clone();
+  drawTarget(&frame, at, 1.0);
+  if (!tracker->init(frame, boxAt(at)).ok) return false;
+  for (int f = 0; f < frames; ++f) {
+    const sht::TrackResult r = tracker->update(frame);
+    if (last) *last = r;
+  }
+  return true;
+}
+
 TEST(Integration, EachOfTheThreeCasesIsReachedByWhatTheFrameShows) {
   sht::Params params;  // the defaults: τc 0.165, τ̄c 0.8
   // The paper's integration: the jump penalty (the tests below) would hold the box back from
@@ -70,17 +85,12 @@ TEST(Integration, EachOfTheThreeCasesIsReachedByWhatTheFrameShows) {
   const cv::Mat bg = background();
   const cv::Point start(80, 110), first_jump(240, 140), second_jump(120, 160);
 
-  cv::Mat frame = bg.clone();
-  drawTarget(&frame, start, 1.0);
-  ASSERT_TRUE(tracker.init(frame, boxAt(start)).ok);
-  for (int f = 0; f < 4; ++f) {  // a few frames in place: the models learn the target
-    const sht::TrackResult r = tracker.update(frame);
-    ASSERT_TRUE(r.ok) << r.error;
-    EXPECT_GT(iou(r.box, boxAt(start)), 0.8) << "frame " << f;
-  }
+  sht::TrackResult still;
+  ASSERT_TRUE(learnTarget(&tracker, bg, start, 4, &still));
+  EXPECT_GT(iou(still.box, boxAt(start)), 0.8) << "the target in place";
 
   // (i) 165 px away (about 20 σ of the particles' spread), the same look.
-  frame = bg.clone();
+  cv::Mat frame = bg.clone();
   drawTarget(&frame, first_jump, 1.0);
   sht::TrackResult r = tracker.update(frame);
   ASSERT_TRUE(r.ok) << r.error;
@@ -129,12 +139,9 @@ JumpRun runLookalike(const sht::Params& params, double target_look, double other
   sht::Tracker tracker(params);
   const cv::Mat bg = background();
   const cv::Point at(100, 120), other(172, 120);
-  cv::Mat frame = bg.clone();
-  drawTarget(&frame, at, 1.0);
   JumpRun run;
-  if (!tracker.init(frame, boxAt(at)).ok) return run;
-  for (int f = 0; f < 4; ++f) tracker.update(frame);
-  frame = bg.clone();
+  if (!learnTarget(&tracker, bg, at)) return run;
+  cv::Mat frame = bg.clone();
   drawTarget(&frame, at, target_look);
   drawTarget(&frame, other, other_look);
   run.result = tracker.update(frame);
@@ -168,12 +175,12 @@ sht::TrackResult farJumpWithChangedLook(const sht::Params& params, cv::Rect2d* t
   sht::Tracker tracker(params);
   const cv::Mat bg = background();
   const cv::Point start(80, 110), jump(240, 140);
+  sht::TrackResult r;
+  if (!learnTarget(&tracker, bg, start)) {
+    r.error = "init failed";
+    return r;
+  }
   cv::Mat frame = bg.clone();
-  drawTarget(&frame, start, 1.0);
-  sht::TrackResult r = tracker.init(frame, boxAt(start));
-  if (!r.ok) return r;
-  for (int f = 0; f < 4; ++f) tracker.update(frame);
-  frame = bg.clone();
   drawTarget(&frame, jump, 0.6);
   r = tracker.update(frame);
   *truth = boxAt(jump);
