@@ -303,7 +303,9 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
   // case (ii) `centre` is the candidate; after an unconfident frame without one it is the last
   // estimate itself, and the penalty then adds to the transition prior of the particles that
   // strayed farther than the free distance. The refine guard below compares the combination's
-  // cost with the best particle's, penalty included.
+  // own MAP cost, which has no penalty term, with the best particle's, which has it: a
+  // combination from the penalised cloud passes the guard a little more easily (the measured
+  // behaviour; params.hpp).
   if (also_around && p.jump_penalty > 0.0) {
     const double width = state_.scale * p.template_size;
     for (size_t i = 0; i < particles.size(); ++i) {
