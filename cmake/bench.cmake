@@ -23,8 +23,9 @@ target_link_libraries(test_bench_outputs sht_tools_common GTest::gtest GTest::gt
 target_compile_definitions(test_bench_outputs PRIVATE
   SHT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
   SHT_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
-  SHT_BENCH_BIN="$<TARGET_FILE:sht_bench>")
-add_dependencies(test_bench_outputs sht_bench)
+  SHT_BENCH_BIN="$<TARGET_FILE:sht_bench>"
+  SHT_TRACK_BIN="$<TARGET_FILE:sht_track>")
+add_dependencies(test_bench_outputs sht_bench sht_track)
 set_target_properties(test_bench_outputs PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_test(NAME test_bench_outputs COMMAND test_bench_outputs
          --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/core/test_bench_outputs.xml)

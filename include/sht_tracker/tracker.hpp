@@ -14,6 +14,19 @@
 #include "sht_tracker/types.hpp"
 
 namespace sht {
+namespace detail {
+// An accepted frame as the stages use it (tracker.cpp, convertFrame). grey8 and bgr may be views
+// of the caller's image (no copy); the flags say so, so that the next frame's conversion does
+// not write into the caller's buffer.
+struct ConvertedFrame {
+  cv::Mat grey;   // CV_32FC1 in [0, 1]
+  cv::Mat grey8;  // CV_8UC1
+  cv::Mat bgr;    // CV_8UC3
+  bool colour = false;
+  bool grey8_is_view = false;
+  bool bgr_is_view = false;
+};
+}  // namespace detail
 
 /// Saliency-guided hierarchical tracker.
 ///
@@ -42,6 +55,17 @@ class Tracker {
   TrackResult update(const cv::Mat& image);
   /// Stops tracking; update() then returns status kNoTarget until the next init.
   void stop();
+
+  /// Diagnostic: the L2-RLS confidence the current appearance model gives `state` on `image`
+  /// (the value the integration compares with τc, τcw and τ̄c, and the status thresholds with
+  /// the estimate's), without changing anything in the tracker. Called before update(image),
+  /// it tells whether a box (the ground truth, say) would have been preferred by the model the
+  /// search used. NaN, with *error set, when not tracking or the image or state is not valid.
+  double confidenceAt(const cv::Mat& image, const AffineState& state,
+                      std::string* error = nullptr) const;
+  /// The same for an axis-aligned box (x, y, w, h; 0-based top-left) at the template's shape.
+  double confidenceAt(const cv::Mat& image, const cv::Rect2d& box,
+                      std::string* error = nullptr) const;
 
   bool tracking() const { return initialised_; }
   const AffineState& state() const { return state_; }
@@ -89,6 +113,7 @@ class Tracker {
   TrackStatus last_status_ = TrackStatus::kNoTarget;
   AffineState last_confident_;     // the last estimate with status tracking (recovery_share)
   int frames_since_confident_ = 0; // frames since last_confident_
+  detail::ConvertedFrame frame_;  // the buffers below, reused from frame to frame
   cv::Mat grey_;  // CV_32F in [0, 1]
   cv::Mat bgr_;   // CV_8UC3
   cv::Mat grey8_; // CV_8UC1 (for the saliency maps of grey frames)

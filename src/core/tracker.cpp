@@ -45,6 +45,70 @@ CentreSize centreSize(const AffineState& s, int template_size) {
   return {cv::Point2d(s.cx, s.cy), stateBox(s, template_size).size()};
 }
 
+// The checks and conversions of every accepted frame (Tracker::prepareFrame, confidenceAt).
+bool convertFrame(const cv::Mat& image, detail::ConvertedFrame* out, std::string* error) {
+  // dims first: a 3-D Mat has rows = cols = -1 and would otherwise read as "empty".
+  if (image.dims > 2) {
+    *error = "image has " + std::to_string(image.dims) + " dimensions, expected 2";
+    return false;
+  }
+  if (image.empty() || image.rows <= 0 || image.cols <= 0) {
+    *error = "empty image";
+    return false;
+  }
+  if (image.rows < 8 || image.cols < 8 || image.rows > 16384 || image.cols > 16384) {
+    std::ostringstream os;
+    os << "image size " << image.cols << "x" << image.rows
+       << " is outside the supported range 8x8 .. 16384x16384";
+    *error = os.str();
+    return false;
+  }
+  const int depth = image.depth();
+  const int channels = image.channels();
+  if (depth != CV_8U && depth != CV_16U) {
+    static const char* const kDepthNames[] = {"8U", "8S", "16U", "16S", "32S", "32F", "64F", "16F"};
+    *error = std::string("image depth ") + (depth >= 0 && depth < 8 ? kDepthNames[depth] : "?") +
+             " is not supported (8-bit or 16-bit: 8U or 16U)";
+    return false;
+  }
+  if (channels != 1 && channels != 3 && channels != 4) {
+    *error = "image has " + std::to_string(channels) + " channels, expected 1, 3 or 4";
+    return false;
+  }
+  cv::Mat eight;
+  if (depth == CV_16U) {
+    image.convertTo(eight, CV_8U, 1.0 / 257.0);  // a buffer of its own, not a view
+  } else {
+    eight = image;
+  }
+  out->colour = channels != 1;
+  // grey8 or bgr may still be a view of the caller's previous frame (assigned below without a
+  // copy): released before anything is written into them, so that a grey frame after a colour
+  // one (or the reverse) of the same size does not overwrite the caller's earlier image.
+  if (channels == 1) {
+    if (out->bgr_is_view) out->bgr.release();
+    out->bgr_is_view = false;
+    out->grey8 = eight;
+    out->grey8_is_view = true;
+    cv::cvtColor(eight, out->bgr, cv::COLOR_GRAY2BGR);
+    eight.convertTo(out->grey, CV_32F, 1.0 / 255.0);
+  } else {
+    if (out->grey8_is_view) out->grey8.release();
+    out->grey8_is_view = false;
+    if (channels == 4) {
+      if (out->bgr_is_view) out->bgr.release();
+      out->bgr_is_view = false;
+      cv::cvtColor(eight, out->bgr, cv::COLOR_BGRA2BGR);
+    } else {
+      out->bgr = eight;
+      out->bgr_is_view = true;
+    }
+    cv::cvtColor(out->bgr, out->grey8, cv::COLOR_BGR2GRAY);
+    out->grey8.convertTo(out->grey, CV_32F, 1.0 / 255.0);
+  }
+  return true;
+}
+
 }  // namespace
 
 Tracker::Tracker(const Params& params) : active_(params), pending_(params) {
@@ -76,55 +140,49 @@ bool Tracker::setParams(const Params& params, std::string* error) {
 }
 
 bool Tracker::prepareFrame(const cv::Mat& image, std::string* error) {
-  // dims first: a 3-D Mat has rows = cols = -1 and would otherwise read as "empty".
-  if (image.dims > 2) {
-    *error = "image has " + std::to_string(image.dims) + " dimensions, expected 2";
-    return false;
-  }
-  if (image.empty() || image.rows <= 0 || image.cols <= 0) {
-    *error = "empty image";
-    return false;
-  }
-  if (image.rows < 8 || image.cols < 8 || image.rows > 16384 || image.cols > 16384) {
-    std::ostringstream os;
-    os << "image size " << image.cols << "x" << image.rows
-       << " is outside the supported range 8x8 .. 16384x16384";
-    *error = os.str();
-    return false;
-  }
-  const int depth = image.depth();
-  const int channels = image.channels();
-  if (depth != CV_8U && depth != CV_16U) {
-    static const char* const kDepthNames[] = {"8U", "8S", "16U", "16S", "32S", "32F", "64F", "16F"};
-    *error = std::string("image depth ") + (depth >= 0 && depth < 8 ? kDepthNames[depth] : "?") +
-             " is not supported (8-bit or 16-bit: 8U or 16U)";
-    return false;
-  }
-  if (channels != 1 && channels != 3 && channels != 4) {
-    *error = "image has " + std::to_string(channels) + " channels, expected 1, 3 or 4";
-    return false;
-  }
-  cv::Mat eight;
-  if (depth == CV_16U) {
-    image.convertTo(eight, CV_8U, 1.0 / 257.0);
-  } else {
-    eight = image;
-  }
-  colour_ = channels != 1;
-  if (channels == 1) {
-    grey8_ = eight;
-    cv::cvtColor(eight, bgr_, cv::COLOR_GRAY2BGR);
-    eight.convertTo(grey_, CV_32F, 1.0 / 255.0);
-  } else {
-    if (channels == 4) {
-      cv::cvtColor(eight, bgr_, cv::COLOR_BGRA2BGR);
-    } else {
-      bgr_ = eight;
-    }
-    cv::cvtColor(bgr_, grey8_, cv::COLOR_BGR2GRAY);
-    grey8_.convertTo(grey_, CV_32F, 1.0 / 255.0);
-  }
+  if (!convertFrame(image, &frame_, error)) return false;
+  grey_ = frame_.grey;
+  grey8_ = frame_.grey8;
+  bgr_ = frame_.bgr;
+  colour_ = frame_.colour;
   return true;
+}
+
+double Tracker::confidenceAt(const cv::Mat& image, const AffineState& state,
+                             std::string* error) const {
+  auto fail = [error](const std::string& message) {
+    if (error) *error = message;
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  if (!initialised_) return fail("not tracking: call init first");
+  if (!finiteState(state) || !(state.scale > 0.0) || !(state.aspect > 0.0)) {
+    return fail("state is not valid: non-finite value, or scale or aspect not positive");
+  }
+  detail::ConvertedFrame frame;  // local buffers: the tracker is left as it was
+  std::string e;
+  if (!convertFrame(image, &frame, &e)) return fail(e);
+  if (image.size() != frame_size_) {
+    std::ostringstream os;
+    os << "image size " << image.cols << "x" << image.rows << " differs from the tracked "
+       << frame_size_.width << "x" << frame_size_.height;
+    return fail(os.str());
+  }
+  Eigen::MatrixXf patch;
+  samplePatches(frame.grey, {state}, active_.template_size, &patch);
+  L2RlsScores scores;
+  model_.evaluate(patch, active_, &scores);
+  return scores.confidence(0);
+}
+
+double Tracker::confidenceAt(const cv::Mat& image, const cv::Rect2d& box,
+                             std::string* error) const {
+  if (!(std::isfinite(box.x) && std::isfinite(box.y) && std::isfinite(box.width) &&
+        std::isfinite(box.height)) ||
+      !(box.width > 0.0) || !(box.height > 0.0)) {
+    if (error) *error = "box has a non-finite value or a side that is not positive";
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return confidenceAt(image, boxToState(box, active_.template_size), error);
 }
 
 AffineState Tracker::clampToFrame(const AffineState& s) const {

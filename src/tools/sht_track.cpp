@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -202,8 +203,13 @@ int main(int argc, char** argv) {
       std::cerr << "sht_track: cannot write '" << log_path << "'\n";
       return 1;
     }
+    // truth_confidence and iou (empty without a ground-truth box for the frame) are diagnostics
+    // of the run, never input to the tracker: the model's confidence in the ground-truth box on
+    // the frame, taken before update() (Tracker::confidenceAt, the model the search used), and
+    // the IoU of the reported box. A frame where truth_confidence is below the confidence of the
+    // box the tracker chose is lost to the model, not to the search.
     log << "frame,status,confidence,occlusion_ratio,search_case,best_candidate_confidence,"
-           "candidates,ms_total,recovery_search\n";
+           "candidates,ms_total,recovery_search,truth_confidence,iou\n";
   }
   for (int f = 0;; ++f) {
     cv::Mat frame;
@@ -212,6 +218,18 @@ int main(int argc, char** argv) {
       frame = cv::imread(frames[size_t(f)], cv::IMREAD_UNCHANGED);
     } else if (!capture.read(frame)) {
       break;
+    }
+    // The ground truth of this frame (0-based), when there is one; for the log only.
+    const bool has_truth = size_t(f) < truth.size() && std::isfinite(truth[size_t(f)].x) &&
+                           truth[size_t(f)].width > 0.0 && truth[size_t(f)].height > 0.0;
+    const cv::Rect2d truth0 = has_truth ? cv::Rect2d(truth[size_t(f)].x - offset,
+                                                     truth[size_t(f)].y - offset,
+                                                     truth[size_t(f)].width,
+                                                     truth[size_t(f)].height)
+                                        : cv::Rect2d();
+    double truth_confidence = std::numeric_limits<double>::quiet_NaN();
+    if (log.is_open() && has_truth && f > 0 && tracker.tracking()) {
+      truth_confidence = tracker.confidenceAt(frame, truth0);
     }
     sht::TrackResult r;
     if (f == 0) {
@@ -253,7 +271,11 @@ int main(int argc, char** argv) {
       log << f + 1 << "," << sht::toString(r.status) << "," << r.confidence << ","
           << r.occlusion_ratio << "," << sht::toString(r.search_case) << ","
           << r.best_candidate_confidence << "," << r.candidates.size() << ","
-          << r.timings_ms["total"] << "," << (r.recovery_search ? 1 : 0) << "\n";
+          << r.timings_ms["total"] << "," << (r.recovery_search ? 1 : 0) << ",";
+      if (std::isfinite(truth_confidence)) log << truth_confidence;
+      log << ",";
+      if (has_truth) log << sht::iou(truth[size_t(f)], track.back());
+      log << "\n";
     }
     if (!video_out.empty() && !frame.empty()) {
       cv::Mat canvas;

@@ -1,6 +1,6 @@
 // Runs the sht_bench binary on the first 10 frames of the bundled Bird2 with every built-in
 // tracker and one --params entry, and checks every output file and its contents; then a
-// two-target folder with :TARGET, and refusals of bad input.
+// two-target folder with :TARGET, and refusals of bad input. Last, sht_track's per-frame log.
 #include <unistd.h>
 
 #include <cstdlib>
@@ -243,5 +243,53 @@ TEST(BenchRefusals, BadInputIsRefusedWithAMessage) {
     EXPECT_EQ(runBench(c.args, &err), c.status) << c.args << "\n" << err;
     EXPECT_NE(err.find(c.message), std::string::npos) << c.args << "\n" << err;
   }
+  fs::remove_all(tempRoot());
+}
+
+// sht_track --log on the bundled Bird2 (L2-RLS + global search): the diagnostic columns
+// truth_confidence and iou are there for every frame, in range, the iou column averages to the
+// miou sht_track prints, and the boxes are the same as without --log (the diagnostic, which
+// scores the ground truth with the model before each update, does not touch the track).
+TEST(TrackLog, TruthConfidenceAndIouAreLoggedWithoutChangingTheTrack) {
+  fs::create_directories(tempRoot());
+  const fs::path with_log = tempRoot() / "with_log.txt", without = tempRoot() / "without.txt";
+  const fs::path log = tempRoot() / "log.csv", stdout_file = tempRoot() / "stdout.txt";
+  const std::string common = std::string("'") + SHT_TRACK_BIN + "' --sequence '" +
+                             kBird2.string() + "' --quiet --params '" + SHT_CONFIG_DIR +
+                             "/global_search_only.yaml' --output ";
+  ASSERT_EQ(std::system((common + "'" + with_log.string() + "' --log '" + log.string() + "' >'" +
+                         stdout_file.string() + "'")
+                            .c_str()),
+            0);
+  ASSERT_EQ(std::system((common + "'" + without.string() + "' >/dev/null").c_str()), 0);
+  EXPECT_EQ(readText(with_log), readText(without));
+
+  const std::vector<std::string> lines = readLines(log);
+  ASSERT_EQ(lines.size(), 100u);  // header + 99 frames
+  const std::vector<std::string> header = split(lines[0], ',');
+  ASSERT_GE(header.size(), 2u);
+  EXPECT_EQ(header[header.size() - 2], "truth_confidence");
+  EXPECT_EQ(header.back(), "iou");
+  double iou_sum = 0.0;
+  for (size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> f = split(lines[i], ',');
+    ASSERT_EQ(f.size(), header.size()) << lines[i];
+    const std::string& tc = f[header.size() - 2];
+    if (i == 1) {
+      EXPECT_TRUE(tc.empty()) << "frame 1 is the init frame: nothing to score";
+    } else {
+      ASSERT_FALSE(tc.empty()) << lines[i];
+      EXPECT_GT(std::stod(tc), 0.0) << lines[i];
+      EXPECT_LE(std::stod(tc), 1.0) << lines[i];
+    }
+    const double iou = std::stod(f[header.size() - 1]);
+    EXPECT_GE(iou, 0.0);
+    EXPECT_LE(iou, 1.0);
+    iou_sum += iou;
+  }
+  const std::string out = readText(stdout_file);
+  const size_t at = out.find("miou=");
+  ASSERT_NE(at, std::string::npos) << out;
+  EXPECT_NEAR(iou_sum / 99.0, std::stod(out.substr(at + 5)), 1e-4);
   fs::remove_all(tempRoot());
 }
