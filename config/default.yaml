@@ -42,6 +42,7 @@ candidate_samples: 16
 candidate_refine_top: 2
 dual_local_search: false
 dual_min_distance: 0.5
+use_mirror: false
 tau_low: 0.165
 tau_high: 0.8
 tau_weight: 0.45

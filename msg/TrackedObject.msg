@@ -25,6 +25,8 @@ float64 best_candidate_confidence  # θ* of the saliency candidates (0 if none)
 float64 occlusion_ratio         # fraction of the estimate's pixels marked occluded
 bool recovery_search            # true: after an unconfident frame, part of the particles searched
                                 # around the last confident estimate (parameter recovery_share)
+bool mirrored                   # true: the target matched the appearance model flipped left-right,
+                                # it has turned round since it was learnt (parameter use_mirror)
 
 AffineState state               # the estimate
 geometry_msgs/Point[4] corners  # warped template corners TL, TR, BR, BL (z = 0), pixels

@@ -12,5 +12,5 @@ seed: 3
 tau_low: 0.3
 update_min_confidence: 0.3
 motion_prior_weight: 0.15
-# No jump penalty, as config/global_search_only.yaml.
-jump_penalty: 0.0
+# The mirror hypothesis with the jump penalty at its default, as config/global_search_only.yaml.
+use_mirror: true

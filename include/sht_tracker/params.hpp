@@ -129,6 +129,23 @@ struct Params {
   /// +0.03, Jogging and DragonBaby seed-dependent), and it doubles the local search there.
   bool dual_local_search = false;
   double dual_min_distance = 0.5;
+  /// Mirror hypothesis (not in the paper; a gap it names: "most of the trackers cannot handle
+  /// the mirror rotation when the bird walks back", Bird2, which it leaves to the superpixel
+  /// colour cue). The saliency candidates are scored by the L2-RLS model as they are and
+  /// flipped left-right (one batch; the better of the two counts for θ*). When the flipped
+  /// view wins, the particles drawn around that candidate in case 2 are scored flipped too; if
+  /// one of them becomes the estimate, the model's orientation is mirrored from then on
+  /// (TrackResult::mirrored): every patch is flipped before it is scored or learnt, so the
+  /// model goes on learning the target as it first saw it. Costs 0.1 ms a frame (the scoring).
+  /// Measured (docs/ACCURACY.md, "A mirror hypothesis"), mean IoU, seven sequences:
+  ///  - L2-RLS + global search (config/global_search_only.yaml, seeds 1-12): with it and the
+  ///    jump penalty 0.580 (Bird2 0.601), neither 0.570 (Bird2 0.433), the jump penalty alone
+  ///    0.571, the mirror alone 0.565. On in that configuration.
+  ///  - Full SHT (seeds 1-6): 0.647 against 0.659. Bird2 0.652 against 0.539, but Boy 0.766
+  ///    against 0.827 and DragonBaby 0.540 against 0.655: a face or a tumbling child looks much
+  ///    the same flipped, and the flips a near tie decides teach the model mirrored views. The
+  ///    colour cue already follows Bird2's turn there; off by default.
+  bool use_mirror = false;
   /// τc: below, local search around the last estimate; above, case 2 (around the candidate).
   /// 0.165, set with update_min_confidence 0.21 and motion_prior_weight 0.195 (see there): the
   /// three values σ_L = 0.13 would give at σ_L = 0.1 (a confidence c at σ_L 0.13 is c^1.3 at 0.1,

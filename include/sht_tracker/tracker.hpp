@@ -87,16 +87,22 @@ class Tracker {
   AffineState clampToFrame(const AffineState& s) const;
   // Global search and integration mechanism (paper §III-IV, src/core/global_search.cpp): fills
   // the result's candidates, θ* and search case; moves *centre to the best candidate (case 2)
-  // or sets *skip_local with *best_candidate as the estimate (case 1).
+  // or sets *skip_local with *best_candidate as the estimate (case 1). *candidate_mirrored: the
+  // best candidate's orientation (use_mirror; mirrored_ otherwise).
   void globalSearch(TrackResult* result, AffineState* centre, AffineState* best_candidate,
-                    double* theta_star, bool* skip_local);
+                    double* theta_star, bool* skip_local, bool* candidate_mirrored);
   // Local search (paper §V) around `centre`; fills best-histogram for the H_t update. With
   // `also_around` (not null), the share `share` of the particles is drawn around that state
   // instead (the last estimate when the search is centred on a saliency candidate, or the last
-  // confident estimate after an unconfident frame).
-  AffineState localSearch(const AffineState& centre, TrackResult* result,
-                          Eigen::VectorXf* best_histogram,
+  // confident estimate after an unconfident frame). The particles around `centre` are scored
+  // in the orientation `centre_mirrored`, those around `also_around` in mirrored_;
+  // *estimate_mirrored receives the orientation of the particle the estimate comes from.
+  AffineState localSearch(const AffineState& centre, bool centre_mirrored, TrackResult* result,
+                          Eigen::VectorXf* best_histogram, bool* estimate_mirrored,
                           const AffineState* also_around = nullptr, double share = 0.0);
+  // samplePatches on the current frame, each patch flipped left-right when `mirrored`.
+  void orientedPatches(const std::vector<AffineState>& states, bool mirrored,
+                       Eigen::MatrixXf* patches, cv::Mat* map_buffer = nullptr) const;
   void fillResult(const AffineState& estimate, TrackResult* result) const;
 
   Params active_;
@@ -114,6 +120,9 @@ class Tracker {
   AffineState last_confident_;     // the last estimate with status tracking (recovery_share)
   int frames_since_confident_ = 0; // frames since last_confident_
   detail::ConvertedFrame frame_;  // the buffers below, reused from frame to frame
+  // The model's orientation: true once the target matched it flipped (use_mirror); every patch
+  // is then flipped before it is scored or learnt.
+  bool mirrored_ = false;
   cv::Mat grey_;  // CV_32F in [0, 1]
   cv::Mat bgr_;   // CV_8UC3
   cv::Mat grey8_; // CV_8UC1 (for the saliency maps of grey frames)

@@ -68,6 +68,9 @@ struct TrackResult {
   /// True when part of the local search's particles were drawn around the last confident
   /// estimate because the previous frame was not confident (Params::recovery_share).
   bool recovery_search = false;
+  /// True when the estimate matched the appearance model flipped left-right: the target has
+  /// turned round since it was learnt (Params::use_mirror; always false without it).
+  bool mirrored = false;
   /// Milliseconds per stage for this frame: the kStageNames above ("scale" is the scale
   /// filter and the aspect filter), the saliency sub-steps, and "total".
   std::map<std::string, double> timings_ms;

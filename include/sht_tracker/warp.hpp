@@ -43,6 +43,11 @@ constexpr float kOutsideGrey = -0.5f;
 void samplePatches(const cv::Mat& grey, const std::vector<AffineState>& states, int template_size,
                    Eigen::MatrixXf* patches, cv::Mat* map_buffer = nullptr);
 
+/// Flips one patch of samplePatches (a T·T column, row by row) left-right in place: column x of
+/// every row goes to T − 1 − x. The view of the target mirrored about its vertical axis, as when
+/// it has turned round (Tracker, use_mirror).
+void mirrorPatch(Eigen::Ref<Eigen::VectorXf> patch, int template_size);
+
 /// Colour patches (CV_8UC3, T×T each, stacked vertically into one image) for the states.
 void sampleColourPatches(const cv::Mat& bgr, const std::vector<AffineState>& states,
                          int patch_size, cv::Mat* stacked);

@@ -14,8 +14,10 @@ namespace sht {
 using detail::StageTimer;
 
 void Tracker::globalSearch(TrackResult* result, AffineState* centre,
-                           AffineState* best_candidate, double* theta_star, bool* skip_local) {
+                           AffineState* best_candidate, double* theta_star, bool* skip_local,
+                           bool* candidate_mirrored) {
   const Params& p = active_;
+  *candidate_mirrored = mirrored_;
   StageTimer t0;
   saliency_.computeFeatures(colour_ ? bgr_ : grey8_, p);
   const std::vector<cv::Point2d> centres = saliency_.findCandidates(state_, frame_size_, p);
@@ -51,14 +53,32 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
     // Coarse to fine (candidate_refine_top = k > 0, fewer patches with several regions): the
     // centroids alone are scored first and only the k best get the samples around them; the
     // others keep the confidence their centroid already has.
-    std::vector<std::pair<const AffineState*, float>> centroids_only;
+    struct Centroid {
+      const AffineState* state;
+      float confidence;
+      bool mirrored;  // the orientation that gave `confidence`
+    };
+    std::vector<Centroid> centroids_only;
     const int num_candidates = static_cast<int>(result->candidates.size());
     if (p.candidate_refine_top > 0 && num_candidates > p.candidate_refine_top &&
         p.candidate_samples > 1) {
       Eigen::MatrixXf& centroid_patches = patches_;
-      samplePatches(grey_, result->candidates, p.template_size, &centroid_patches, &map_buffer_);
+      orientedPatches(result->candidates, mirrored_, &centroid_patches, &map_buffer_);
       L2RlsScores centroid_scores;
       model_.evaluate(centroid_patches, p, &centroid_scores);
+      std::vector<bool> centroid_mirrored(static_cast<size_t>(num_candidates), mirrored_);
+      if (p.use_mirror) {  // a centroid's score: the better of its two orientations
+        Eigen::MatrixXf flipped = centroid_patches;
+        for (Eigen::Index i = 0; i < flipped.cols(); ++i) mirrorPatch(flipped.col(i), p.template_size);
+        L2RlsScores flipped_scores;
+        model_.evaluate(flipped, p, &flipped_scores);
+        for (int i = 0; i < num_candidates; ++i) {
+          if (flipped_scores.confidence(i) > centroid_scores.confidence(i)) {
+            centroid_scores.confidence(i) = flipped_scores.confidence(i);
+            centroid_mirrored[static_cast<size_t>(i)] = !mirrored_;
+          }
+        }
+      }
       std::vector<int> order(static_cast<size_t>(num_candidates));
       for (int i = 0; i < num_candidates; ++i) order[static_cast<size_t>(i)] = i;
       std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
@@ -70,7 +90,8 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
         if (i < p.candidate_refine_top) {
           addGroup(c);
         } else {
-          centroids_only.emplace_back(&c, centroid_scores.confidence(k));
+          centroids_only.push_back(
+              {&c, centroid_scores.confidence(k), centroid_mirrored[static_cast<size_t>(k)]});
         }
       }
     } else {
@@ -78,17 +99,31 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
     }
     // The local search's workspaces (it runs after, and refills them): no per-frame allocation.
     Eigen::MatrixXf& patches = patches_;
-    samplePatches(grey_, tried, p.template_size, &patches, &map_buffer_);
+    const Eigen::Index n_tried = static_cast<Eigen::Index>(tried.size());
+    orientedPatches(tried, mirrored_, &patches, &map_buffer_);
+    if (p.use_mirror) {
+      // use_mirror (params.hpp): the same patches flipped, in the columns after them; the
+      // model scores both in one batch.
+      patches.conservativeResize(Eigen::NoChange, 2 * n_tried);
+      for (Eigen::Index i = 0; i < n_tried; ++i) {
+        patches.col(n_tried + i) = patches.col(i);
+        mirrorPatch(patches.col(n_tried + i), p.template_size);
+      }
+    }
     L2RlsScores scores;
     model_.evaluate(patches, p, &scores);
+    // The best of both orientations; a tie keeps the model's present one (the unflipped
+    // columns come first).
     int best = 0;
     scores.confidence.maxCoeff(&best);
     *theta_star = scores.confidence(best);  // θ* of the integration mechanism
-    *best_candidate = tried[static_cast<size_t>(best)];
-    for (const auto& c : centroids_only) {  // after the groups: a tie keeps the group's patch
-      if (c.second > *theta_star) {
-        *theta_star = c.second;
-        *best_candidate = *c.first;
+    *best_candidate = tried[static_cast<size_t>(best % n_tried)];
+    if (best >= n_tried) *candidate_mirrored = !mirrored_;
+    for (const Centroid& c : centroids_only) {  // after the groups: a tie keeps the group's patch
+      if (c.confidence > *theta_star) {
+        *theta_star = c.confidence;
+        *best_candidate = *c.state;
+        *candidate_mirrored = c.mirrored;
       }
     }
     t0.setIn(result, "saliency_scoring");
@@ -114,14 +149,22 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
     const double distance = std::hypot(best_candidate->cx - state_.cx, best_candidate->cy - state_.cy);
     if (p.dual_local_search && distance > p.dual_min_distance * box_width) {
       Eigen::VectorXf histogram;
-      const AffineState at_candidate = clampToFrame(localSearch(*best_candidate, result, &histogram));
-      const AffineState at_last = clampToFrame(localSearch(state_, result, &histogram));
-      Eigen::MatrixXf pair;
-      samplePatches(grey_, {at_candidate, at_last}, p.template_size, &pair);
+      bool mirrored_at_candidate = *candidate_mirrored, mirrored_at_last = mirrored_;
+      const AffineState at_candidate = clampToFrame(localSearch(
+          *best_candidate, *candidate_mirrored, result, &histogram, &mirrored_at_candidate));
+      const AffineState at_last = clampToFrame(
+          localSearch(state_, mirrored_, result, &histogram, &mirrored_at_last));
+      Eigen::MatrixXf pair(p.template_size * p.template_size, 2), one;
+      orientedPatches({at_candidate}, mirrored_at_candidate, &one);
+      pair.col(0) = one.col(0);
+      orientedPatches({at_last}, mirrored_at_last, &one);
+      pair.col(1) = one.col(0);
       L2RlsScores pair_scores;
       model_.evaluate(pair, p, &pair_scores);
-      *best_candidate = pair_scores.confidence(0) >= pair_scores.confidence(1) ? at_candidate : at_last;
-      if (pair_scores.confidence(0) < pair_scores.confidence(1)) {
+      const bool candidate_wins = pair_scores.confidence(0) >= pair_scores.confidence(1);
+      *best_candidate = candidate_wins ? at_candidate : at_last;
+      *candidate_mirrored = candidate_wins ? mirrored_at_candidate : mirrored_at_last;
+      if (!candidate_wins) {
         result->search_case = SearchCase::kLocalAtLast;
       }
       *skip_local = true;

@@ -124,6 +124,8 @@ std::vector<ParamInfo> buildTable() {
           "case 2 with a far candidate: local search around it and the last estimate"),
       row("dual_min_distance", &P::dual_min_distance, 0.0, 100.0, "global_search", false,
           "box widths between candidate and last estimate above which both are searched"),
+      row("use_mirror", &P::use_mirror, 0, 1, "global_search", false,
+          "also score the candidates mirrored left-right (a target that turned round)"),
       row("tau_low", &P::tau_low, 0.0, 1.0, "global_search", false,
           "confidence below which local search centres on the last estimate"),
       row("tau_high", &P::tau_high, 0.0, 1.0, "global_search", false,

@@ -169,6 +169,7 @@ double Tracker::confidenceAt(const cv::Mat& image, const AffineState& state,
   }
   Eigen::MatrixXf patch;
   samplePatches(frame.grey, {state}, active_.template_size, &patch);
+  if (mirrored_) mirrorPatch(patch.col(0), active_.template_size);
   L2RlsScores scores;
   model_.evaluate(patch, active_, &scores);
   return scores.confidence(0);
@@ -201,6 +202,7 @@ void Tracker::fillResult(const AffineState& estimate, TrackResult* result) const
   result->state = estimate;
   result->corners = stateCorners(estimate, active_.template_size);
   result->box = stateBox(estimate, active_.template_size);
+  result->mirrored = mirrored_;
 }
 
 TrackResult Tracker::init(const cv::Mat& image, const cv::Rect2d& box) {
@@ -278,6 +280,7 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   rng_.seed(static_cast<uint64_t>(active_.seed));
   frame_size_ = size;
   state_ = state;
+  mirrored_ = false;
 
   Eigen::MatrixXf patch;
   samplePatches(grey_, {state_}, active_.template_size, &patch);
@@ -321,9 +324,19 @@ void Tracker::stop() {
   last_status_ = TrackStatus::kNoTarget;
 }
 
-AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
-                                 Eigen::VectorXf* best_histogram,
-                                 const AffineState* also_around, double share) {
+void Tracker::orientedPatches(const std::vector<AffineState>& states, bool mirrored,
+                              Eigen::MatrixXf* patches, cv::Mat* map_buffer) const {
+  samplePatches(grey_, states, active_.template_size, patches, map_buffer);
+  if (!mirrored) return;
+  for (Eigen::Index i = 0; i < patches->cols(); ++i) {
+    mirrorPatch(patches->col(i), active_.template_size);
+  }
+}
+
+AffineState Tracker::localSearch(const AffineState& centre, bool centre_mirrored,
+                                 TrackResult* result, Eigen::VectorXf* best_histogram,
+                                 bool* estimate_mirrored, const AffineState* also_around,
+                                 double share) {
   const Params& p = active_;
   StageTimer t0;
   // The share `share` of the particles is drawn around `also_around` (see update()):
@@ -347,6 +360,13 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
   for (AffineState& s : particles) s = clampToFrame(s);
   Eigen::MatrixXf& patches = patches_;
   samplePatches(grey_, particles, p.template_size, &patches, &map_buffer_);
+  // Each cloud in its orientation: around `centre` centre_mirrored, around also_around the
+  // model's present one (they differ only when a mirrored candidate moved the search).
+  for (size_t i = 0; i < particles.size(); ++i) {
+    if ((origin[i] == 0 ? centre_mirrored : mirrored_)) {
+      mirrorPatch(patches.col(static_cast<Eigen::Index>(i)), p.template_size);
+    }
+  }
   L2RlsScores scores;
   model_.evaluate(patches, p, &scores);
   // MAP of paper eq. (2): likelihood times transition prior, as a cost to minimise.
@@ -427,6 +447,8 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
   }
 
   AffineState estimate = particles[static_cast<size_t>(order[0])];
+  // The refinement below combines particles of the best one's cloud only: one orientation.
+  *estimate_mirrored = origin[static_cast<size_t>(order[0])] == 0 ? centre_mirrored : mirrored_;
   if (p.use_refinement && model_.basis().cols() > 0 && p.num_refine > 1 && order.size() > 1) {
     t0.restart();
     // The Nl best drawn around the same centre as the best: a combination of states from the
@@ -470,7 +492,7 @@ AffineState Tracker::localSearch(const AffineState& centre, TrackResult* result,
       if (p.refine_guard) {
         // The combined state's own patch, scored by the same MAP cost as the particles.
         Eigen::MatrixXf patch;
-        samplePatches(grey_, {combined}, p.template_size, &patch);
+        orientedPatches({combined}, *estimate_mirrored, &patch);
         L2RlsScores s;
         model_.evaluate(patch, p, &s);
         const double c = s.error(0) / p.likelihood_scale +
@@ -517,8 +539,9 @@ TrackResult Tracker::update(const cv::Mat& image) {
   bool skip_local = false;
   double theta_star = 0.0;
   AffineState best_candidate = state_;
+  bool candidate_mirrored = mirrored_;
   if (p.use_global_search) {
-    globalSearch(&result, &centre, &best_candidate, &theta_star, &skip_local);
+    globalSearch(&result, &centre, &best_candidate, &theta_star, &skip_local, &candidate_mirrored);
   }
 
   // use_superpixel_matching is a live parameter: switched on after an init made without it, the
@@ -545,8 +568,13 @@ TrackResult Tracker::update(const cv::Mat& image) {
     result.recovery_search = !skip_local;
   }
   Eigen::VectorXf best_histogram;
-  AffineState estimate = skip_local ? best_candidate
-                                    : localSearch(centre, &result, &best_histogram, other, share);
+  // Case 1 (or a dual search) takes the candidate's orientation; a local search the one of
+  // the particle it ends on. Only case 2 centres a cloud on a (possibly mirrored) candidate.
+  bool estimate_mirrored = skip_local ? candidate_mirrored : mirrored_;
+  AffineState estimate =
+      skip_local ? best_candidate
+                 : localSearch(centre, at_candidate ? candidate_mirrored : mirrored_, &result,
+                               &best_histogram, &estimate_mirrored, other, share);
   estimate = clampToFrame(estimate);
 
   // ---- scale filter (not in the paper, params.hpp use_scale_filter): the scale of the estimate
@@ -581,8 +609,9 @@ TrackResult Tracker::update(const cv::Mat& image) {
 
   // ---- confidence of the estimate and status ----
   StageTimer t0;
+  mirrored_ = estimate_mirrored;  // reported by fillResult
   Eigen::MatrixXf patch;
-  samplePatches(grey_, {estimate}, p.template_size, &patch);
+  orientedPatches({estimate}, mirrored_, &patch);
   L2RlsScores scores;
   model_.evaluate(patch, p, &scores);
   result.confidence = scores.confidence(0);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
@@ -169,6 +171,17 @@ void samplePatches(const cv::Mat& grey, const std::vector<AffineState>& states, 
   // [k·side, (k+1)·side), contiguous, which is exactly column k of the column-major matrix.
   cv::Mat out(side * n, side, CV_32FC1, patches->data());
   remapBatched(grey, states, side, cv::BORDER_CONSTANT, cv::Scalar(kOutsideGrey), &map, &out);
+}
+
+void mirrorPatch(Eigen::Ref<Eigen::VectorXf> patch, int side) {
+  if (side <= 0 || patch.size() != static_cast<Eigen::Index>(side) * side) {
+    throw std::invalid_argument("mirrorPatch: the patch has " + std::to_string(patch.size()) +
+                                " values, not " + std::to_string(side) + "^2");
+  }
+  for (int y = 0; y < side; ++y) {
+    float* row = patch.data() + static_cast<Eigen::Index>(y) * side;
+    std::reverse(row, row + side);
+  }
 }
 
 void sampleColourPatches(const cv::Mat& bgr, const std::vector<AffineState>& states,

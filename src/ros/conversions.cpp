@@ -287,6 +287,7 @@ void fillTrackedObject(const sht::TrackResult& result, cv::Size size, bool has_e
   out->best_candidate_confidence = result.best_candidate_confidence;
   out->occlusion_ratio = result.occlusion_ratio;
   out->recovery_search = result.recovery_search;
+  out->mirrored = result.mirrored;
   out->stage_names.clear();
   out->stage_ms.clear();
   for (const auto& kv : result.timings_ms) {

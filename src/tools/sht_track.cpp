@@ -209,7 +209,7 @@ int main(int argc, char** argv) {
     // the IoU of the reported box. A frame where truth_confidence is below the confidence of the
     // box the tracker chose is lost to the model, not to the search.
     log << "frame,status,confidence,occlusion_ratio,search_case,best_candidate_confidence,"
-           "candidates,ms_total,recovery_search,truth_confidence,iou\n";
+           "candidates,ms_total,recovery_search,mirrored,truth_confidence,iou\n";
   }
   for (int f = 0;; ++f) {
     cv::Mat frame;
@@ -271,7 +271,8 @@ int main(int argc, char** argv) {
       log << f + 1 << "," << sht::toString(r.status) << "," << r.confidence << ","
           << r.occlusion_ratio << "," << sht::toString(r.search_case) << ","
           << r.best_candidate_confidence << "," << r.candidates.size() << ","
-          << r.timings_ms["total"] << "," << (r.recovery_search ? 1 : 0) << ",";
+          << r.timings_ms["total"] << "," << (r.recovery_search ? 1 : 0) << ","
+          << (r.mirrored ? 1 : 0) << ",";
       if (std::isfinite(truth_confidence)) log << truth_confidence;
       log << ",";
       if (has_truth) log << sht::iou(truth[size_t(f)], track.back());

@@ -7,6 +7,8 @@
 // And the jump penalty (params.hpp, jump_penalty) keeps the estimate on a slightly changed
 // target when a look-alike that fits a little better appears far from it, at the price of a far
 // jump of the target itself with its look changed, which only a cap on the penalty follows.
+// Last, the mirror hypothesis (params.hpp, use_mirror): a target that turns round (its mirror
+// image) and moves out of the local search's reach is found again with it, and not without.
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -14,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "sht_tracker/params_io.hpp"
 #include "sht_tracker/tracker.hpp"
 
 namespace {
@@ -203,6 +206,78 @@ TEST(Integration, JumpPenaltyRefusesAFarJumpWithItsLookChangedUnlessCapped) {
   ASSERT_TRUE(followed.ok) << followed.error;
   EXPECT_EQ(followed.search_case, sht::SearchCase::kLocalAtCandidate);
   EXPECT_GT(iou(followed.box, truth), 0.6);
+}
+
+// A target that is not its own mirror image: a brightness ramp from its left edge to its right
+// and stripes on its left half only. `mirrored` draws it turned round (x → −x).
+void drawAsymmetricTarget(cv::Mat* img, cv::Point c, bool mirrored) {
+  for (int y = -kSide / 2; y < kSide / 2; ++y) {
+    for (int x = -kSide / 2; x < kSide / 2; ++x) {
+      const int u = mirrored ? -x - 1 : x;  // the column of the unturned target
+      double v = 60.0 + 150.0 * (u + kSide / 2) / kSide;
+      if (u < 0) v += 50.0 * std::cos(2 * M_PI * y / 12.0);
+      cv::Vec3b& px = img->at<cv::Vec3b>(c.y + y, c.x + x);
+      px = cv::Vec3b(cv::saturate_cast<uchar>(0.4 * v), cv::saturate_cast<uchar>(0.6 * v),
+                     cv::saturate_cast<uchar>(v));
+    }
+  }
+}
+
+struct TurnRun {
+  std::vector<sht::TrackResult> results;  // the frames after the turn
+  std::vector<double> iou;
+};
+// The L2-RLS + global search configuration of issue 3 (config/global_search_only.yaml, which
+// switches use_mirror on), with use_mirror as given: the target learnt for 5 frames at `start`,
+// then turned round 1.2 box widths away (7 σ of the particles' spread: out of the local
+// search's reach, and near enough for the jump penalty to let a good fit pass) for 4 frames,
+// then turned back where it is.
+TurnRun runTurn(bool use_mirror) {
+  sht::Params params;
+  std::string error;
+  EXPECT_TRUE(sht::loadParamsYaml(std::string(SHT_CONFIG_DIR) + "/global_search_only.yaml",
+                                  &params, &error))
+      << error;
+  params.use_mirror = use_mirror;
+  sht::Tracker tracker(params);
+  const cv::Mat bg = background();
+  const cv::Point start(90, 110), turned(148, 120);
+  cv::Mat frame = bg.clone();
+  drawAsymmetricTarget(&frame, start, false);
+  EXPECT_TRUE(tracker.init(frame, boxAt(start)).ok);
+  for (int f = 0; f < 5; ++f) tracker.update(frame);
+  TurnRun run;
+  for (int f = 0; f < 5; ++f) {
+    frame = bg.clone();
+    drawAsymmetricTarget(&frame, turned, f < 4);  // the last frame: turned back
+    run.results.push_back(tracker.update(frame));
+    run.iou.push_back(iou(run.results.back().box, boxAt(turned)));
+    std::printf("use_mirror %d, frame %d (%s): theta* %.3f, case %s, mirrored %d, IoU %.3f\n",
+                use_mirror ? 1 : 0, f, f < 4 ? "turned" : "turned back",
+                run.results.back().best_candidate_confidence,
+                sht::toString(run.results.back().search_case),
+                run.results.back().mirrored ? 1 : 0, run.iou.back());
+  }
+  return run;
+}
+
+TEST(Integration, MirrorHypothesisFindsATargetThatTurnedRound) {
+  const TurnRun with = runTurn(true);
+  // Found at once, turned, and followed with the model's orientation mirrored.
+  for (int f = 0; f < 4; ++f) {
+    EXPECT_TRUE(with.results[static_cast<size_t>(f)].mirrored) << "frame " << f;
+    EXPECT_GT(with.iou[static_cast<size_t>(f)], 0.7) << "frame " << f;
+  }
+  // Turned back: the unflipped view wins again and the orientation returns.
+  EXPECT_FALSE(with.results[4].mirrored);
+  EXPECT_GT(with.iou[4], 0.7);
+
+  // Without it the turned target is not recognised: the box does not reach it.
+  const TurnRun without = runTurn(false);
+  for (int f = 0; f < 4; ++f) {
+    EXPECT_FALSE(without.results[static_cast<size_t>(f)].mirrored);
+    EXPECT_LT(without.iou[static_cast<size_t>(f)], 0.3) << "frame " << f;
+  }
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -75,6 +76,28 @@ TEST(Warp, SamplesIdentityPatch) {
   for (int i = 0; i < 32; ++i)
     for (int j = 0; j < 32; ++j)
       EXPECT_NEAR(patches(i * 32 + j, 1), img.at<float>(4 + i, 8 + j), 1e-5);
+}
+
+TEST(Warp, MirrorPatchFlipsEachRowOfTheSampledPatch) {
+  // The flipped sample of a crop is the sample of the crop flipped by cv::flip (about the
+  // vertical axis), and flipping twice gives the patch back.
+  cv::Mat img(64, 64, CV_32F);
+  cv::RNG rng(3);
+  rng.fill(img, cv::RNG::UNIFORM, 0.0, 1.0);
+  const AffineState s = sht::boxToState(cv::Rect2d(8, 4, 32, 32), 32);
+  Eigen::MatrixXf patches;
+  sht::samplePatches(img, {s}, 32, &patches);
+  const Eigen::VectorXf original = patches.col(0);
+  sht::mirrorPatch(patches.col(0), 32);
+  cv::Mat crop, flipped;
+  img(cv::Rect(8, 4, 32, 32)).copyTo(crop);
+  cv::flip(crop, flipped, 1);
+  for (int i = 0; i < 32; ++i)
+    for (int j = 0; j < 32; ++j) EXPECT_NEAR(patches(i * 32 + j, 0), flipped.at<float>(i, j), 1e-5);
+  sht::mirrorPatch(patches.col(0), 32);
+  EXPECT_EQ((patches.col(0) - original).cwiseAbs().maxCoeff(), 0.0f);
+  Eigen::VectorXf wrong(100);
+  EXPECT_THROW(sht::mirrorPatch(wrong, 32), std::invalid_argument);
 }
 
 TEST(Warp, SamplesMoreRowsThanRemapTakesAtOnce) {

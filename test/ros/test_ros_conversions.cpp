@@ -322,6 +322,7 @@ TEST(FillTrackedObject, CopiesTheResultAndClipsTheBox) {
   r.box = sht::stateBox(r.state, 32);
   r.confidence = 0.3;
   r.recovery_search = true;
+  r.mirrored = true;
   r.candidates.resize(2);
   r.timings_ms["total"] = 12.5;
   sht_tracker::TrackedObject msg;
@@ -330,6 +331,7 @@ TEST(FillTrackedObject, CopiesTheResultAndClipsTheBox) {
   EXPECT_EQ(msg.search_case, sht_tracker::TrackedObject::SEARCH_LOCAL_AT_CANDIDATE);
   EXPECT_EQ(msg.confidence, 0.3);
   EXPECT_TRUE(msg.recovery_search);
+  EXPECT_TRUE(msg.mirrored);
   EXPECT_EQ(msg.state.cx, 95.0);
   EXPECT_EQ(msg.corners[2].x, r.corners[2].x);
   EXPECT_EQ(msg.box.width, 16.0);
