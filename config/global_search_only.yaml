@@ -15,7 +15,7 @@ motion_prior_weight: 0.15
 # The mirror hypothesis on the saliency candidates (use_mirror, params.hpp) with the jump
 # penalty at its default (0.5): without the superpixel colour cue, nothing else lets the L2-RLS
 # model recognise a target that has turned round (Bird2 after frame 57). Mean IoU over seeds
-# 1-12, seven sequences: 0.580 with both, 0.570 with neither (Bird2 0.601 / 0.438, DragonBaby
-# 0.496 / 0.512); the jump penalty alone 0.571 (seeds 1-6), the mirror alone 0.562 (seeds 1-6;
-# docs/ACCURACY.md, "A mirror hypothesis").
+# 1-12, seven sequences: 0.580 with both, 0.570 with neither (Bird2 0.601 / 0.433, DragonBaby
+# 0.496 / 0.512), 0.571 with the jump penalty alone, 0.565 with the mirror alone
+# (docs/ACCURACY.md, "A mirror hypothesis").
 use_mirror: true

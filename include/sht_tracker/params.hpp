@@ -52,8 +52,8 @@ struct Params {
   /// estimate freely; farther, it must fit better than the particles of the other cloud by the
   /// penalty. After an unconfident frame with no candidate the search centre is the last
   /// estimate itself, and the penalty only adds to the prior of particles that strayed beyond
-  /// the free distance. 0 = off (the paper; config/l2rls_only.yaml and
-  /// config/global_search_only.yaml keep it off).
+  /// the free distance. 0 = off (the paper; config/l2rls_only.yaml keeps it off, and
+  /// config/global_search_only.yaml keeps it on with use_mirror, which needs it: see there).
   /// Cost: a far jump in case (ii) needs a fit better by the penalty, so a target that jumps 3
   /// box widths with its look changed (θ* 0.64) is not followed while the other cloud exists
   /// (test_integration.cpp); a candidate above τ̄c (case (i)) is still accepted anywhere.
