@@ -79,7 +79,7 @@ class Tracker {
   const L2RlsModel& appearance() const { return model_; }
 
  private:
-  // Converts an accepted frame to grey float [0,1] (grey_) and BGR 8-bit (bgr_); false + error.
+  // Converts an accepted frame into frame_ (grey float [0,1], grey and BGR 8-bit); false + error.
   bool prepareFrame(const cv::Mat& image, std::string* error);
   // Trains the scale or aspect filter from scratch at `at` on the current frame.
   void initShapeFilter(ScaleFilter* filter, const AffineState& at);
@@ -119,14 +119,12 @@ class Tracker {
   TrackStatus last_status_ = TrackStatus::kNoTarget;
   AffineState last_confident_;     // the last estimate with status tracking (recovery_share)
   int frames_since_confident_ = 0; // frames since last_confident_
-  detail::ConvertedFrame frame_;  // the buffers below, reused from frame to frame
+  // The current frame as grey float [0, 1], grey 8-bit and BGR 8-bit; its buffers are reused
+  // from frame to frame (prepareFrame).
+  detail::ConvertedFrame frame_;
   // The model's orientation: true once the target matched it flipped (use_mirror); every patch
   // is then flipped before it is scored or learnt.
   bool mirrored_ = false;
-  cv::Mat grey_;  // CV_32F in [0, 1]
-  cv::Mat bgr_;   // CV_8UC3
-  cv::Mat grey8_; // CV_8UC1 (for the saliency maps of grey frames)
-  bool colour_ = false;
   cv::Mat map_buffer_;        // sampling grid, reused every frame
   Eigen::MatrixXf patches_;   // the particles' patches, reused every frame
 };

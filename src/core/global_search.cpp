@@ -19,7 +19,7 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
   const Params& p = active_;
   *candidate_mirrored = mirrored_;
   StageTimer t0;
-  saliency_.computeFeatures(colour_ ? bgr_ : grey8_, p);
+  saliency_.computeFeatures(frame_.colour ? frame_.bgr : frame_.grey8, p);
   const std::vector<cv::Point2d> centres = saliency_.findCandidates(state_, frame_size_, p);
   for (const cv::Point2d& c : centres) {
     AffineState s = state_;  // candidate particles keep the last frame's shape

@@ -24,6 +24,11 @@ bool finiteState(const AffineState& s) {
          std::isfinite(s.scale) && std::isfinite(s.aspect) && std::isfinite(s.skew);
 }
 
+bool finiteBox(const cv::Rect2d& b) {
+  return std::isfinite(b.x) && std::isfinite(b.y) && std::isfinite(b.width) &&
+         std::isfinite(b.height);
+}
+
 // Indices of the `count` smallest values, smallest first (ties by index: deterministic).
 std::vector<int> smallestIndices(const Eigen::VectorXf& values, int count) {
   std::vector<int> idx(static_cast<size_t>(values.size()));
@@ -140,12 +145,7 @@ bool Tracker::setParams(const Params& params, std::string* error) {
 }
 
 bool Tracker::prepareFrame(const cv::Mat& image, std::string* error) {
-  if (!convertFrame(image, &frame_, error)) return false;
-  grey_ = frame_.grey;
-  grey8_ = frame_.grey8;
-  bgr_ = frame_.bgr;
-  colour_ = frame_.colour;
-  return true;
+  return convertFrame(image, &frame_, error);
 }
 
 double Tracker::confidenceAt(const cv::Mat& image, const AffineState& state,
@@ -177,9 +177,7 @@ double Tracker::confidenceAt(const cv::Mat& image, const AffineState& state,
 
 double Tracker::confidenceAt(const cv::Mat& image, const cv::Rect2d& box,
                              std::string* error) const {
-  if (!(std::isfinite(box.x) && std::isfinite(box.y) && std::isfinite(box.width) &&
-        std::isfinite(box.height)) ||
-      !(box.width > 0.0) || !(box.height > 0.0)) {
+  if (!finiteBox(box) || !(box.width > 0.0) || !(box.height > 0.0)) {
     if (error) *error = "box has a non-finite value or a side that is not positive";
     return std::numeric_limits<double>::quiet_NaN();
   }
@@ -206,8 +204,7 @@ void Tracker::fillResult(const AffineState& estimate, TrackResult* result) const
 }
 
 TrackResult Tracker::init(const cv::Mat& image, const cv::Rect2d& box) {
-  if (!(std::isfinite(box.x) && std::isfinite(box.y) && std::isfinite(box.width) &&
-        std::isfinite(box.height))) {
+  if (!finiteBox(box)) {
     TrackResult r;
     std::ostringstream os;
     os << "init box (" << box.x << ", " << box.y << ", " << box.width << ", " << box.height
@@ -283,10 +280,10 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   mirrored_ = false;
 
   Eigen::MatrixXf patch;
-  samplePatches(grey_, {state_}, active_.template_size, &patch);
+  samplePatches(frame_.grey, {state_}, active_.template_size, &patch);
   model_.init(patch.col(0), active_.template_size, active_);
   matcher_ = SuperpixelMatcher();
-  if (active_.use_superpixel_matching) matcher_.init(bgr_, state_, active_);
+  if (active_.use_superpixel_matching) matcher_.init(frame_.bgr, state_, active_);
   scale_filter_.reset();
   if (active_.use_scale_filter) initShapeFilter(&scale_filter_, state_);
   aspect_filter_.reset();
@@ -294,7 +291,7 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   saliency_.reset();  // keeps the pyramid masks (about 16 ms to rebuild)
   if (active_.use_global_search) {
     StageTimer ts;
-    saliency_.computeFeatures(colour_ ? bgr_ : grey8_, active_);
+    saliency_.computeFeatures(frame_.colour ? frame_.bgr : frame_.grey8, active_);
     saliency_.learnWeights(state_, active_.template_size, frame_size_, active_);
     ts.setIn(&result, "saliency_update");
     result.saliency_weights_updated = true;
@@ -316,7 +313,7 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
 
 void Tracker::initShapeFilter(ScaleFilter* filter, const AffineState& at) {
   const CentreSize b = centreSize(at, active_.template_size);
-  filter->init(grey8_, b.centre, b.size, active_);
+  filter->init(frame_.grey8, b.centre, b.size, active_);
 }
 
 void Tracker::stop() {
@@ -326,7 +323,7 @@ void Tracker::stop() {
 
 void Tracker::orientedPatches(const std::vector<AffineState>& states, bool mirrored,
                               Eigen::MatrixXf* patches, cv::Mat* map_buffer) const {
-  samplePatches(grey_, states, active_.template_size, patches, map_buffer);
+  samplePatches(frame_.grey, states, active_.template_size, patches, map_buffer);
   if (!mirrored) return;
   for (Eigen::Index i = 0; i < patches->cols(); ++i) {
     mirrorPatch(patches->col(i), active_.template_size);
@@ -359,7 +356,7 @@ AffineState Tracker::localSearch(const AffineState& centre, bool centre_mirrored
   }
   for (AffineState& s : particles) s = clampToFrame(s);
   Eigen::MatrixXf& patches = patches_;
-  samplePatches(grey_, particles, p.template_size, &patches, &map_buffer_);
+  samplePatches(frame_.grey, particles, p.template_size, &patches, &map_buffer_);
   // Each cloud in its orientation: around `centre` centre_mirrored, around also_around the
   // model's present one (they differ only when a mirrored candidate moved the search).
   for (size_t i = 0; i < particles.size(); ++i) {
@@ -418,7 +415,7 @@ AffineState Tracker::localSearch(const AffineState& centre, bool centre_mirrored
     }
     Eigen::MatrixXf histograms;
     Eigen::VectorXf e2;
-    matcher_.score(bgr_, chosen, p, &histograms, &e2);
+    matcher_.score(frame_.bgr, chosen, p, &histograms, &e2);
     Eigen::VectorXf joint = jointLikelihood(e1, e2, p.appearance_weight);
     if (p.joint_motion_prior) {
       // MAP of eq. (2) with the joint likelihood of eq. (condce): p(y|x)·p(x|x_{t−1}). Inside
@@ -546,7 +543,7 @@ TrackResult Tracker::update(const cv::Mat& image) {
 
   // use_superpixel_matching is a live parameter: switched on after an init made without it, the
   // HSV template H_t starts from the last estimate (as init starts it from the init box).
-  if (p.use_superpixel_matching && !matcher_.initialised()) matcher_.init(bgr_, state_, p);
+  if (p.use_superpixel_matching && !matcher_.initialised()) matcher_.init(frame_.bgr, state_, p);
 
   // ---- local search (paper §V) ----
   // Particles stay around the last estimate (local_keep_last_share) only while that estimate was
@@ -585,7 +582,7 @@ TrackResult Tracker::update(const cv::Mat& image) {
     // template above.
     if (!scale_filter_.initialised()) initShapeFilter(&scale_filter_, state_);
     const CentreSize b = centreSize(estimate, p.template_size);
-    const double factor = scale_filter_.detect(grey8_, b.centre, b.size, p);
+    const double factor = scale_filter_.detect(frame_.grey8, b.centre, b.size, p);
     estimate.scale *= factor;
     estimate = clampToFrame(estimate);
     ts.addTo(&result, "scale");
@@ -598,7 +595,7 @@ TrackResult Tracker::update(const cv::Mat& image) {
     StageTimer ts;
     if (!aspect_filter_.initialised()) initShapeFilter(&aspect_filter_, state_);
     const CentreSize b = centreSize(estimate, p.template_size);
-    const double factor = aspect_filter_.detect(grey8_, b.centre, b.size, p);
+    const double factor = aspect_filter_.detect(frame_.grey8, b.centre, b.size, p);
     estimate.aspect *= factor;         // height × √factor, width / √factor: the area is kept
     estimate.scale /= std::sqrt(factor);
     estimate = clampToFrame(estimate);
@@ -635,8 +632,8 @@ TrackResult Tracker::update(const cv::Mat& image) {
   if (learn && (scale_filter_.initialised() || aspect_filter_.initialised())) {
     t0.restart();
     const CentreSize b = centreSize(estimate, p.template_size);
-    if (scale_filter_.initialised()) scale_filter_.update(grey8_, b.centre, b.size, p);
-    if (aspect_filter_.initialised()) aspect_filter_.update(grey8_, b.centre, b.size, p);
+    if (scale_filter_.initialised()) scale_filter_.update(frame_.grey8, b.centre, b.size, p);
+    if (aspect_filter_.initialised()) aspect_filter_.update(frame_.grey8, b.centre, b.size, p);
     t0.addTo(&result, "scale");
   }
   if (p.use_superpixel_matching && matcher_.initialised() && learn) {
@@ -644,7 +641,7 @@ TrackResult Tracker::update(const cv::Mat& image) {
     if (best_histogram.size() != kHistogramLength) {
       Eigen::MatrixXf h;
       Eigen::VectorXf e;
-      matcher_.score(bgr_, {estimate}, p, &h, &e);
+      matcher_.score(frame_.bgr, {estimate}, p, &h, &e);
       best_histogram = h.col(0);
     }
     matcher_.updateTemplate(best_histogram, p);

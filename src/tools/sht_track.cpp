@@ -219,14 +219,15 @@ int main(int argc, char** argv) {
     } else if (!capture.read(frame)) {
       break;
     }
-    // The ground truth of this frame (0-based), when there is one; for the log only.
-    const bool has_truth = size_t(f) < truth.size() && std::isfinite(truth[size_t(f)].x) &&
-                           truth[size_t(f)].width > 0.0 && truth[size_t(f)].height > 0.0;
-    const cv::Rect2d truth0 = has_truth ? cv::Rect2d(truth[size_t(f)].x - offset,
-                                                     truth[size_t(f)].y - offset,
-                                                     truth[size_t(f)].width,
-                                                     truth[size_t(f)].height)
-                                        : cv::Rect2d();
+    // The ground truth of this frame, 0-based, when there is one: for the log and the overlay
+    // only. has_truth: a usable box (OTB marks frames without the target by NaN or 0 sizes).
+    const bool in_truth = size_t(f) < truth.size();
+    const cv::Rect2d truth0 =
+        in_truth ? cv::Rect2d(truth[size_t(f)].x - offset, truth[size_t(f)].y - offset,
+                              truth[size_t(f)].width, truth[size_t(f)].height)
+                 : cv::Rect2d();
+    const bool has_truth = in_truth && std::isfinite(truth0.x) && truth0.width > 0.0 &&
+                           truth0.height > 0.0;
     double truth_confidence = std::numeric_limits<double>::quiet_NaN();
     if (log.is_open() && has_truth && f > 0 && tracker.tracking()) {
       truth_confidence = tracker.confidenceAt(frame, truth0);
@@ -284,14 +285,7 @@ int main(int argc, char** argv) {
       else if (frame.channels() == 4) cv::cvtColor(frame, canvas, cv::COLOR_BGRA2BGR);
       else canvas = frame.clone();
       if (canvas.depth() != CV_8U) canvas.convertTo(canvas, CV_8U, 1.0 / 257.0);
-      cv::Rect2d t0;
-      const cv::Rect2d* tp = nullptr;
-      if (size_t(f) < truth.size()) {
-        t0 = cv::Rect2d(truth[size_t(f)].x - offset, truth[size_t(f)].y - offset,
-                        truth[size_t(f)].width, truth[size_t(f)].height);
-        tp = &t0;
-      }
-      drawResult(&canvas, r, tp);
+      drawResult(&canvas, r, in_truth ? &truth0 : nullptr);
       if (!writer.isOpened()) {
         writer.open(video_out, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0, canvas.size());
         if (!writer.isOpened()) {

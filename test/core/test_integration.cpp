@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "sht_tracker/metrics.hpp"
 #include "sht_tracker/params_io.hpp"
 #include "sht_tracker/tracker.hpp"
 
@@ -60,11 +61,6 @@ cv::Rect2d boxAt(cv::Point c) {
   return cv::Rect2d(c.x - kSide / 2, c.y - kSide / 2, kSide, kSide);
 }
 
-double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
-  const double i = (a & b).area();
-  return i / (a.area() + b.area() - i);
-}
-
 // Starts `tracker` on the target (first look) at `at` and lets the models learn it for `frames`
 // frames in place; the last frame's result in *last. False if init failed.
 bool learnTarget(sht::Tracker* tracker, const cv::Mat& bg, cv::Point at, int frames = 4,
@@ -90,7 +86,7 @@ TEST(Integration, EachOfTheThreeCasesIsReachedByWhatTheFrameShows) {
 
   sht::TrackResult still;
   ASSERT_TRUE(learnTarget(&tracker, bg, start, 4, &still));
-  EXPECT_GT(iou(still.box, boxAt(start)), 0.8) << "the target in place";
+  EXPECT_GT(sht::iou(still.box, boxAt(start)), 0.8) << "the target in place";
 
   // (i) 165 px away (about 20 σ of the particles' spread), the same look.
   cv::Mat frame = bg.clone();
@@ -98,10 +94,10 @@ TEST(Integration, EachOfTheThreeCasesIsReachedByWhatTheFrameShows) {
   sht::TrackResult r = tracker.update(frame);
   ASSERT_TRUE(r.ok) << r.error;
   std::printf("jump, same look: theta* %.3f, case %s, IoU %.3f\n", r.best_candidate_confidence,
-              sht::toString(r.search_case), iou(r.box, boxAt(first_jump)));
+              sht::toString(r.search_case), sht::iou(r.box, boxAt(first_jump)));
   EXPECT_EQ(r.search_case, sht::SearchCase::kAcceptCandidate);
   EXPECT_GT(r.best_candidate_confidence, params.tau_high);
-  EXPECT_GT(iou(r.box, boxAt(first_jump)), 0.6);
+  EXPECT_GT(sht::iou(r.box, boxAt(first_jump)), 0.6);
 
   // (ii) 130 px away, texture and colour half-way to grey.
   frame = bg.clone();
@@ -109,11 +105,11 @@ TEST(Integration, EachOfTheThreeCasesIsReachedByWhatTheFrameShows) {
   r = tracker.update(frame);
   ASSERT_TRUE(r.ok) << r.error;
   std::printf("jump, changed look: theta* %.3f, case %s, IoU %.3f\n", r.best_candidate_confidence,
-              sht::toString(r.search_case), iou(r.box, boxAt(second_jump)));
+              sht::toString(r.search_case), sht::iou(r.box, boxAt(second_jump)));
   EXPECT_EQ(r.search_case, sht::SearchCase::kLocalAtCandidate);
   EXPECT_GT(r.best_candidate_confidence, params.tau_low);
   EXPECT_LT(r.best_candidate_confidence, params.tau_high);
-  EXPECT_GT(iou(r.box, boxAt(second_jump)), 0.5);
+  EXPECT_GT(sht::iou(r.box, boxAt(second_jump)), 0.5);
 
   // (iii) gone: the view is cut to a scene of random 8-px grey blocks, where nothing looks like
   // the target (on the plain background θ* stays near 0.34: the smooth ramp reconstructs well).
@@ -148,8 +144,8 @@ JumpRun runLookalike(const sht::Params& params, double target_look, double other
   drawTarget(&frame, at, target_look);
   drawTarget(&frame, other, other_look);
   run.result = tracker.update(frame);
-  run.iou_target = iou(run.result.box, boxAt(at));
-  run.iou_other = iou(run.result.box, boxAt(other));
+  run.iou_target = sht::iou(run.result.box, boxAt(at));
+  run.iou_other = sht::iou(run.result.box, boxAt(other));
   std::printf("jump_penalty %.2f: theta* %.3f, case %s, IoU with the target %.3f, look-alike %.3f\n",
               params.jump_penalty, run.result.best_candidate_confidence,
               sht::toString(run.result.search_case), run.iou_target, run.iou_other);
@@ -188,7 +184,7 @@ sht::TrackResult farJumpWithChangedLook(const sht::Params& params, cv::Rect2d* t
   r = tracker.update(frame);
   *truth = boxAt(jump);
   std::printf("jump_max_distance %.1f: theta* %.3f, case %s, IoU %.3f\n", params.jump_max_distance,
-              r.best_candidate_confidence, sht::toString(r.search_case), iou(r.box, *truth));
+              r.best_candidate_confidence, sht::toString(r.search_case), sht::iou(r.box, *truth));
   return r;
 }
 
@@ -198,14 +194,14 @@ TEST(Integration, JumpPenaltyRefusesAFarJumpWithItsLookChangedUnlessCapped) {
   const sht::TrackResult refused = farJumpWithChangedLook(defaults, &truth);
   ASSERT_TRUE(refused.ok) << refused.error;
   EXPECT_EQ(refused.search_case, sht::SearchCase::kLocalAtCandidate);
-  EXPECT_LT(iou(refused.box, truth), 0.1);
+  EXPECT_LT(sht::iou(refused.box, truth), 0.1);
 
   sht::Params capped;
   capped.jump_max_distance = 1.0;  // at most 0.5·(1 − 0.3) = 0.35: the jump is followed
   const sht::TrackResult followed = farJumpWithChangedLook(capped, &truth);
   ASSERT_TRUE(followed.ok) << followed.error;
   EXPECT_EQ(followed.search_case, sht::SearchCase::kLocalAtCandidate);
-  EXPECT_GT(iou(followed.box, truth), 0.6);
+  EXPECT_GT(sht::iou(followed.box, truth), 0.6);
 }
 
 // A target that is not its own mirror image: a brightness ramp from its left edge to its right
@@ -251,7 +247,7 @@ TurnRun runTurn(bool use_mirror) {
     frame = bg.clone();
     drawAsymmetricTarget(&frame, turned, f < 4);  // the last frame: turned back
     run.results.push_back(tracker.update(frame));
-    run.iou.push_back(iou(run.results.back().box, boxAt(turned)));
+    run.iou.push_back(sht::iou(run.results.back().box, boxAt(turned)));
     std::printf("use_mirror %d, frame %d (%s): theta* %.3f, case %s, mirrored %d, IoU %.3f\n",
                 use_mirror ? 1 : 0, f, f < 4 ? "turned" : "turned back",
                 run.results.back().best_candidate_confidence,
