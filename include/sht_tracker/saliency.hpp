@@ -25,9 +25,8 @@ enum class MapNormalisation : int {
 struct SaliencyTimings {
   double resize = 0.0;     ///< frame → side², colour conversion
   double pyramid = 0.0;    ///< steerable pyramid: forward DFT, masks, inverse DFTs
-  double band_maps = 0.0;  ///< |band|, blur, resize back
-  double colour = 0.0;     ///< F_R, F_G, F_B, F_Y, F_I, F_SK
-  double normalise = 0.0;  ///< normalisation of the 19 maps
+  double band_maps = 0.0;  ///< |band|, blur, resize back, normalisation of the 13 maps
+  double colour = 0.0;     ///< F_R, F_G, F_B, F_Y, F_I, F_SK and their normalisation
   double weighted = 0.0;   ///< S' = F w_S and the distance prior
   double regions = 0.0;    ///< binarisation and connected regions
 };
@@ -107,7 +106,8 @@ class SaliencySearch {
   void prepare(int side);
   void computeColourMaps(const cv::Mat& small, bool colour);
   void computeSubbandMaps();
-  void normaliseMaps();
+  // Normalises column k of features_ (z-score or min-max, see normalisation()).
+  void normaliseMap(int k);
   static void fillDistancePrior(cv::Mat* prior, cv::Point2d centre, double delta_s);
   // S^c around `centre` (map coordinates) into *saliency, its binarisation into *binary and
   // the 8-connected regions into labels_/stats_/centroids_; returns the label count (0: empty
@@ -126,6 +126,7 @@ class SaliencySearch {
   SaliencyTimings timings_;
   // Per-frame workspaces, reused so that a steady stream of frames does not allocate.
   cv::Mat small_, small_bgr_, grey8_, grey_;
+  std::vector<cv::Mat> planes_;  // B, G, R planes of small_bgr_
   std::vector<cv::Mat> bands_;
   cv::Mat prior_, labels_, stats_, centroids_;
 };

@@ -69,9 +69,11 @@ class SteerablePyramid {
   std::vector<cv::Size> level_sizes_;    // grid of each scale (level 0: the image size)
   std::vector<int> band_level_;          // grid level each band is computed on
   std::vector<cv::Mat> masks_;           // one complex CV_32FC2 mask per band, dft layout, ×1/N
-  std::vector<cv::Mat> ccs_masks_;       // level-0 bands: the mask in CCS layout (CV_32FC1)
+  std::vector<cv::Mat> ccs_factors_;     // level-0 bands: per-slot real factors of the CCS mask
+  std::vector<bool> ccs_imaginary_;      // level-0 bands: the mask is i·factor (else factor)
+  std::vector<cv::Mat> ccs_masks_;       // bands of levels ≥ 1: the mask in CCS layout
   cv::Mat spectrum_;                     // workspace: real (CCS) dft of the image
-  std::vector<cv::Mat> cropped_;         // workspace: cropped spectrum of each level ≥ 1
+  std::vector<cv::Mat> cropped_;         // workspace: cropped CCS spectrum of each level ≥ 1
   std::vector<cv::Mat> products_;        // workspace per level: spectrum ⊙ mask
 };
 

@@ -31,7 +31,7 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
   // Breakdown (the runner reports "saliency", their sum with the candidate scoring).
   const SaliencyTimings& st = saliency_.timings();
   result->timings_ms["saliency_pyramid"] = st.pyramid;
-  result->timings_ms["saliency_maps"] = st.resize + st.band_maps + st.colour + st.normalise;
+  result->timings_ms["saliency_maps"] = st.resize + st.band_maps + st.colour;
   result->timings_ms["saliency_regions"] = st.weighted + st.regions;
   result->timings_ms["saliency_scoring"] = 0.0;
   result->cpu_timings_ms["saliency_scoring"] = 0.0;

@@ -55,6 +55,41 @@ double lap(Clock::time_point* t) {
 // Rows of the feature matrix a regression chunk holds in double precision.
 constexpr int kGramChunk = 4096;
 
+// F_R, F_G, F_B, F_Y, F_I and the F_SK exponent of n pixels from their B, G, R planes. A free
+// function of restrict-qualified arrays with a branch-free body, so the compiler vectorises it
+// (the seven arrays are distinct; as a member function with the interleaved row it stayed
+// scalar).
+void colourMapsFromPlanes(const uchar* __restrict p_b, const uchar* __restrict p_g,
+                          const uchar* __restrict p_r, int n, float* __restrict o_r,
+                          float* __restrict o_g, float* __restrict o_b, float* __restrict o_y,
+                          float* __restrict o_i, float* __restrict o_sk) {
+  const float inv_sr = static_cast<float>(1.0 / kSkinSigmaR);
+  const float inv_sg = static_cast<float>(1.0 / kSkinSigmaG);
+  const float rho2 = static_cast<float>(2.0 * kSkinRho);
+  const float inv_two_det = static_cast<float>(1.0 / (2.0 * (1.0 - kSkinRho * kSkinRho)));
+  const float mean_r = static_cast<float>(kSkinMeanR);
+  const float mean_g = static_cast<float>(kSkinMeanG);
+  for (int i = 0; i < n; ++i) {
+    const float b = p_b[i] * (1.0f / 255.0f);
+    const float g = p_g[i] * (1.0f / 255.0f);
+    const float r = p_r[i] * (1.0f / 255.0f);
+    // Broadly tuned colour channels and intensity (Itti et al. 1998; paper eq. (1)).
+    o_r[i] = r - 0.5f * (g + b);
+    o_g[i] = g - 0.5f * (r + b);
+    o_b[i] = b - 0.5f * (r + g);
+    o_y[i] = 0.5f * (r + g) - 0.5f * std::abs(r - g) - b;
+    const float sum = r + g + b;
+    o_i[i] = sum * (1.0f / 3.0f);
+    // F_SK exponent −½ zᵀΣ⁻¹z (the floor below kSkinMinSum); exponentiated by the caller.
+    const float inv_sum = 1.0f / std::max(sum, kSkinMinSum);
+    const float zr = (r * inv_sum - mean_r) * inv_sr;
+    const float zg = (g * inv_sum - mean_g) * inv_sg;
+    const float exponent =
+        std::max(kSkinExponentFloor, -(zr * zr + zg * zg - rho2 * zr * zg) * inv_two_det);
+    o_sk[i] = sum > kSkinMinSum ? exponent : kSkinExponentFloor;
+  }
+}
+
 }  // namespace
 
 void SaliencySearch::prepare(int side) {
@@ -110,8 +145,6 @@ void SaliencySearch::computeFeatures(const cv::Mat& frame, const Params& params)
   timings_.band_maps = lap(&t);
   computeColourMaps(colour ? small_bgr_ : grey8_, colour);
   timings_.colour = lap(&t);
-  normaliseMaps();
-  timings_.normalise = lap(&t);
 }
 
 void SaliencySearch::computeSubbandMaps() {
@@ -131,6 +164,7 @@ void SaliencySearch::computeSubbandMaps() {
       // The pyramid's cropped grids are centre-aligned like cv::resize (steerable_pyramid.hpp).
       cv::resize(band, map, map_size, 0, 0, cv::INTER_LINEAR);
     }
+    normaliseMap(b);
   }
 }
 
@@ -154,46 +188,20 @@ void SaliencySearch::computeColourMaps(const cv::Mat& small, bool colour) {
       const uchar* row = small.ptr<uchar>(y);
       for (int x = 0; x < side_; ++x) f_i[y * side_ + x] = row[x] * (1.0f / 255.0f);
     }
+    for (int k = kFirstColourMap; k < kNumMaps; ++k) normaliseMap(k);
     return;
   }
-  const float inv_sr = static_cast<float>(1.0 / kSkinSigmaR);
-  const float inv_sg = static_cast<float>(1.0 / kSkinSigmaG);
-  const float rho2 = static_cast<float>(2.0 * kSkinRho);
-  const float inv_two_det = static_cast<float>(1.0 / (2.0 * (1.0 - kSkinRho * kSkinRho)));
-  const float mean_r = static_cast<float>(kSkinMeanR);
-  const float mean_g = static_cast<float>(kSkinMeanG);
-  for (int y = 0; y < side_; ++y) {
-    const uchar* row = small.ptr<uchar>(y);
-    const int base = y * side_;
-    for (int x = 0; x < side_; ++x) {
-      const float b = row[3 * x] * (1.0f / 255.0f);
-      const float g = row[3 * x + 1] * (1.0f / 255.0f);
-      const float r = row[3 * x + 2] * (1.0f / 255.0f);
-      const int i = base + x;
-      // Broadly tuned colour channels and intensity (Itti et al. 1998; paper eq. (1)).
-      f_r[i] = r - 0.5f * (g + b);
-      f_g[i] = g - 0.5f * (r + b);
-      f_b[i] = b - 0.5f * (r + g);
-      f_y[i] = 0.5f * (r + g) - 0.5f * std::abs(r - g) - b;
-      const float sum = r + g + b;
-      f_i[i] = sum * (1.0f / 3.0f);
-      // F_SK exponent −½ zᵀΣ⁻¹z; exponentiated below in one vectorised cv::exp.
-      float exponent = kSkinExponentFloor;
-      if (sum > kSkinMinSum) {
-        const float inv_sum = 1.0f / sum;
-        const float zr = (r * inv_sum - mean_r) * inv_sr;
-        const float zg = (g * inv_sum - mean_g) * inv_sg;
-        exponent =
-            std::max(kSkinExponentFloor, -(zr * zr + zg * zg - rho2 * zr * zg) * inv_two_det);
-      }
-      f_sk[i] = exponent;
-    }
-  }
+  // The planes apart (cv::split), so the per-pixel loop reads three plain arrays and
+  // vectorises (interleaved BGR loads kept it scalar).
+  cv::split(small, planes_);
+  colourMapsFromPlanes(planes_[0].ptr<uchar>(), planes_[1].ptr<uchar>(), planes_[2].ptr<uchar>(),
+                       n, f_r, f_g, f_b, f_y, f_i, f_sk);
   cv::Mat skin(side_, side_, CV_32F, f_sk);
   cv::exp(skin, skin);
+  for (int k = kFirstColourMap; k < kNumMaps; ++k) normaliseMap(k);
 }
 
-void SaliencySearch::normaliseMaps() {
+void SaliencySearch::normaliseMap(int k) {
   // Every map is normalised the same way so that the weights compare across maps. Default
   // z-score; measured with the ground-truth oracle (see kBandBlurSigma, δb = 0.5): largest
   // region on target in 85.7% of frames with z-score against 75.2% with [0, 1] min-max when
@@ -201,24 +209,23 @@ void SaliencySearch::normaliseMaps() {
   // maps are zero-mean, which makes the paper's bias-free regression exactly the
   // same as one with an unpenalised constant column (the constant is orthogonal to every map),
   // so no bias column is needed. A constant map (e.g. colour maps of a grey frame) becomes 0.
+  // Called right after the map is written, while its 160 kB are still in cache.
   const float n = static_cast<float>(features_.rows());
-  for (int k = 0; k < kNumMaps; ++k) {
-    auto map = features_.col(k).array();
-    if (normalisation_ == MapNormalisation::kZScore) {
-      const float mean = map.sum() / n;
-      const float stddev = std::sqrt((map - mean).square().sum() / n);
-      if (stddev > 1e-12f * (1.0f + std::abs(mean))) {
-        map = (map - mean) * (1.0f / stddev);
-      } else {
-        map.setZero();
-      }
+  auto map = features_.col(k).array();
+  if (normalisation_ == MapNormalisation::kZScore) {
+    const float mean = map.sum() / n;
+    const float stddev = std::sqrt((map - mean).square().sum() / n);
+    if (stddev > 1e-12f * (1.0f + std::abs(mean))) {
+      map = (map - mean) * (1.0f / stddev);
     } else {
-      const float lo = map.minCoeff(), hi = map.maxCoeff();
-      if (hi - lo > 1e-12f * (1.0f + std::abs(hi))) {
-        map = (map - lo) * (1.0f / (hi - lo));
-      } else {
-        map.setZero();
-      }
+      map.setZero();
+    }
+  } else {
+    const float lo = map.minCoeff(), hi = map.maxCoeff();
+    if (hi - lo > 1e-12f * (1.0f + std::abs(hi))) {
+      map = (map - lo) * (1.0f / (hi - lo));
+    } else {
+      map.setZero();
     }
   }
 }

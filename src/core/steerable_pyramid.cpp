@@ -1,6 +1,7 @@
 #include "sht_tracker/steerable_pyramid.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -31,55 +32,95 @@ double factorial(int n) {
   return f;
 }
 
-// X[v][u] (0 ≤ u ≤ n/2, any v) read from the packed CCS spectrum OpenCV's real forward dft
-// returns (the layout of cv::dft without DFT_COMPLEX_OUTPUT): column 0 (and, for an even
-// width, the last column) holds the real transform along v of the self-conjugate columns u = 0
-// and u = n/2, packed as DC, (Re, Im) pairs and, for an even height, the lone Nyquist value;
-// every other column pair (2u−1, 2u) holds Re, Im of X[·][u]. The other half of the spectrum is
-// the conjugate mirror X[v][u] = conj X[−v][−u].
-cv::Vec2f ccsAt(const cv::Mat& ccs, int v, int u) {
-  const int m = ccs.rows, n = ccs.cols;
-  if (u == 0 || (n % 2 == 0 && u == n / 2)) {
-    const int col = u == 0 ? 0 : n - 1;
-    const bool mirrored = v > m / 2;
-    if (mirrored) v = m - v;
-    cv::Vec2f z;
-    if (v == 0) {
-      z = cv::Vec2f(ccs.at<float>(0, col), 0.0f);
-    } else if (m % 2 == 0 && v == m / 2) {
-      z = cv::Vec2f(ccs.at<float>(m - 1, col), 0.0f);
-    } else {
-      z = cv::Vec2f(ccs.at<float>(2 * v - 1, col), ccs.at<float>(2 * v, col));
-    }
-    if (mirrored) z[1] = -z[1];
-    return z;
+// The packed CCS layout of an m×n real transform (cv::dft without DFT_COMPLEX_OUTPUT): the
+// (Re, Im) pairs of columns u = 1 .. sit side by side in every row (slots 2u−1, 2u, up to
+// column n − 2 for an even n, n − 1 for an odd one); the self-conjugate columns u = 0 and, for
+// an even n, u = n/2 (slots 0 and n − 1) hold theirs down the column (rows 2v−1, 2v), with the
+// real DC and, for an even m, the real Nyquist value (last row) alone.
+int lastPairColumn(int n) { return n % 2 == 0 ? n - 2 : n - 1; }
+
+// Calls pair(y_re, y_im, x) for the vertical pairs of the self-conjugate columns x and
+// lone(y, x) for their lone real slots.
+template <class Pair, class Lone>
+void forEachColumnSlot(int m, int n, Pair pair, Lone lone) {
+  const int last_pair_row = m % 2 == 0 ? m - 2 : m - 1;
+  for (int x : {0, n - 1}) {
+    if (x == n - 1 && n % 2 != 0) break;
+    lone(0, x);
+    for (int y = 1; y < last_pair_row; y += 2) pair(y, y + 1, x);
+    if (m % 2 == 0) lone(m - 1, x);
   }
-  const float* row = ccs.ptr<float>(v);
-  return cv::Vec2f(row[2 * u - 1], row[2 * u]);
 }
 
-// Copies the low frequencies of the CCS spectrum of a w×h image into the full (complex) dft
-// layout of the smaller grid `dst` (non-negative and negative indices along each axis). The
-// grid is at most half the image along each axis, so every u needed lies in the CCS half
-// |u| < w/2; a negative u is read as the conjugate of (−v, −u).
-void cropSpectrum(const cv::Mat& ccs, cv::Mat* dst, cv::Size grid) {
-  dst->create(grid, CV_32FC2);
-  const int m = ccs.rows;
-  for (int iy = 0; iy < grid.height; ++iy) {
-    const int v = signedIndex(iy, grid.height);
-    const int vp = v < 0 ? v + m : v;            // row of (v, u ≥ 0)
-    const int vn = v <= 0 ? -v : m - v;          // row of (−v, −u) for u < 0
-    cv::Vec2f* out = dst->ptr<cv::Vec2f>(iy);
-    for (int ix = 0; ix < grid.width; ++ix) {
-      const int u = signedIndex(ix, grid.width);
-      if (u >= 0) {
-        out[ix] = ccsAt(ccs, vp, u);
-      } else {
-        const cv::Vec2f z = ccsAt(ccs, vn, -u);
-        out[ix] = cv::Vec2f(z[0], -z[1]);
-      }
+// Per-slot real factors of a real or purely imaginary CCS mask: the mask's value at the
+// frequency of each slot, the same for both slots of a pair (the real part for a real mask,
+// the imaginary part for an imaginary one, whose lone real slots are 0).
+cv::Mat makeCcsFactors(const cv::Mat& ccs, bool imaginary) {
+  cv::Mat factors(ccs.size(), CV_32F);
+  const int pair_end = lastPairColumn(ccs.cols);
+  for (int y = 0; y < ccs.rows; ++y) {
+    const float* in = ccs.ptr<float>(y);
+    float* out = factors.ptr<float>(y);
+    for (int x = 1; x < pair_end; x += 2) out[x] = out[x + 1] = imaginary ? in[x + 1] : in[x];
+  }
+  forEachColumnSlot(
+      ccs.rows, ccs.cols,
+      [&](int y_re, int y_im, int x) {
+        const float f = imaginary ? ccs.at<float>(y_im, x) : ccs.at<float>(y_re, x);
+        factors.at<float>(y_re, x) = factors.at<float>(y_im, x) = f;
+      },
+      [&](int y, int x) { factors.at<float>(y, x) = imaginary ? 0.0f : ccs.at<float>(y, x); });
+  return factors;
+}
+
+// product = spectrum ⊙ mask in the CCS layout, for a mask given by makeCcsFactors: a real mask
+// scales every slot; an imaginary one i·f maps (x + iy) to (−f·y) + i(f·x). Cheaper than
+// cv::mulSpectrums' general complex product, and exact for such masks.
+void multiplyCcs(const cv::Mat& spectrum, const cv::Mat& factors, bool imaginary,
+                 cv::Mat* product) {
+  if (!imaginary) {
+    cv::multiply(spectrum, factors, *product);
+    return;
+  }
+  product->create(spectrum.size(), CV_32F);
+  const int pair_end = lastPairColumn(spectrum.cols);
+  for (int y = 0; y < spectrum.rows; ++y) {
+    const float* __restrict in = spectrum.ptr<float>(y);
+    const float* __restrict f = factors.ptr<float>(y);
+    float* __restrict out = product->ptr<float>(y);
+    for (int x = 1; x < pair_end; x += 2) {
+      out[x] = -f[x] * in[x + 1];
+      out[x + 1] = f[x + 1] * in[x];
     }
   }
+  forEachColumnSlot(
+      spectrum.rows, spectrum.cols,
+      [&](int y_re, int y_im, int x) {
+        product->at<float>(y_re, x) = -factors.at<float>(y_re, x) * spectrum.at<float>(y_im, x);
+        product->at<float>(y_im, x) = factors.at<float>(y_im, x) * spectrum.at<float>(y_re, x);
+      },
+      [&](int y, int x) { product->at<float>(y, x) = 0.0f; });
+}
+
+// Copies the low frequencies of the CCS spectrum of an m×n image into the CCS layout of the
+// smaller even grid `grid` (at most about half the image along each axis). The slots of the
+// frequencies both grids hold sit at the same places: in every row the pairs of u = 1 ..
+// grid.width/2 − 1, and down column 0 the DC and the pairs of v = 1 .. grid.height/2 − 1.
+// Row y of the grid is the frequency v = y (y ≤ grid.height/2) or y − grid.height, read from
+// the matching row of the image's spectrum. The grid's own Nyquist row and column
+// (|v| = grid.height/2, u = grid.width/2) are left 0: every band of the level is zero there.
+void cropSpectrum(const cv::Mat& ccs, cv::Mat* dst, cv::Size grid) {
+  dst->create(grid, CV_32F);
+  const int m = ccs.rows, gm = grid.height, gn = grid.width;
+  for (int y = 0; y < gm; ++y) {
+    const int v = y <= gm / 2 ? y : y - gm;
+    const float* src = ccs.ptr<float>(v >= 0 ? v : v + m);
+    float* out = dst->ptr<float>(y);
+    std::memcpy(out + 1, src + 1, static_cast<size_t>(gn - 2) * sizeof(float));
+    out[0] = y < gm - 1 ? ccs.at<float>(y, 0) : 0.0f;
+    out[gn - 1] = 0.0f;
+  }
+  dst->row(gm / 2).colRange(1, gn - 1).setTo(0.0f);
 }
 
 // Adds a small-grid spectrum into the matching frequencies of the full spectrum `dst`.
@@ -147,7 +188,9 @@ void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
   const double inv_n = 1.0 / (static_cast<double>(size.width) * size.height);
 
   masks_.assign(static_cast<size_t>(nbands), cv::Mat());
+  ccs_factors_.assign(static_cast<size_t>(nbands), cv::Mat());
   ccs_masks_.assign(static_cast<size_t>(nbands), cv::Mat());
+  ccs_imaginary_.assign(static_cast<size_t>(nbands), false);
   // Per grid level: log2 radius, angle and alignment phase of every frequency, shared by the
   // bands of that level (keeps build() at a few ms).
   struct LevelGeometry {
@@ -225,7 +268,17 @@ void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
       // The same mask in the packed CCS layout of real transforms: the mask is Hermitian (its
       // spatial filter is real), so it is the CCS transform of that filter. Real transforms
       // halve the multiply and the inverse transform's work against the complex layout.
-      cv::Mat kernel;
+      cv::Mat kernel, ccs;
+      cv::dft(mask, kernel, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
+      cv::dft(kernel, ccs, 0);
+      // The full grid has no alignment phase, so the mask is real (high-pass residual, or an
+      // even angular order) or purely imaginary ((−i)^order with the order odd): one real
+      // factor per frequency, which makeCcsFactors spreads over both slots of a (Re, Im) pair.
+      const bool imaginary = oriented && order % 2 == 1;
+      ccs_imaginary_[static_cast<size_t>(b)] = imaginary;
+      ccs_factors_[static_cast<size_t>(b)] = makeCcsFactors(ccs, imaginary);
+    } else {
+      cv::Mat kernel;  // likewise; the alignment phase makes the mask complex in general
       cv::dft(mask, kernel, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
       cv::dft(kernel, ccs_masks_[static_cast<size_t>(b)], 0);
     }
@@ -251,8 +304,8 @@ void SteerablePyramid::decompose(const cv::Mat& image, std::vector<cv::Mat>* ban
   const int nbands = numBands();
   const int count = with_lowpass ? nbands : nbands - 1;
   bands->resize(static_cast<size_t>(count));
-  // One real forward transform (packed CCS layout); the bands of the full grid are filtered in
-  // that layout, the coarser scales on complex crops of it.
+  // One real forward transform (packed CCS layout); every band is filtered in that layout, the
+  // coarser scales on crops of it, and comes back by a real inverse transform.
   cv::dft(image, spectrum_, 0);
   for (int j = 1; j < scales_; ++j) {
     cropSpectrum(spectrum_, &cropped_[static_cast<size_t>(j)],
@@ -262,9 +315,10 @@ void SteerablePyramid::decompose(const cv::Mat& image, std::vector<cv::Mat>* ban
     const int level = band_level_[static_cast<size_t>(b)];
     cv::Mat& product = products_[static_cast<size_t>(level)];
     if (level == 0) {
-      cv::mulSpectrums(spectrum_, ccs_masks_[static_cast<size_t>(b)], product, 0);
+      multiplyCcs(spectrum_, ccs_factors_[static_cast<size_t>(b)],
+                  ccs_imaginary_[static_cast<size_t>(b)], &product);
     } else {
-      cv::mulSpectrums(cropped_[static_cast<size_t>(level)], masks_[static_cast<size_t>(b)],
+      cv::mulSpectrums(cropped_[static_cast<size_t>(level)], ccs_masks_[static_cast<size_t>(b)],
                        product, 0);
     }
     // The masks carry the 1/N of the inverse transform, so no DFT_SCALE here.
