@@ -4,7 +4,9 @@
 # SHT without the scale filter (SHT-noscale), L2-RLS alone, L2-RLS + global
 # search, seeds 2 and 3 of SHT, L2-RLS and L2-RLS + global search (config/seeds) and OpenCV's
 # trackers, writes everything to ${OUT:-out/bench} and copies the report, the plots and
-# results.csv into docs/ (docs/BENCHMARK.md, docs/benchmark/). Extra arguments go to sht_bench,
+# results.csv into docs/ (docs/BENCHMARK.md, docs/benchmark/). Every tracker runs ${REPEAT:-3}
+# times on every sequence (sht_bench --repeat: times from the fastest run, boxes checked
+# identical), about 5.5 min per repeat. Extra arguments go to sht_bench,
 # e.g. --params NAME=FILE.yaml or --jobs 2 (sht_bench runs in the repository
 # root, so relative paths there are relative to it). DATA overrides the sequence folder, OUT the
 # output folder, BUILD_DIR the build folder.
@@ -56,7 +58,7 @@ cd "$here"  # the report names the parameter files relative to the repository
   --params "L2-RLS-seed3=config/seeds/l2rls_seed3.yaml" \
   --params "SHT-global-only-seed2=config/seeds/global_only_seed2.yaml" \
   --params "SHT-global-only-seed3=config/seeds/global_only_seed3.yaml" \
-  --note "$note" "$@" "${sequences[@]}"
+  --repeat "${REPEAT:-3}" --note "$note" "$@" "${sequences[@]}"
 echo "bench: sht_bench took $(( $(date +%s) - start )) s"
 
 mkdir -p "$here/docs/benchmark"

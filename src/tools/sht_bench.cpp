@@ -2,7 +2,7 @@
 // Markdown report, the OTB success and precision plots and the raw per-frame results.
 //
 //   sht_bench --output DIR [--params NAME=FILE.yaml ...] [--trackers LIST] [--max-frames N]
-//             [--jobs N] [--note TEXT] [--quiet] SEQ_DIR[:TARGET]...
+//             [--jobs N] [--repeat N] [--note TEXT] [--quiet] SEQ_DIR[:TARGET]...
 //
 // OTB one-pass evaluation: every tracker starts from the first ground-truth box and is never
 // re-initialised. Every tracker gets the same decoded frames, is timed the same way (init and
@@ -58,7 +58,8 @@ namespace {
 
 const char* kUsage =
     "usage: sht_bench --output DIR [--params NAME=FILE.yaml ...] [--trackers LIST]\n"
-    "                 [--max-frames N] [--jobs N] [--note TEXT] [--quiet] SEQ_DIR[:TARGET]...\n"
+    "                 [--max-frames N] [--jobs N] [--repeat N] [--note TEXT] [--quiet]\n"
+    "                 SEQ_DIR[:TARGET]...\n"
     "  SEQ_DIR         OTB folder (img/ + groundtruth_rect.txt, or groundtruth_rect.N.txt for\n"
     "                  several targets, as Jogging); every target is run unless :TARGET (1-based)\n"
     "                  picks one, e.g. Jogging:1 for Jogging-1.\n"
@@ -70,6 +71,9 @@ const char* kUsage =
     "                  MIL,MOSSE,MedianFlow; 'none' for only the --params entries)\n"
     "  --max-frames N  use at most the first N frames of each sequence (N >= 2)\n"
     "  --jobs N        trackers run at once on a sequence (default 1: timings least disturbed)\n"
+    "  --repeat N      runs every tracker N times on every sequence (default 1), in N rounds\n"
+    "                  over the trackers; the times are those of the run with the least CPU\n"
+    "                  time, and the boxes of the N runs must be identical (reported)\n"
     "  --note TEXT     a line for the report header (e.g. the generating script and commit)\n"
     "  --quiet         no progress bar\n"
     "All frames of a sequence are decoded before any tracker runs; decoding is not timed.\n";
@@ -90,6 +94,7 @@ struct Options {
   std::string trackers;                    // "" = all built-ins
   int max_frames = 0;
   int jobs = 1;
+  int repeat = 1;
   std::string note;
   bool quiet = false;
 };
@@ -115,6 +120,8 @@ struct RunResult {
   double total_cpu_ms = 0.0;
   std::map<std::string, double> stage_sum;
   int stage_frames = 0;
+  int repeats = 1;              // runs merged into this one (--repeat)
+  int differing_repeats = 0;    // of them, runs whose boxes differ from the first run's
   sht::Scores scores;
   int lostFrames() const { return int(std::count(lost.begin(), lost.end(), char(1))); }
 };
@@ -170,6 +177,8 @@ Options parseArgs(int argc, char** argv) {
       o.max_frames = number(next(), 2, 1000000);
     else if (a == "--jobs")
       o.jobs = number(next(), 1, 16);
+    else if (a == "--repeat")
+      o.repeat = number(next(), 1, 10);
     else if (a == "--note")
       o.note = next();
     else if (a == "--quiet")
@@ -557,6 +566,31 @@ struct MetricColumn {
 
 }  // namespace
 
+/// The runs of tracker `ti` among `repeats` (run k is tracker k % trackers): boxes, loss flags and
+/// scores of the first run, times of the run with the least CPU time, and how many runs' boxes
+/// differ from the first run's (a tracker that is deterministic gives 0).
+RunResult mergeRepeats(std::vector<RunResult>& repeats, size_t ti, size_t trackers) {
+  const RunResult& first = repeats[ti];
+  size_t fastest = ti;
+  int differing = 0, count = 0;
+  for (size_t k = ti; k < repeats.size(); k += trackers) {
+    ++count;
+    if (repeats[k].boxes != first.boxes) ++differing;
+    if (repeats[k].total_cpu_ms < repeats[fastest].total_cpu_ms) fastest = k;
+  }
+  RunResult merged = first;
+  const RunResult& timed = repeats[fastest];
+  merged.ms = timed.ms;
+  merged.cpu_ms = timed.cpu_ms;
+  merged.total_ms = timed.total_ms;
+  merged.total_cpu_ms = timed.total_cpu_ms;
+  merged.stage_sum = timed.stage_sum;
+  merged.stage_frames = timed.stage_frames;
+  merged.repeats = count;
+  merged.differing_repeats = differing;
+  return merged;
+}
+
 int main(int argc, char** argv) {
   const Options opt = parseArgs(argc, argv);
   const std::vector<TrackerSpec> specs = buildSpecs(opt);
@@ -578,7 +612,7 @@ int main(int argc, char** argv) {
 
   long total_frames = 0;
   for (const sht::Sequence& s : seqs) total_frames += long(s.frames.size());
-  Progress progress(total_frames * long(specs.size()), opt.quiet);
+  Progress progress(total_frames * long(specs.size()) * opt.repeat, opt.quiet);
   const std::string load_at_start = loadAverage();
 
   // results[s][t]
@@ -592,27 +626,36 @@ int main(int argc, char** argv) {
     if (!decodeFrames(&data, &error)) fail(error, 1);
     frame_sizes[si] = data.frame_size;
     decode_ms[si] = data.decode_ms;
-    results[si].resize(specs.size());
+    // --repeat: run k is round k / trackers of tracker k % trackers, so the repeats of one
+    // tracker lie apart in time (a slow spell of the machine rarely covers all of them).
+    const size_t runs = specs.size() * size_t(opt.repeat);
+    std::vector<RunResult> repeats(runs);
     std::atomic<size_t> next{0};
     auto worker = [&]() {
-      for (size_t ti = next++; ti < specs.size(); ti = next++) {
+      for (size_t k = next++; k < runs; k = next++) {
+        const size_t ti = k % specs.size();
         RunResult r = runTracker(specs[ti], data, &progress);
         r.scores = sht::scoreTrack(r.boxes, data.seq.groundtruth, data.frame_size);
         std::ostringstream line;
         line << data.seq.name << " / " << specs[ti].name << ": auc " << fixed(r.scores.auc, 3)
              << ", " << fixed(r.total_ms / double(r.boxes.size()), 2) << " ms/frame";
+        if (opt.repeat > 1) line << " (run " << k / specs.size() + 1 << " of " << opt.repeat << ")";
         if (!r.init_error.empty()) line << " (init failed: " << r.init_error << ")";
         progress.finished(line.str());
-        results[si][ti] = std::move(r);
+        repeats[k] = std::move(r);
       }
     };
-    const int jobs = std::min<int>(opt.jobs, int(specs.size()));
+    const int jobs = std::min<int>(opt.jobs, int(runs));
     if (jobs <= 1) {
       worker();
     } else {
       std::vector<std::thread> pool;
       for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
       for (std::thread& t : pool) t.join();
+    }
+    results[si].resize(specs.size());
+    for (size_t ti = 0; ti < specs.size(); ++ti) {
+      results[si][ti] = mergeRepeats(repeats, ti, specs.size());
     }
     fs::create_directories(raw_dir / data.seq.name, ec);
     for (size_t ti = 0; ti < specs.size(); ++ti) {
@@ -775,11 +818,37 @@ int main(int argc, char** argv) {
        << (opt.jobs <= 1 ? "one tracker at a time"
                          : std::to_string(opt.jobs) + " trackers at a time on separate threads")
        << ". Load average (1, 5, 15 min) at start " << load_at_start << ", at end " << load_at_end
-       << ": other work on the machine slows the wall clock, not the CPU time |\n";
+       << ": other work on the machine slows the wall clock most; on a shared (virtual) machine "
+          "it inflates the CPU time too, by up to 1.5x over spells of seconds |\n";
     md << "| Timing | `std::chrono::steady_clock` around each `init()` and `update()` call only; "
           "all frames of a sequence are decoded before any tracker runs (decoding not timed). "
           "FPS = frames / (init + update time), frame 1 included. CPU time: "
-          "`CLOCK_THREAD_CPUTIME_ID` of the tracker's thread around the same calls |\n";
+          "`CLOCK_THREAD_CPUTIME_ID` of the tracker's thread around the same calls";
+    if (opt.repeat > 1) {
+      std::vector<std::string> differing;
+      for (size_t ti = 0; ti < nt; ++ti) {
+        for (size_t si = 0; si < ns; ++si) {
+          const RunResult& r = results[si][ti];
+          if (r.differing_repeats > 0) {
+            differing.push_back(specs[ti].name + " on " + seqs[si].name + " (" +
+                                std::to_string(r.differing_repeats) + " of " +
+                                std::to_string(r.repeats - 1) + ")");
+          }
+        }
+      }
+      md << ". Every tracker ran " << opt.repeat
+         << " times on every sequence, in as many rounds over the trackers; every time in this "
+            "report is from its run with the least CPU time (the machine is shared and its speed "
+            "varies over seconds), boxes, scores and loss from its first run. Boxes of the later "
+            "runs against the first: ";
+      if (differing.empty()) {
+        md << "identical for every tracker and sequence";
+      } else {
+        md << "different for ";
+        for (size_t i = 0; i < differing.size(); ++i) md << (i ? ", " : "") << differing[i];
+      }
+    }
+    md << " |\n";
     md << "| Protocol | OTB one-pass evaluation: start from the first ground-truth box, no "
           "re-initialisation. OTB boxes are 1-based: trackers get x − 1, y − 1 (OpenCV's "
           "CSRT/KCF/MIL take it rounded to integers, MOSSE/MedianFlow as `Rect2d`), their boxes "
@@ -831,7 +900,7 @@ int main(int argc, char** argv) {
   }
   md << "\nmIoU, AUC, Prec@20 and CE are means over the " << seq_count
      << "; FPS and ms/frame (wall clock) and CPU ms/frame (CPU time of the tracker's thread, "
-        "insensitive to other load on the machine) are over all frames.\n";
+        "less sensitive to other load on the machine) are over all frames.\n";
 
   // Speed ratio SHT / CSRT.
   size_t sht_i = nt, csrt_i = nt;
@@ -942,7 +1011,7 @@ int main(int argc, char** argv) {
             "Milliseconds per tracked frame (frames 2 onwards), from `TrackResult::timings_ms` "
             "(wall clock measured inside the tracker) and `TrackResult::cpu_timings_ms` (CPU time "
             "of the tracker's thread: the cost on one core, which other load on the machine "
-            "inflates far less), the mean over all tracked frames, a stage that did not run on a "
+            "inflates less), the mean over all tracked frames, a stage that did not run on a "
             "frame counting 0 (`saliency_update` runs only when w_S is re-learnt). `total` is the "
             "tracker's own total, `measured` the benchmark's clock around `update()` (wall, or CPU "
             "in the CPU table). Per sequence for `SHT`, over all frames for every SHT entry.\n\n"

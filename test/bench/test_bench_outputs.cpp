@@ -217,6 +217,36 @@ TEST(BenchTargets, ColonPicksOneTargetOfAMultiTargetFolder) {
   fs::remove_all(tempRoot());
 }
 
+// --repeat 3: the report says how the runs were merged and that their boxes agree, and the
+// boxes (raw CSV) are those of a single run.
+TEST(BenchRepeat, RepeatedRunsAreComparedAndGiveTheBoxesOfOneRun) {
+  const fs::path once = tempRoot() / "once", thrice = tempRoot() / "thrice";
+  const std::string seq = " --max-frames 8 --trackers SHT,MOSSE '" + kBird2.string() + "'";
+  std::string err;
+  ASSERT_EQ(runBench("--quiet --output '" + once.string() + "'" + seq, &err), 0) << err;
+  ASSERT_EQ(runBench("--quiet --repeat 3 --output '" + thrice.string() + "'" + seq, &err), 0)
+      << err;
+  const std::string report = readText(thrice / "BENCHMARK.md");
+  EXPECT_NE(report.find("Every tracker ran 3 times on every sequence"), std::string::npos);
+  EXPECT_NE(report.find("Boxes of the later runs against the first: identical for every tracker "
+                        "and sequence"),
+            std::string::npos);
+  EXPECT_EQ(readText(once / "BENCHMARK.md").find("Every tracker ran"), std::string::npos);
+  for (const std::string e : {"SHT", "MOSSE"}) {
+    const std::vector<std::string> a = readLines(once / "raw" / "Bird2" / (e + ".csv"));
+    const std::vector<std::string> b = readLines(thrice / "raw" / "Bird2" / (e + ".csv"));
+    ASSERT_EQ(a.size(), 9u) << e;
+    ASSERT_EQ(b.size(), a.size()) << e;
+    for (size_t i = 1; i < a.size(); ++i) {
+      // Columns up to centre_error are the boxes and their scores; the times differ.
+      const std::vector<std::string> fa = split(a[i], ','), fb = split(b[i], ',');
+      ASSERT_EQ(fa.size(), fb.size());
+      for (size_t c = 0; c < 7; ++c) EXPECT_EQ(fa[c], fb[c]) << e << " frame " << i;
+    }
+  }
+  fs::remove_all(tempRoot());
+}
+
 TEST(BenchRefusals, BadInputIsRefusedWithAMessage) {
   const std::string out = "--output '" + (tempRoot() / "bad").string() + "' ";
   const std::string bird = " '" + kBird2.string() + "'";
@@ -235,6 +265,7 @@ TEST(BenchRefusals, BadInputIsRefusedWithAMessage) {
        "tracker name 'CSRT' given twice", 2},
       {out + "--max-frames 1" + bird, "--max-frames 1: expected a whole number in [2,", 2},
       {out + "--jobs 0" + bird, "--jobs 0: expected a whole number in [1, 16]", 2},
+      {out + "--repeat 11" + bird, "--repeat 11: expected a whole number in [1, 10]", 2},
       {out + "--trackers none" + bird, "no trackers to run", 2},
       {"'" + kBird2.string() + "'", "give --output DIR", 2},
   };
