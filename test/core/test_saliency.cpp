@@ -87,36 +87,42 @@ TEST(SteerablePyramid, ReconstructsRandomImages) {
 }
 
 TEST(SteerablePyramid, RealTransformPathEqualsComplexReference) {
-  // decompose filters the full grid in OpenCV's packed CCS layout and crops the coarse scales
-  // out of it; the reference here is the plain complex route: full complex dft, crop the four
-  // corner blocks, multiply by the complex mask, real part of the inverse.
-  for (const cv::Size size : {cv::Size(200, 200), cv::Size(97, 64), cv::Size(33, 51)}) {
-    sht::SteerablePyramid pyramid;
-    pyramid.build(size, 3, 4);
-    const cv::Mat image = randomImage(size, 21);
-    std::vector<cv::Mat> bands;
-    pyramid.decompose(image, &bands);
-    cv::Mat spectrum;
-    cv::dft(image, spectrum, cv::DFT_COMPLEX_OUTPUT);
-    for (int b = 0; b < pyramid.numBands(); ++b) {
-      const cv::Size grid = pyramid.bandSize(b);
-      cv::Mat cropped(grid, CV_32FC2);
-      for (int iy = 0; iy < grid.height; ++iy) {
-        const int v = iy < (grid.height + 1) / 2 ? iy : iy - grid.height;
-        for (int ix = 0; ix < grid.width; ++ix) {
-          const int u = ix < (grid.width + 1) / 2 ? ix : ix - grid.width;
-          cropped.at<cv::Vec2f>(iy, ix) = spectrum.at<cv::Vec2f>((v + size.height) % size.height,
-                                                                 (u + size.width) % size.width);
+  // decompose filters every band in OpenCV's packed CCS layout (the full grid by a real or
+  // purely imaginary factor, the coarse scales on CCS crops); the reference here is the plain
+  // complex route: full complex dft, crop the four corner blocks, multiply by the complex mask,
+  // real part of the inverse. Odd sides exercise the CCS layouts without a Nyquist column or
+  // row; 4 orientations give imaginary oriented masks ((−i)^3), 3 real ones ((−i)^2), 2 again
+  // imaginary.
+  for (const int orientations : {4, 3, 2}) {
+    for (const cv::Size size : {cv::Size(200, 200), cv::Size(97, 64), cv::Size(33, 51)}) {
+      SCOPED_TRACE(testing::Message() << orientations << " orientations");
+      sht::SteerablePyramid pyramid;
+      pyramid.build(size, 3, orientations);
+      const cv::Mat image = randomImage(size, 21);
+      std::vector<cv::Mat> bands;
+      pyramid.decompose(image, &bands);
+      cv::Mat spectrum;
+      cv::dft(image, spectrum, cv::DFT_COMPLEX_OUTPUT);
+      for (int b = 0; b < pyramid.numBands(); ++b) {
+        const cv::Size grid = pyramid.bandSize(b);
+        cv::Mat cropped(grid, CV_32FC2);
+        for (int iy = 0; iy < grid.height; ++iy) {
+          const int v = iy < (grid.height + 1) / 2 ? iy : iy - grid.height;
+          for (int ix = 0; ix < grid.width; ++ix) {
+            const int u = ix < (grid.width + 1) / 2 ? ix : ix - grid.width;
+            cropped.at<cv::Vec2f>(iy, ix) = spectrum.at<cv::Vec2f>((v + size.height) % size.height,
+                                                                   (u + size.width) % size.width);
+          }
         }
+        cv::Mat product, complex_band, parts[2];
+        cv::mulSpectrums(cropped, pyramid.mask(b), product, 0);
+        cv::dft(product, complex_band, cv::DFT_INVERSE);
+        cv::split(complex_band, parts);
+        const double scale = cv::norm(parts[0], cv::NORM_INF);
+        ASSERT_GT(scale, 0.0);
+        EXPECT_LT(cv::norm(bands[static_cast<size_t>(b)], parts[0], cv::NORM_INF) / scale, 1e-5)
+            << size << " band " << b;
       }
-      cv::Mat product, complex_band, parts[2];
-      cv::mulSpectrums(cropped, pyramid.mask(b), product, 0);
-      cv::dft(product, complex_band, cv::DFT_INVERSE);
-      cv::split(complex_band, parts);
-      const double scale = cv::norm(parts[0], cv::NORM_INF);
-      ASSERT_GT(scale, 0.0);
-      EXPECT_LT(cv::norm(bands[static_cast<size_t>(b)], parts[0], cv::NORM_INF) / scale, 1e-5)
-          << size << " band " << b;
     }
   }
 }
