@@ -47,6 +47,8 @@ void samplePatches(const cv::Mat& grey, const std::vector<AffineState>& states, 
 /// every row goes to T − 1 − x. The view of the target mirrored about its vertical axis, as when
 /// it has turned round (Tracker, use_mirror).
 void mirrorPatch(Eigen::Ref<Eigen::VectorXf> patch, int template_size);
+/// mirrorPatch on every column of `patches`.
+void mirrorPatches(Eigen::Ref<Eigen::MatrixXf> patches, int template_size);
 
 /// Colour patches (CV_8UC3, T×T each, stacked vertically into one image) for the states.
 void sampleColourPatches(const cv::Mat& bgr, const std::vector<AffineState>& states,

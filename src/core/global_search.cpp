@@ -69,7 +69,7 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
       std::vector<bool> centroid_mirrored(static_cast<size_t>(num_candidates), mirrored_);
       if (p.use_mirror) {  // a centroid's score: the better of its two orientations
         Eigen::MatrixXf flipped = centroid_patches;
-        for (Eigen::Index i = 0; i < flipped.cols(); ++i) mirrorPatch(flipped.col(i), p.template_size);
+        mirrorPatches(flipped, p.template_size);
         L2RlsScores flipped_scores;
         model_.evaluate(flipped, p, &flipped_scores);
         for (int i = 0; i < num_candidates; ++i) {
@@ -105,10 +105,8 @@ void Tracker::globalSearch(TrackResult* result, AffineState* centre,
       // use_mirror (params.hpp): the same patches flipped, in the columns after them; the
       // model scores both in one batch.
       patches.conservativeResize(Eigen::NoChange, 2 * n_tried);
-      for (Eigen::Index i = 0; i < n_tried; ++i) {
-        patches.col(n_tried + i) = patches.col(i);
-        mirrorPatch(patches.col(n_tried + i), p.template_size);
-      }
+      patches.rightCols(n_tried) = patches.leftCols(n_tried);
+      mirrorPatches(patches.rightCols(n_tried), p.template_size);
     }
     L2RlsScores scores;
     model_.evaluate(patches, p, &scores);

@@ -264,13 +264,13 @@ void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
       }
     }
     masks_[static_cast<size_t>(b)] = mask;
+    // The same mask in the packed CCS layout of real transforms: the mask is Hermitian (its
+    // spatial filter is real), so it is the CCS transform of that filter. Real transforms
+    // halve the multiply and the inverse transform's work against the complex layout.
+    cv::Mat kernel, ccs;
+    cv::dft(mask, kernel, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
+    cv::dft(kernel, ccs, 0);
     if (level == 0) {
-      // The same mask in the packed CCS layout of real transforms: the mask is Hermitian (its
-      // spatial filter is real), so it is the CCS transform of that filter. Real transforms
-      // halve the multiply and the inverse transform's work against the complex layout.
-      cv::Mat kernel, ccs;
-      cv::dft(mask, kernel, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
-      cv::dft(kernel, ccs, 0);
       // The full grid has no alignment phase, so the mask is real (high-pass residual, or an
       // even angular order) or purely imaginary ((−i)^order with the order odd): one real
       // factor per frequency, which makeCcsFactors spreads over both slots of a (Re, Im) pair.
@@ -278,9 +278,7 @@ void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
       ccs_imaginary_[static_cast<size_t>(b)] = imaginary;
       ccs_factors_[static_cast<size_t>(b)] = makeCcsFactors(ccs, imaginary);
     } else {
-      cv::Mat kernel;  // likewise; the alignment phase makes the mask complex in general
-      cv::dft(mask, kernel, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
-      cv::dft(kernel, ccs_masks_[static_cast<size_t>(b)], 0);
+      ccs_masks_[static_cast<size_t>(b)] = ccs;  // the alignment phase makes it complex
     }
   }
   cropped_.assign(static_cast<size_t>(scales), cv::Mat());

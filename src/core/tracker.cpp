@@ -324,10 +324,7 @@ void Tracker::stop() {
 void Tracker::orientedPatches(const std::vector<AffineState>& states, bool mirrored,
                               Eigen::MatrixXf* patches, cv::Mat* map_buffer) const {
   samplePatches(frame_.grey, states, active_.template_size, patches, map_buffer);
-  if (!mirrored) return;
-  for (Eigen::Index i = 0; i < patches->cols(); ++i) {
-    mirrorPatch(patches->col(i), active_.template_size);
-  }
+  if (mirrored) mirrorPatches(*patches, active_.template_size);
 }
 
 AffineState Tracker::localSearch(const AffineState& centre, bool centre_mirrored,

@@ -184,6 +184,10 @@ void mirrorPatch(Eigen::Ref<Eigen::VectorXf> patch, int side) {
   }
 }
 
+void mirrorPatches(Eigen::Ref<Eigen::MatrixXf> patches, int side) {
+  for (Eigen::Index i = 0; i < patches.cols(); ++i) mirrorPatch(patches.col(i), side);
+}
+
 void sampleColourPatches(const cv::Mat& bgr, const std::vector<AffineState>& states,
                          int patch_size, cv::Mat* stacked) {
   if (states.empty()) {
