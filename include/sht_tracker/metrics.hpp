@@ -1,4 +1,5 @@
-// OTB one-pass evaluation: IoU, success curve and AUC, precision curve, centre error.
+// OTB one-pass evaluation: IoU, success curve and AUC, precision curve, centre error; and how
+// the tracker's reported status agrees with the overlap (false tracking, missed).
 //
 // The thresholds follow the OTB toolkit (Wu et al., TPAMI 2015): success = fraction of frames
 // with overlap > t for t = 0, 0.05, .., 1 (21 values), AUC = their mean; precision = fraction of
@@ -63,5 +64,35 @@ Scores scoreTrack(const std::vector<cv::Rect2d>& track, const std::vector<cv::Re
 /// finite ones); frames and missing are summed; the per-frame vectors are left empty. An empty
 /// input gives zero curves.
 Scores averageScores(const std::vector<Scores>& per_sequence);
+
+/// IoU below which a frame the tracker reports as tracking counts as false tracking.
+constexpr double kFalseTrackingIou = 0.1;
+/// IoU from which a frame the tracker reports as not tracking counts as missed.
+constexpr double kMissedIou = 0.5;
+
+/// How well a tracker's own status agrees with the overlap. `tracking[i]` is true when the
+/// tracker reported "tracking" on frame i (SHT: status kTracking, so low confidence and lost are
+/// both "not tracking"; OpenCV: update() returned true). Frame 0 (init) is never counted, nor a
+/// frame whose IoU is NaN (ground truth not scored).
+struct StatusScores {
+  int frames = 0;          ///< frames counted (from frame 1 on, IoU finite)
+  int tracking = 0;        ///< of them, reported tracking
+  int false_tracking = 0;  ///< reported tracking with IoU < kFalseTrackingIou
+  int overlapping = 0;     ///< IoU >= kMissedIou
+  int missed = 0;          ///< IoU >= kMissedIou and reported not tracking
+  /// false_tracking / tracking: the share of the "tracking" reports that were wrong; NaN when
+  /// no frame was reported tracking.
+  double falseTrackingShare() const;
+  /// missed / overlapping: the share of the well-tracked frames the tracker disowned; NaN when
+  /// no frame reached the IoU.
+  double missedShare() const;
+};
+
+/// Counts the status against `frame_iou` (Scores::frame_iou) over the common length.
+StatusScores scoreStatus(const std::vector<double>& frame_iou, const std::vector<char>& tracking);
+
+/// Sums the counts (a pooled share over all frames, so that a sequence with no frame reported
+/// tracking does not make the share undefined).
+StatusScores sumStatus(const std::vector<StatusScores>& per_sequence);
 
 }  // namespace sht

@@ -126,4 +126,45 @@ Scores averageScores(const std::vector<Scores>& per_sequence) {
   return m;
 }
 
+double StatusScores::falseTrackingShare() const {
+  return tracking > 0 ? double(false_tracking) / tracking
+                      : std::numeric_limits<double>::quiet_NaN();
+}
+
+double StatusScores::missedShare() const {
+  return overlapping > 0 ? double(missed) / overlapping : std::numeric_limits<double>::quiet_NaN();
+}
+
+StatusScores scoreStatus(const std::vector<double>& frame_iou, const std::vector<char>& tracking) {
+  StatusScores s;
+  const size_t n = std::min(frame_iou.size(), tracking.size());
+  for (size_t i = 1; i < n; ++i) {  // frame 0 is the init frame: its box is the truth
+    const double o = frame_iou[i];
+    if (!std::isfinite(o)) continue;
+    const bool reported = tracking[i] != 0;
+    ++s.frames;
+    if (reported) {
+      ++s.tracking;
+      if (o < kFalseTrackingIou) ++s.false_tracking;
+    }
+    if (o >= kMissedIou) {
+      ++s.overlapping;
+      if (!reported) ++s.missed;
+    }
+  }
+  return s;
+}
+
+StatusScores sumStatus(const std::vector<StatusScores>& per_sequence) {
+  StatusScores m;
+  for (const StatusScores& s : per_sequence) {
+    m.frames += s.frames;
+    m.tracking += s.tracking;
+    m.false_tracking += s.false_tracking;
+    m.overlapping += s.overlapping;
+    m.missed += s.missed;
+  }
+  return m;
+}
+
 }  // namespace sht

@@ -1,5 +1,6 @@
-// Scoring (metrics.hpp) against hand-computed values, the ground-truth parser on every
-// delimiter/line-ending variant the OTB files use, and OTB folder loading incl. Jogging's layout.
+// Scoring (metrics.hpp) against hand-computed values (overlap and reported status), the
+// ground-truth parser on every delimiter/line-ending variant the OTB files use, and OTB folder
+// loading incl. Jogging's layout.
 #include <unistd.h>
 
 #include <cmath>
@@ -143,6 +144,55 @@ TEST(Metrics, SizeRatioAndIouAtTheTrueSizeSeparatePositionFromSize) {
   EXPECT_NEAR(m.size_ratio, 4.0, 1e-12);
   EXPECT_NEAR(m.iou_true_size, 0.8 / 3.0, 1e-12);
   EXPECT_TRUE(std::isnan(sht::averageScores({c}).size_ratio));
+}
+
+// ---- reported status against the overlap ------------------------------------------------------
+
+// Ten frames, worked out by hand (IoU, reported tracking):
+//   0: 1.0,  no   init frame: never counted (it would be a missed frame)
+//   1: 0.05, yes  false tracking           6: 0.09, yes  false tracking
+//   2: 0.8,  yes  overlapping, kept        7: 0.5,  no   overlapping (0.5 counts), missed
+//   3: 0.6,  no   overlapping, missed      8: 0.1,  yes  tracking, not false (0.1 is not < 0.1)
+//   4: 0.3,  no   neither                  9: 0.2,  no   neither
+//   5: NaN,  yes  truth not scored: skipped
+// Tracking frames 1, 2, 6, 8: false tracking 2 / 4. Frames with IoU >= 0.5: 2, 3, 7: missed
+// 2 / 3. The swapped readings give other values: of the frames with IoU < 0.1 (1, 6) the share
+// reported tracking is 1; of the frames reported not tracking (3, 4, 7, 9) the share with
+// IoU >= 0.5 is 2 / 4.
+TEST(Metrics, StatusSharesFollowTheirDefinitions) {
+  const double nan = std::nan("");
+  const std::vector<double> iou = {1.0, 0.05, 0.8, 0.6, 0.3, nan, 0.09, 0.5, 0.1, 0.2};
+  const std::vector<char> tracking = {0, 1, 1, 0, 0, 1, 1, 0, 1, 0};
+  const sht::StatusScores s = sht::scoreStatus(iou, tracking);
+  EXPECT_EQ(s.frames, 8);
+  EXPECT_EQ(s.tracking, 4);
+  EXPECT_EQ(s.false_tracking, 2);
+  EXPECT_EQ(s.overlapping, 3);
+  EXPECT_EQ(s.missed, 2);
+  EXPECT_DOUBLE_EQ(s.falseTrackingShare(), 0.5);
+  EXPECT_DOUBLE_EQ(s.missedShare(), 2.0 / 3.0);
+  // Only the common length counts; nothing reported tracking or no overlap: undefined.
+  const sht::StatusScores two = sht::scoreStatus(iou, {0, 0});
+  EXPECT_EQ(two.frames, 1);
+  EXPECT_EQ(two.missed, 0);
+  EXPECT_TRUE(std::isnan(two.falseTrackingShare()));
+  EXPECT_TRUE(std::isnan(two.missedShare()));
+  EXPECT_EQ(sht::scoreStatus({1.0}, {1}).frames, 0);  // the init frame alone
+}
+
+TEST(Metrics, StatusSharesArePooledOverFrames) {
+  // Sequence a: false tracking 2 / 4, missed 2 / 3 (above). Sequence b: frame 1 tracked with
+  // IoU 0 (false: 1 / 1), frame 2 at IoU 0.9 reported not tracking (missed 1 / 1).
+  const double nan = std::nan("");
+  const sht::StatusScores a = sht::scoreStatus(
+      {1.0, 0.05, 0.8, 0.6, 0.3, nan, 0.09, 0.5, 0.1, 0.2}, {0, 1, 1, 0, 0, 1, 1, 0, 1, 0});
+  const sht::StatusScores b = sht::scoreStatus({1.0, 0.0, 0.9}, {1, 1, 0});
+  const sht::StatusScores m = sht::sumStatus({a, b});
+  EXPECT_EQ(m.frames, 10);
+  // Pooled: 3 / 5 and 3 / 4 (the mean of the per-sequence shares would be 0.75 and 5 / 6).
+  EXPECT_DOUBLE_EQ(m.falseTrackingShare(), 3.0 / 5.0);
+  EXPECT_DOUBLE_EQ(m.missedShare(), 3.0 / 4.0);
+  EXPECT_EQ(sht::sumStatus({}).frames, 0);
 }
 
 // ---- ground-truth parser ----------------------------------------------------------------------
