@@ -61,6 +61,10 @@ class BenchTracker {
   /// leaving the box as it was; SHT: status kLost or a rejected frame); *box is still recorded.
   /// OpenCV exceptions are caught and count as loss with the box kept.
   virtual bool update(const Frame& frame, cv::Rect2d* box) = 0;
+  /// Whether the last init() or update() reported "tracking": SHT status kTracking (low
+  /// confidence and lost are not), OpenCV the call's success. Scored against the overlap by
+  /// sht::scoreStatus (false tracking, missed).
+  bool reportedTracking() const { return tracking_; }
   /// Per-stage milliseconds of the last update (SHT only; empty for the others).
   virtual const std::map<std::string, double>& stageTimes() const;
   /// Message of the last caught exception ("" if none).
@@ -68,6 +72,7 @@ class BenchTracker {
 
  protected:
   std::string last_error_;
+  bool tracking_ = false;
 };
 
 /// Creates a fresh tracker for `spec`.

@@ -22,10 +22,12 @@ class ShtEntry : public BenchTracker {
   bool init(const Frame& frame, const cv::Rect2d& box, std::string* error) override {
     const TrackResult r = tracker_.init(frame.raw, box);
     if (!r.ok && error) *error = r.error;
+    tracking_ = r.ok && r.status == TrackStatus::kTracking;
     return r.ok;
   }
   bool update(const Frame& frame, cv::Rect2d* box) override {
     TrackResult r = tracker_.update(frame.raw);
+    tracking_ = r.ok && r.status == TrackStatus::kTracking;
     if (!r.ok) {  // frame rejected: the state is unchanged, so is the box
       last_error_ = r.error;
       stages_.clear();
@@ -48,8 +50,10 @@ class OpenCvEntry : public BenchTracker {
  public:
   explicit OpenCvEntry(cv::Ptr<cv::Tracker> tracker) : tracker_(std::move(tracker)) {}
   bool init(const Frame& frame, const cv::Rect2d& box, std::string* error) override {
+    tracking_ = false;
     try {
       tracker_->init(frame.bgr, toInt(box));
+      tracking_ = true;
       return true;
     } catch (const cv::Exception& e) {
       if (error) *error = e.what();
@@ -58,9 +62,11 @@ class OpenCvEntry : public BenchTracker {
   }
   bool update(const Frame& frame, cv::Rect2d* box) override {
     cv::Rect r = toInt(*box);
+    tracking_ = false;
     try {
       const bool ok = tracker_->update(frame.bgr, r);
       *box = cv::Rect2d(r);
+      tracking_ = ok;
       return ok;
     } catch (const cv::Exception& e) {
       last_error_ = e.what();
@@ -80,8 +86,9 @@ class LegacyEntry : public BenchTracker {
  public:
   explicit LegacyEntry(cv::Ptr<cv::legacy::Tracker> tracker) : tracker_(std::move(tracker)) {}
   bool init(const Frame& frame, const cv::Rect2d& box, std::string* error) override {
+    tracking_ = false;
     try {
-      if (tracker_->init(frame.bgr, box)) return true;
+      if (tracker_->init(frame.bgr, box)) return tracking_ = true;
       if (error) *error = "init returned false";
     } catch (const cv::Exception& e) {
       if (error) *error = e.what();
@@ -89,8 +96,9 @@ class LegacyEntry : public BenchTracker {
     return false;
   }
   bool update(const Frame& frame, cv::Rect2d* box) override {
+    tracking_ = false;
     try {
-      return tracker_->update(frame.bgr, *box);
+      return tracking_ = tracker_->update(frame.bgr, *box);
     } catch (const cv::Exception& e) {
       last_error_ = e.what();
       return false;

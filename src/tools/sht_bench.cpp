@@ -2,7 +2,9 @@
 // Markdown report, the OTB success and precision plots and the raw per-frame results.
 //
 //   sht_bench --output DIR [--params NAME=FILE.yaml ...] [--trackers LIST] [--max-frames N]
-//             [--jobs N] [--repeat N] [--note TEXT] [--quiet] SEQ_DIR[:TARGET]...
+//             [--jobs N] [--repeat N] [--note TEXT] [--quiet]
+//             [--seed-group BASE=NAME,NAME...] [--group NAME] SEQ_DIR[:TARGET]...
+//             [--group NAME SEQ_DIR[:TARGET]...]...
 //
 // OTB one-pass evaluation: every tracker starts from the first ground-truth box and is never
 // re-initialised. Every tracker gets the same decoded frames, is timed the same way (init and
@@ -11,6 +13,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -59,12 +62,20 @@ namespace {
 const char* kUsage =
     "usage: sht_bench --output DIR [--params NAME=FILE.yaml ...] [--trackers LIST]\n"
     "                 [--max-frames N] [--jobs N] [--repeat N] [--note TEXT] [--quiet]\n"
-    "                 SEQ_DIR[:TARGET]...\n"
+    "                 [--seed-group BASE=NAME,NAME...] [--group NAME] SEQ_DIR[:TARGET]...\n"
+    "                 [--group NAME SEQ_DIR[:TARGET]...]...\n"
     "  SEQ_DIR         OTB folder (img/ + groundtruth_rect.txt, or groundtruth_rect.N.txt for\n"
     "                  several targets, as Jogging); every target is run unless :TARGET (1-based)\n"
     "                  picks one, e.g. Jogging:1 for Jogging-1.\n"
     "  --output DIR    writes DIR/BENCHMARK.md, DIR/benchmark/{success,precision}.png,\n"
     "                  DIR/benchmark/results.csv and DIR/raw/<sequence>/<tracker>.csv\n"
+    "  --group NAME    the sequences that follow, up to the next --group, form group NAME:\n"
+    "                  the report and results.csv score every group apart and all together,\n"
+    "                  with plots benchmark/{success,precision}_NAME.png. With --group, every\n"
+    "                  sequence must follow one; without, all sequences are one group\n"
+    "  --seed-group B=N,N...  SHT entries (the same parameters but the seed) summarised as B:\n"
+    "                  success AUC mean, min and max over them per group, and the mean's ratio\n"
+    "                  to CSRT's AUC (benchmark/seeds.csv); may be given several times\n"
     "  --params N=F    adds an SHT entry called N with the parameters of YAML file F\n"
     "                  (flat name: value map, e.g. use_global_search: false)\n"
     "  --trackers L    comma-separated built-in entries (default all: SHT,CSRT,KCF,KCF-noloss,\n"
@@ -97,6 +108,22 @@ struct Options {
   int repeat = 1;
   std::string note;
   bool quiet = false;
+  std::vector<std::string> input_groups;  // --group in force for inputs[i] ("" before any)
+  std::vector<std::string> group_order;   // --group names in command-line order
+  std::vector<std::string> seed_groups;   // BASE=NAME,NAME...
+};
+
+/// Sequences scored together: a --group, or "all" (every sequence).
+struct Group {
+  std::string name;
+  std::vector<size_t> seqs;  // indices into the loaded sequences, in input order
+  bool all = false;          // the group of every sequence
+};
+
+/// --seed-group: SHT entries that differ only in the seed, summarised as one.
+struct SeedGroup {
+  std::string base;
+  std::vector<size_t> entries;  // indices into the tracker specs
 };
 
 /// A sequence ready to run: frames decoded, ground truth trimmed to the frames used.
@@ -113,6 +140,7 @@ struct RunResult {
   std::vector<double> ms;         // wall clock; frame 0: init; then update
   std::vector<double> cpu_ms;     // CPU time of the calling thread, same calls
   std::vector<char> lost;         // the tracker reported loss on this frame
+  std::vector<char> tracking;     // the tracker reported "tracking" (reportedTracking())
   std::string init_error;
   std::string first_exception;
   int exceptions = 0;
@@ -123,6 +151,7 @@ struct RunResult {
   int repeats = 1;              // runs merged into this one (--repeat)
   int differing_repeats = 0;    // of them, runs whose boxes differ from the first run's
   sht::Scores scores;
+  sht::StatusScores status;  // tracking against the overlap (from frame 2 on)
   int lostFrames() const { return int(std::count(lost.begin(), lost.end(), char(1))); }
 };
 
@@ -183,7 +212,26 @@ Options parseArgs(int argc, char** argv) {
       o.note = next();
     else if (a == "--quiet")
       o.quiet = true;
-    else if (a == "--help" || a == "-h") {
+    else if (a == "--seed-group")
+      o.seed_groups.push_back(next());
+    else if (a == "--group") {
+      const std::string name = next();
+      if (!validName(name)) {
+        fail("--group name '" + name + "' must be 1-40 letters, digits or - _ . +");
+      }
+      std::string lower = name;
+      for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+      if (lower == "all") fail("--group name '" + name + "' is reserved for every sequence");
+      // A group is one run of arguments, so that the tables can list it as one block.
+      if (std::find(o.group_order.begin(), o.group_order.end(), name) != o.group_order.end()) {
+        fail("--group '" + name + "' given twice");
+      }
+      if (!o.group_order.empty() &&
+          (o.input_groups.empty() || o.input_groups.back() != o.group_order.back())) {
+        fail("--group '" + o.group_order.back() + "' has no sequences");
+      }
+      o.group_order.push_back(name);
+    } else if (a == "--help" || a == "-h") {
       std::cout << kUsage;
       std::exit(0);
     } else if (!a.empty() && a[0] == '-') {
@@ -191,11 +239,21 @@ Options parseArgs(int argc, char** argv) {
       fail("unknown option '" + a + "'");
     } else {
       o.inputs.push_back(a);
+      o.input_groups.push_back(o.group_order.empty() ? "" : o.group_order.back());
     }
   }
   if (o.output.empty() || o.inputs.empty()) {
     std::cerr << kUsage;
     fail("give --output DIR and at least one SEQ_DIR");
+  }
+  if (!o.group_order.empty()) {
+    if (o.input_groups.front().empty()) {
+      fail("'" + o.inputs.front() + "' comes before the first --group: with --group, every "
+           "sequence belongs to one");
+    }
+    if (o.input_groups.back() != o.group_order.back()) {
+      fail("--group '" + o.group_order.back() + "' has no sequences");
+    }
   }
   return o;
 }
@@ -247,11 +305,14 @@ std::vector<TrackerSpec> buildSpecs(const Options& o) {
   return specs;
 }
 
-// Loads SEQ_DIR[:TARGET] into sequences with ground truth (frames not decoded yet).
-std::vector<sht::Sequence> loadInputs(const Options& o) {
+// Loads SEQ_DIR[:TARGET] into sequences with ground truth (frames not decoded yet);
+// *groups gets the --group of each sequence ("" without --group).
+std::vector<sht::Sequence> loadInputs(const Options& o, std::vector<std::string>* groups) {
   std::vector<sht::Sequence> out;
   std::set<std::string> names;
-  for (const std::string& input : o.inputs) {
+  groups->clear();
+  for (size_t ii = 0; ii < o.inputs.size(); ++ii) {
+    const std::string& input = o.inputs[ii];
     std::string dir = input;
     int target = 0;
     const size_t colon = input.rfind(':');
@@ -289,6 +350,7 @@ std::vector<sht::Sequence> loadInputs(const Options& o) {
       s.groundtruth.resize(n);
       if (!names.insert(s.name).second) fail("sequence '" + s.name + "' given twice", 1);
       out.push_back(std::move(s));
+      groups->push_back(o.input_groups[ii]);
     }
   }
   return out;
@@ -424,6 +486,7 @@ RunResult runTracker(const TrackerSpec& spec, const SequenceData& data, Progress
   r.boxes.reserve(n);
   r.ms.reserve(n);
   r.lost.reserve(n);
+  r.tracking.reserve(n);
   const std::string label = data.seq.name + " / " + spec.name;
   // OTB boxes are 1-based; the trackers work in 0-based pixels.
   const double offset = 1.0;
@@ -446,6 +509,7 @@ RunResult runTracker(const TrackerSpec& spec, const SequenceData& data, Progress
     r.ms.assign(n, 0.0);
     r.cpu_ms.assign(n, 0.0);
     r.lost.assign(n, 1);
+    r.tracking.assign(n, 0);
     progress->advance(long(n), label);
     return r;
   }
@@ -453,6 +517,7 @@ RunResult runTracker(const TrackerSpec& spec, const SequenceData& data, Progress
   r.ms.push_back(msBetween(t0, t1));
   r.cpu_ms.push_back(c1 - c0);
   r.lost.push_back(0);
+  r.tracking.push_back(tracker->reportedTracking() ? 1 : 0);
   r.total_ms = r.ms.back();
   r.total_cpu_ms = r.cpu_ms.back();
   long pending = 1;
@@ -470,6 +535,7 @@ RunResult runTracker(const TrackerSpec& spec, const SequenceData& data, Progress
     r.ms.push_back(ms);
     r.cpu_ms.push_back(c1 - c0);
     r.lost.push_back(tracked ? 0 : 1);
+    r.tracking.push_back(tracker->reportedTracking() ? 1 : 0);
     r.total_ms += ms;
     r.total_cpu_ms += c1 - c0;
     const std::map<std::string, double>& stages = tracker->stageTimes();
@@ -533,7 +599,7 @@ std::string loadAverage() {
 bool writeRawCsv(const fs::path& path, const RunResult& r) {
   std::ofstream out(path);
   if (!out) return false;
-  out << "frame,x,y,w,h,iou,centre_error,ms,cpu_ms,lost\n";
+  out << "frame,x,y,w,h,iou,centre_error,ms,cpu_ms,lost,tracking\n";
   for (size_t i = 0; i < r.boxes.size(); ++i) {
     const cv::Rect2d& b = r.boxes[i];
     const double o = i < r.scores.frame_iou.size() ? r.scores.frame_iou[i] : NAN;
@@ -541,7 +607,7 @@ bool writeRawCsv(const fs::path& path, const RunResult& r) {
     out << i + 1 << "," << fixed(b.x, 4) << "," << fixed(b.y, 4) << "," << fixed(b.width, 4) << ","
         << fixed(b.height, 4) << "," << (std::isfinite(o) ? fixed(o, 4) : "nan") << ","
         << (std::isfinite(e) ? fixed(e, 3) : "nan") << "," << fixed(r.ms[i], 3) << ","
-        << fixed(r.cpu_ms[i], 3) << "," << int(r.lost[i]) << "\n";
+        << fixed(r.cpu_ms[i], 3) << "," << int(r.lost[i]) << "," << int(r.tracking[i]) << "\n";
   }
   return bool(out);
 }
@@ -562,13 +628,148 @@ struct MetricColumn {
   bool higher_is_better;
   int decimals;
   bool best_is_one = false;  ///< the best value is the one closest to 1 (a ratio)
+  bool over_frames = false;  ///< the overall row is over all frames, not a mean of sequences
 };
+
+// The --group groups in command-line order, then "all" (every sequence). `seq_groups` holds
+// the --group of each loaded sequence.
+std::vector<Group> buildGroups(const Options& o, const std::vector<std::string>& seq_groups) {
+  std::vector<Group> groups;
+  for (const std::string& name : o.group_order) {
+    Group g;
+    g.name = name;
+    for (size_t si = 0; si < seq_groups.size(); ++si) {
+      if (seq_groups[si] == name) g.seqs.push_back(si);
+    }
+    groups.push_back(g);
+  }
+  Group all;
+  all.name = "all";
+  all.all = true;
+  for (size_t si = 0; si < seq_groups.size(); ++si) all.seqs.push_back(si);
+  groups.push_back(all);
+  return groups;
+}
+
+// --seed-group BASE=NAME,NAME...: every NAME an SHT entry, at least two, none twice.
+std::vector<SeedGroup> buildSeedGroups(const Options& o, const std::vector<TrackerSpec>& specs) {
+  std::vector<SeedGroup> out;
+  std::set<std::string> bases;
+  for (const std::string& entry : o.seed_groups) {
+    const size_t eq = entry.find('=');
+    if (eq == std::string::npos) fail("--seed-group '" + entry + "' is not BASE=NAME,NAME...");
+    SeedGroup g;
+    g.base = entry.substr(0, eq);
+    if (!validName(g.base)) {
+      fail("--seed-group name '" + g.base + "' must be 1-40 letters, digits or - _ . +");
+    }
+    if (!bases.insert(g.base).second) fail("--seed-group '" + g.base + "' given twice");
+    std::stringstream ss(entry.substr(eq + 1));
+    for (std::string n; std::getline(ss, n, ',');) {
+      if (n.empty()) continue;
+      size_t ti = 0;
+      while (ti < specs.size() && specs[ti].name != n) ++ti;
+      if (ti == specs.size()) fail("--seed-group " + g.base + ": no tracker entry '" + n + "'");
+      if (specs[ti].kind != TrackerKind::kSht) {
+        fail("--seed-group " + g.base + ": '" + n + "' is not an SHT entry");
+      }
+      if (std::find(g.entries.begin(), g.entries.end(), ti) != g.entries.end()) {
+        fail("--seed-group " + g.base + ": '" + n + "' given twice");
+      }
+      g.entries.push_back(ti);
+    }
+    if (g.entries.size() < 2) fail("--seed-group " + g.base + ": needs at least two entries");
+    out.push_back(g);
+  }
+  return out;
+}
+
+// The parameters other than the seed in which b differs from a, as "name=value" text ("" none).
+std::string nonSeedDiff(const sht::Params& a, const sht::Params& b) {
+  std::string out;
+  for (const sht::ParamInfo& info : sht::paramTable()) {
+    if (info.name == "seed") continue;
+    const std::string v = b.get(info.name);
+    if (v != a.get(info.name)) out += (out.empty() ? "" : ", ") + info.name + "=" + v;
+  }
+  return out;
+}
+
+// Seeds as text: "1-5" when they are consecutive and distinct, else "1, 3, 7" (sorted; `sep`
+// between them).
+std::string seedList(std::vector<int> seeds, const std::string& sep = ", ") {
+  std::sort(seeds.begin(), seeds.end());
+  bool consecutive = seeds.size() > 2;
+  for (size_t i = 1; i < seeds.size(); ++i) {
+    consecutive = consecutive && seeds[i] == seeds[i - 1] + 1;
+  }
+  if (consecutive) return std::to_string(seeds.front()) + "-" + std::to_string(seeds.back());
+  std::string out;
+  for (size_t i = 0; i < seeds.size(); ++i) out += (i ? sep : "") + std::to_string(seeds[i]);
+  return out;
+}
+
+/// One tracker over a set of sequences (or one sequence): scores, status and times.
+struct Aggregate {
+  sht::Scores scores;        // mean over the sequences, as the OTB toolkit (averageScores)
+  sht::StatusScores status;  // pooled over their frames (sumStatus)
+  double total_ms = 0.0, total_cpu_ms = 0.0;
+  long frames = 0, lost = 0, exceptions = 0, init_failures = 0;
+  std::map<std::string, double> stage_sum;
+  int stage_frames = 0;
+  double fps() const { return total_ms > 0 ? 1000.0 * double(frames) / total_ms : NAN; }
+  double msPerFrame() const { return total_ms / double(std::max(1L, frames)); }
+  double cpuMsPerFrame() const { return total_cpu_ms / double(std::max(1L, frames)); }
+};
+
+// A single run's figures as they are (no averaging, so per-sequence rows print its own numbers).
+Aggregate fromRun(const RunResult& r) {
+  Aggregate a;
+  a.scores = r.scores;
+  a.status = r.status;
+  a.total_ms = r.total_ms;
+  a.total_cpu_ms = r.total_cpu_ms;
+  a.frames = long(r.boxes.size());
+  a.lost = r.lostFrames();
+  a.exceptions = r.exceptions;
+  a.init_failures = r.init_error.empty() ? 0 : 1;
+  a.stage_sum = r.stage_sum;
+  a.stage_frames = r.stage_frames;
+  return a;
+}
+
+// The runs of one tracker on several sequences, summed and averaged.
+Aggregate aggregate(const std::vector<const RunResult*>& runs) {
+  Aggregate a;
+  std::vector<sht::Scores> scores;
+  std::vector<sht::StatusScores> status;
+  for (const RunResult* r : runs) {
+    scores.push_back(r->scores);
+    status.push_back(r->status);
+    a.total_ms += r->total_ms;
+    a.total_cpu_ms += r->total_cpu_ms;
+    a.frames += long(r->boxes.size());
+    a.lost += r->lostFrames();
+    a.exceptions += r->exceptions;
+    if (!r->init_error.empty()) ++a.init_failures;
+    for (const auto& kv : r->stage_sum) a.stage_sum[kv.first] += kv.second;
+    a.stage_frames += r->stage_frames;
+  }
+  a.scores = sht::averageScores(scores);
+  a.status = sht::sumStatus(status);
+  return a;
+}
+
+// File name of a group's plot: benchmark/success.png for all, success_dev.png for group dev.
+std::string plotName(const Group& g, const std::string& kind) {
+  return kind + (g.all ? std::string() : "_" + g.name) + ".png";
+}
 
 }  // namespace
 
-/// The runs of tracker `ti` among `repeats` (run k is tracker k % trackers): boxes, loss flags and
-/// scores of the first run, times of the run with the least CPU time, and how many runs' boxes
-/// differ from the first run's (a tracker that is deterministic gives 0).
+/// The runs of tracker `ti` among `repeats` (run k is tracker k % trackers): boxes, loss and
+/// status flags and scores of the first run, times of the run with the least CPU time, and how
+/// many runs' boxes differ from the first run's (a tracker that is deterministic gives 0).
 RunResult mergeRepeats(std::vector<RunResult>& repeats, size_t ti, size_t trackers) {
   const RunResult& first = repeats[ti];
   size_t fastest = ti;
@@ -594,7 +795,11 @@ RunResult mergeRepeats(std::vector<RunResult>& repeats, size_t ti, size_t tracke
 int main(int argc, char** argv) {
   const Options opt = parseArgs(argc, argv);
   const std::vector<TrackerSpec> specs = buildSpecs(opt);
-  std::vector<sht::Sequence> seqs = loadInputs(opt);
+  const std::vector<SeedGroup> seed_groups = buildSeedGroups(opt, specs);
+  std::vector<std::string> seq_group_names;
+  std::vector<sht::Sequence> seqs = loadInputs(opt, &seq_group_names);
+  const std::vector<Group> groups = buildGroups(opt, seq_group_names);
+  const bool named_groups = groups.size() > 1;  // --group given: "all" is not the only group
 
   const fs::path out_dir(opt.output);
   const fs::path plot_dir = out_dir / "benchmark";
@@ -636,6 +841,7 @@ int main(int argc, char** argv) {
         const size_t ti = k % specs.size();
         RunResult r = runTracker(specs[ti], data, &progress);
         r.scores = sht::scoreTrack(r.boxes, data.seq.groundtruth, data.frame_size);
+        r.status = sht::scoreStatus(r.scores.frame_iou, r.tracking);
         std::ostringstream line;
         line << data.seq.name << " / " << specs[ti].name << ": auc " << fixed(r.scores.auc, 3)
              << ", " << fixed(r.total_ms / double(r.boxes.size()), 2) << " ms/frame";
@@ -669,94 +875,87 @@ int main(int argc, char** argv) {
 
   // ---- aggregate ----
   const size_t ns = seqs.size(), nt = specs.size();
-  std::vector<sht::Scores> overall(nt);
-  std::vector<double> total_ms(nt, 0.0), total_cpu_ms(nt, 0.0), overall_fps(nt, 0.0);
-  std::vector<long> frames_run(nt, 0), lost_frames(nt, 0), exceptions(nt, 0), init_failures(nt, 0);
-  for (size_t ti = 0; ti < nt; ++ti) {
-    std::vector<sht::Scores> per;
-    for (size_t si = 0; si < ns; ++si) {
-      const RunResult& r = results[si][ti];
-      per.push_back(r.scores);
-      total_ms[ti] += r.total_ms;
-      total_cpu_ms[ti] += r.total_cpu_ms;
-      frames_run[ti] += long(r.boxes.size());
-      lost_frames[ti] += r.lostFrames();
-      exceptions[ti] += r.exceptions;
-      if (!r.init_error.empty()) ++init_failures[ti];
-    }
-    overall[ti] = sht::averageScores(per);
-    overall_fps[ti] = total_ms[ti] > 0 ? 1000.0 * double(frames_run[ti]) / total_ms[ti] : NAN;
+  // per_run[s][t]: one run as it is; agg[g][t]: tracker t over the sequences of groups[g].
+  std::vector<std::vector<Aggregate>> per_run(ns, std::vector<Aggregate>(nt));
+  for (size_t si = 0; si < ns; ++si) {
+    for (size_t ti = 0; ti < nt; ++ti) per_run[si][ti] = fromRun(results[si][ti]);
   }
-  auto fpsOf = [&](size_t si, size_t ti) {
-    const RunResult& r = results[si][ti];
-    return r.total_ms > 0 ? 1000.0 * double(r.boxes.size()) / r.total_ms : NAN;
-  };
-  // Stage times of entry ti summed over every sequence, and the frames they cover.
-  auto overallStages = [&](size_t ti, std::map<std::string, double>* sum, int* frames) {
-    sum->clear();
-    *frames = 0;
-    for (size_t si = 0; si < ns; ++si) {
-      for (const auto& kv : results[si][ti].stage_sum) (*sum)[kv.first] += kv.second;
-      *frames += results[si][ti].stage_frames;
+  std::vector<std::vector<Aggregate>> agg(groups.size(), std::vector<Aggregate>(nt));
+  for (size_t gi = 0; gi < groups.size(); ++gi) {
+    for (size_t ti = 0; ti < nt; ++ti) {
+      std::vector<const RunResult*> runs;
+      for (size_t si : groups[gi].seqs) runs.push_back(&results[si][ti]);
+      agg[gi][ti] = aggregate(runs);
     }
+  }
+  const size_t all_g = groups.size() - 1;  // groups.back() is "all"
+  const std::vector<Aggregate>& overall = agg[all_g];
+  auto seqCount = [&](const Group& g) {
+    return std::to_string(g.seqs.size()) + (g.seqs.size() == 1 ? " sequence" : " sequences");
   };
+  // "dev: 7 sequences" with groups, "7 sequences" without.
+  auto groupLabel = [&](const Group& g) {
+    return named_groups ? g.name + ": " + seqCount(g) : seqCount(g);
+  };
+  size_t sht_i = nt, csrt_i = nt;
+  for (size_t ti = 0; ti < nt; ++ti) {
+    if (specs[ti].name == "SHT") sht_i = ti;
+    if (specs[ti].name == "CSRT") csrt_i = ti;
+  }
 
   // ---- results.csv ----
   {
     const fs::path p = plot_dir / "results.csv";
     std::ofstream out(p);
-    out << "sequence,tracker,frames,mean_iou,auc,precision20,centre_error,iou_true_size,"
-           "size_ratio,fps,ms_per_frame,cpu_ms_per_frame,lost_frames";
+    out << "group,sequence,tracker,frames,mean_iou,auc,precision20,centre_error,iou_true_size,"
+           "size_ratio,fps,ms_per_frame,cpu_ms_per_frame,lost_frames,false_tracking,missed";
     for (const std::string& k : kStageKeys) out << ",ms_" << k;
     for (const std::string& k : kStageKeys) out << ",cpu_ms_" << k;
     out << "\n";
-    auto row = [&](const std::string& seq, size_t ti, long frames, const sht::Scores& s, double fps,
-                   double ms, double cpu_ms, long lost, const std::map<std::string, double>& st,
-                   int st_frames) {
-      out << seq << "," << specs[ti].name << "," << frames << "," << fixed(s.mean_iou, 4) << ","
-          << fixed(s.auc, 4) << "," << fixed(s.precision20, 4) << ","
-          << fixed(s.mean_centre_error, 2) << "," << fixed(s.iou_true_size, 4) << ","
-          << fixed(s.size_ratio, 3) << "," << fixed(fps, 2) << "," << fixed(ms, 3) << ","
-          << fixed(cpu_ms, 3) << "," << lost;
+    auto row = [&](const std::string& group, const std::string& seq, size_t ti,
+                   const Aggregate& a) {
+      const sht::Scores& s = a.scores;
+      out << group << "," << seq << "," << specs[ti].name << "," << a.frames << ","
+          << fixed(s.mean_iou, 4) << "," << fixed(s.auc, 4) << "," << fixed(s.precision20, 4)
+          << "," << fixed(s.mean_centre_error, 2) << "," << fixed(s.iou_true_size, 4) << ","
+          << fixed(s.size_ratio, 3) << "," << fixed(a.fps(), 2) << "," << fixed(a.msPerFrame(), 3)
+          << "," << fixed(a.cpuMsPerFrame(), 3) << "," << a.lost << ","
+          << fixed(a.status.falseTrackingShare(), 4) << "," << fixed(a.status.missedShare(), 4);
       for (const char* prefix : {"", "cpu_"}) {
         for (const std::string& k : kStageKeys) {
-          auto it = st.find(prefix + k);
-          out << "," << (it != st.end() && st_frames > 0 ? fixed(it->second / st_frames, 3) : "");
+          auto it = a.stage_sum.find(prefix + k);
+          out << ","
+              << (it != a.stage_sum.end() && a.stage_frames > 0
+                      ? fixed(it->second / a.stage_frames, 3)
+                      : "");
         }
       }
       out << "\n";
     };
     for (size_t si = 0; si < ns; ++si) {
-      for (size_t ti = 0; ti < nt; ++ti) {
-        const RunResult& r = results[si][ti];
-        row(seqs[si].name, ti, long(r.boxes.size()), r.scores, fpsOf(si, ti),
-            r.total_ms / double(r.boxes.size()), r.total_cpu_ms / double(r.boxes.size()),
-            r.lostFrames(), r.stage_sum, r.stage_frames);
-      }
+      const std::string group = named_groups ? seq_group_names[si] : "all";
+      for (size_t ti = 0; ti < nt; ++ti) row(group, seqs[si].name, ti, per_run[si][ti]);
     }
-    for (size_t ti = 0; ti < nt; ++ti) {
-      std::map<std::string, double> st;
-      int st_frames = 0;
-      overallStages(ti, &st, &st_frames);
-      row("ALL", ti, frames_run[ti], overall[ti], overall_fps[ti],
-          total_ms[ti] / double(std::max(1L, frames_run[ti])),
-          total_cpu_ms[ti] / double(std::max(1L, frames_run[ti])), lost_frames[ti], st, st_frames);
+    // ALL rows: every group's, then all sequences'.
+    for (size_t gi = 0; gi < groups.size(); ++gi) {
+      for (size_t ti = 0; ti < nt; ++ti) row(groups[gi].name, "ALL", ti, agg[gi][ti]);
     }
     if (!out) fail("cannot write '" + p.string() + "'", 1);
   }
 
-  // ---- plots (overall: per-sequence curves averaged, as the OTB toolkit does) ----
-  auto curvesFor = [&](bool success) {
+  // ---- plots (per group: per-sequence curves averaged, as the OTB toolkit does) ----
+  auto curvesFor = [&](size_t gi, bool success) {
+    const std::vector<Aggregate>& a = agg[gi];
     std::vector<size_t> order(nt);
     for (size_t i = 0; i < nt; ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-      return success ? overall[a].auc > overall[b].auc
-                     : overall[a].precision20 > overall[b].precision20;
+    std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) {
+      return success ? a[x].scores.auc > a[y].scores.auc
+                     : a[x].scores.precision20 > a[y].scores.precision20;
     });
     std::vector<sht::bench::Curve> curves;
     for (size_t ti : order) {
       sht::bench::Curve c;
-      const sht::Scores& s = overall[ti];
+      const sht::Scores& s = a[ti].scores;
       c.label = specs[ti].name + " [" + fixed(success ? s.auc : s.precision20, 3) + "]";
       c.y = success ? s.success : s.precision;
       for (size_t k = 0; k < c.y.size(); ++k) c.x.push_back(success ? 0.05 * double(k) : double(k));
@@ -767,27 +966,74 @@ int main(int argc, char** argv) {
     }
     return curves;
   };
-  const std::string seq_count = std::to_string(ns) + (ns == 1 ? " sequence" : " sequences");
-  {
-    sht::bench::PlotSpec spec;
-    spec.title = "Success plots of OPE (" + seq_count + ")";
-    spec.x_label = "Overlap threshold";
-    spec.y_label = "Success rate";
-    const cv::Mat img = sht::bench::drawPlot(spec, curvesFor(true));
-    if (!cv::imwrite((plot_dir / "success.png").string(), img)) fail("cannot write success.png", 1);
-  }
-  {
-    sht::bench::PlotSpec spec;
-    spec.title = "Precision plots of OPE (" + seq_count + ")";
-    spec.x_label = "Location error threshold (px)";
-    spec.y_label = "Precision";
-    spec.x_max = 50;
-    spec.x_step = 5;
-    spec.x_decimals = 0;
-    const cv::Mat img = sht::bench::drawPlot(spec, curvesFor(false));
-    if (!cv::imwrite((plot_dir / "precision.png").string(), img)) {
-      fail("cannot write precision.png", 1);
+  for (size_t gi = 0; gi < groups.size(); ++gi) {
+    {
+      sht::bench::PlotSpec spec;
+      spec.title = "Success plots of OPE (" + groupLabel(groups[gi]) + ")";
+      spec.x_label = "Overlap threshold";
+      spec.y_label = "Success rate";
+      const cv::Mat img = sht::bench::drawPlot(spec, curvesFor(gi, true));
+      const std::string name = plotName(groups[gi], "success");
+      if (!cv::imwrite((plot_dir / name).string(), img)) fail("cannot write " + name, 1);
     }
+    {
+      sht::bench::PlotSpec spec;
+      spec.title = "Precision plots of OPE (" + groupLabel(groups[gi]) + ")";
+      spec.x_label = "Location error threshold (px)";
+      spec.y_label = "Precision";
+      spec.x_max = 50;
+      spec.x_step = 5;
+      spec.x_decimals = 0;
+      const cv::Mat img = sht::bench::drawPlot(spec, curvesFor(gi, false));
+      const std::string name = plotName(groups[gi], "precision");
+      if (!cv::imwrite((plot_dir / name).string(), img)) fail("cannot write " + name, 1);
+    }
+  }
+
+  // ---- seed groups: success AUC over the entries, per group, and against CSRT ----
+  struct SeedRow {
+    double auc_mean = 0.0, auc_min = NAN, auc_max = NAN, iou_mean = 0.0, csrt_auc = NAN;
+  };
+  auto seedRow = [&](const SeedGroup& sg, size_t gi) {
+    SeedRow r;
+    for (size_t ti : sg.entries) {
+      const double auc = agg[gi][ti].scores.auc;
+      r.auc_mean += auc / double(sg.entries.size());
+      r.iou_mean += agg[gi][ti].scores.mean_iou / double(sg.entries.size());
+      r.auc_min = std::isnan(r.auc_min) ? auc : std::min(r.auc_min, auc);
+      r.auc_max = std::isnan(r.auc_max) ? auc : std::max(r.auc_max, auc);
+    }
+    if (csrt_i < nt) r.csrt_auc = agg[gi][csrt_i].scores.auc;
+    return r;
+  };
+  auto entryNames = [&](const SeedGroup& sg, const char* sep) {
+    std::string out;
+    for (size_t i = 0; i < sg.entries.size(); ++i) {
+      out += (i ? sep : "") + specs[sg.entries[i]].name;
+    }
+    return out;
+  };
+  auto seedsOf = [&](const SeedGroup& sg, const std::string& sep) {
+    std::vector<int> seeds;
+    for (size_t ti : sg.entries) seeds.push_back(specs[ti].params.seed);
+    return seedList(seeds, sep);
+  };
+  if (!seed_groups.empty()) {
+    const fs::path p = plot_dir / "seeds.csv";
+    std::ofstream out(p);
+    out << "seed_group,group,entries,seeds,sequences,auc_mean,auc_min,auc_max,mean_iou_mean,"
+           "csrt_auc,auc_mean_to_csrt\n";
+    for (const SeedGroup& sg : seed_groups) {
+      for (size_t gi = 0; gi < groups.size(); ++gi) {
+        const SeedRow r = seedRow(sg, gi);
+        out << sg.base << "," << groups[gi].name << "," << entryNames(sg, ";") << ","
+            << seedsOf(sg, ";") << "," << groups[gi].seqs.size() << ","
+            << fixed(r.auc_mean, 4) << "," << fixed(r.auc_min, 4) << "," << fixed(r.auc_max, 4)
+            << "," << fixed(r.iou_mean, 4) << "," << fixed(r.csrt_auc, 4) << ","
+            << fixed(r.auc_mean / r.csrt_auc, 3) << "\n";
+      }
+    }
+    if (!out) fail("cannot write '" + p.string() + "'", 1);
   }
 
   // ---- report ----
@@ -862,12 +1108,34 @@ int main(int argc, char** argv) {
           "= fraction with centre error ≤ t px; centre = (x + (w − 1)/2, y + (h − 1)/2). "
           "Overall scores and curves are the mean of the per-sequence ones (as the OTB toolkit "
           "averages per-sequence curves); overall FPS = all frames / all tracking time |\n";
+    md << "| Status | Per frame, whether the tracker reported tracking (raw CSV column "
+          "`tracking`): SHT status `tracking`, where `low_confidence` and `lost` both count as "
+          "not tracking; OpenCV `update()` returning true. **False tracking** = of the frames "
+          "reported tracking, the share with IoU < "
+       << sht::kFalseTrackingIou << "; **missed** = of the frames with IoU ≥ " << sht::kMissedIou
+       << ", the share reported not tracking. Frame 1 (init) is left out of both. Overall, "
+          "both are pooled over the frames of the sequences (not a mean of per-sequence shares, "
+          "which a sequence without any frame reported tracking would leave undefined); n/a when "
+          "no frame qualifies |\n";
+    if (named_groups) {
+      md << "| Groups | ";
+      for (size_t gi = 0; gi + 1 < groups.size(); ++gi) {
+        md << (gi ? "; " : "") << groups[gi].name << ": ";
+        for (size_t k = 0; k < groups[gi].seqs.size(); ++k) {
+          md << (k ? ", " : "") << seqs[groups[gi].seqs[k]].name;
+        }
+      }
+      md << ". Each group is scored over its own sequences, All over every sequence (the mean "
+            "over all sequences, not of the group means) |\n";
+    }
     md << "| Wall time | " << formatDuration(wall_s) << " for the whole run |\n\n";
 
-    md << "Sequences:\n\n| Sequence | Frames | Size | Decoding (ms/frame, not timed) |\n"
-          "|---|---|---|---|\n";
+    md << "Sequences:\n\n| Sequence |" << (named_groups ? " Group |" : "")
+       << " Frames | Size | Decoding (ms/frame, not timed) |\n|---|"
+       << (named_groups ? "---|" : "") << "---|---|---|\n";
     for (size_t si = 0; si < ns; ++si) {
-      md << "| " << seqs[si].name << " | " << seqs[si].frames.size() << " | "
+      md << "| " << seqs[si].name << " | " << (named_groups ? seq_group_names[si] + " | " : "")
+         << seqs[si].frames.size() << " | "
          << frame_sizes[si].width << "×" << frame_sizes[si].height << " | "
          << fixed(decode_ms[si] / double(seqs[si].frames.size()), 2) << " |\n";
     }
@@ -882,70 +1150,139 @@ int main(int argc, char** argv) {
     }
   };
 
-  // Overall table.
+  // Overall tables: one per group (dev, val, ..., then all sequences), or one without --group.
+  auto overallTable = [&](size_t gi) {
+    md << "| Tracker | mIoU | AUC | Prec@20 | CE (px) | FPS | ms/frame | CPU ms/frame | Lost "
+          "frames | False tracking | Missed |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (size_t ti = 0; ti < nt; ++ti) {
+      const Aggregate& a = agg[gi][ti];
+      const sht::Scores& s = a.scores;
+      md << "| " << specs[ti].name << " | " << fixed(s.mean_iou, 3) << " | " << fixed(s.auc, 3)
+         << " | " << fixed(s.precision20, 3) << " | " << fixed(s.mean_centre_error, 1) << " | "
+         << fixed(a.fps(), 1) << " | " << fixed(a.msPerFrame(), 2) << " | "
+         << fixed(a.cpuMsPerFrame(), 2) << " | " << a.lost << " / " << a.frames;
+      if (a.exceptions > 0) md << " (" << a.exceptions << " exceptions)";
+      if (a.init_failures > 0) md << " (init failed on " << a.init_failures << ")";
+      md << " | " << fixed(a.status.falseTrackingShare(), 3) << " ("
+         << a.status.false_tracking << " / " << a.status.tracking << ") | "
+         << fixed(a.status.missedShare(), 3) << " (" << a.status.missed << " / "
+         << a.status.overlapping << ") |\n";
+    }
+  };
+  auto plotLinks = [&](size_t gi) {
+    const std::string what = named_groups ? ", " + groups[gi].name : std::string();
+    md << "\n![Success plot" << what << "](benchmark/" << plotName(groups[gi], "success")
+       << ")\n\n![Precision plot" << what << "](benchmark/" << plotName(groups[gi], "precision")
+       << ")\n";
+  };
+  const std::string means_note =
+      "; FPS and ms/frame (wall clock) and CPU ms/frame (CPU time of the tracker's thread, "
+      "less sensitive to other load on the machine) are over all frames. False tracking and "
+      "missed: share (frames / frames it is a share of), pooled over the frames (Set-up, "
+      "Status).\n";
   md << "## Overall\n\n";
-  md << "| Tracker | mIoU | AUC | Prec@20 | CE (px) | FPS | ms/frame | CPU ms/frame | Lost frames "
-        "|\n|---|---|---|---|---|---|---|---|---|\n";
-  for (size_t ti = 0; ti < nt; ++ti) {
-    const sht::Scores& s = overall[ti];
-    md << "| " << specs[ti].name << " | " << fixed(s.mean_iou, 3) << " | " << fixed(s.auc, 3)
-       << " | " << fixed(s.precision20, 3) << " | " << fixed(s.mean_centre_error, 1) << " | "
-       << fixed(overall_fps[ti], 1) << " | "
-       << fixed(total_ms[ti] / double(std::max(1L, frames_run[ti])), 2) << " | "
-       << fixed(total_cpu_ms[ti] / double(std::max(1L, frames_run[ti])), 2) << " | "
-       << lost_frames[ti] << " / " << frames_run[ti];
-    if (exceptions[ti] > 0) md << " (" << exceptions[ti] << " exceptions)";
-    if (init_failures[ti] > 0) md << " (init failed on " << init_failures[ti] << ")";
-    md << " |\n";
+  if (named_groups) {
+    for (size_t gi = 0; gi < groups.size(); ++gi) {
+      md << "### " << (groups[gi].all ? std::string("All") : groups[gi].name) << " ("
+         << seqCount(groups[gi]) << ")\n\n";
+      overallTable(gi);
+      plotLinks(gi);
+      md << "\n";
+    }
+    md << "mIoU, AUC, Prec@20 and CE are means over the sequences of the group (All: over every "
+          "sequence)"
+       << means_note;
+  } else {
+    overallTable(all_g);
+    md << "\nmIoU, AUC, Prec@20 and CE are means over the " << seqCount(groups[all_g])
+       << means_note;
   }
-  md << "\nmIoU, AUC, Prec@20 and CE are means over the " << seq_count
-     << "; FPS and ms/frame (wall clock) and CPU ms/frame (CPU time of the tracker's thread, "
-        "less sensitive to other load on the machine) are over all frames.\n";
 
-  // Speed ratio SHT / CSRT.
-  size_t sht_i = nt, csrt_i = nt;
-  for (size_t ti = 0; ti < nt; ++ti) {
-    if (specs[ti].name == "SHT") sht_i = ti;
-    if (specs[ti].name == "CSRT") csrt_i = ti;
-  }
+  // Speed ratio SHT / CSRT, over every sequence.
   if (sht_i < nt && csrt_i < nt) {
-    const double cpu_ratio = total_cpu_ms[sht_i] > 0 && frames_run[csrt_i] > 0
-                                 ? (total_cpu_ms[csrt_i] / double(frames_run[csrt_i])) /
-                                       (total_cpu_ms[sht_i] / double(frames_run[sht_i]))
-                                 : NAN;
-    md << "\n**Speed ratio SHT / CSRT (same run, same frames): "
-       << fixed(overall_fps[sht_i] / overall_fps[csrt_i], 2) << "** in frames per second (SHT "
-       << fixed(overall_fps[sht_i], 1) << " FPS, CSRT " << fixed(overall_fps[csrt_i], 1)
-       << " FPS); " << fixed(cpu_ratio, 2) << " in CPU time per frame (SHT "
-       << fixed(total_cpu_ms[sht_i] / double(frames_run[sht_i]), 2) << " ms, CSRT "
-       << fixed(total_cpu_ms[csrt_i] / double(frames_run[csrt_i]), 2)
+    const Aggregate &a = overall[sht_i], &c = overall[csrt_i];
+    const double cpu_ratio =
+        a.total_cpu_ms > 0 && c.frames > 0 ? c.cpuMsPerFrame() / a.cpuMsPerFrame() : NAN;
+    md << "\n**Speed ratio SHT / CSRT (same run, same frames"
+       << (named_groups ? ", every sequence" : "") << "): " << fixed(a.fps() / c.fps(), 2)
+       << "** in frames per second (SHT " << fixed(a.fps(), 1) << " FPS, CSRT "
+       << fixed(c.fps(), 1) << " FPS); " << fixed(cpu_ratio, 2) << " in CPU time per frame (SHT "
+       << fixed(a.cpuMsPerFrame(), 2) << " ms, CSRT " << fixed(c.cpuMsPerFrame(), 2)
        << " ms). Above 1: SHT is faster.\n";
   }
-  md << "\n![Success plot](benchmark/success.png)\n\n![Precision plot](benchmark/precision.png)\n";
+  if (!named_groups) plotLinks(all_g);
   md << "\nLegend values: AUC of the success plot, precision at 20 px. Solid lines: SHT "
         "entries; dashed: OpenCV.\n";
+
+  // Seed groups: the spread of the random draws, and the mean against CSRT.
+  if (!seed_groups.empty()) {
+    md << "\n## Over seeds\n\n"
+          "Success AUC of SHT entries that differ only in the seed of the particle generator "
+          "(`--seed-group`), per group: the mean over the entries (each entry's AUC being its "
+          "mean over the group's sequences), the lowest and highest entry, and the mean's ratio "
+          "to CSRT's AUC on the same sequences. Also in `benchmark/seeds.csv`.\n";
+    for (const SeedGroup& sg : seed_groups) {
+      md << "\n### " << sg.base << " over seeds " << seedsOf(sg, ", ") << "\n\n";
+      md << "Entries: " << entryNames(sg, ", ") << ".";
+      const sht::Params& first = specs[sg.entries.front()].params;
+      for (size_t k = 1; k < sg.entries.size(); ++k) {
+        const std::string diff = nonSeedDiff(first, specs[sg.entries[k]].params);
+        if (!diff.empty()) {
+          md << " **Not seeds alone:** " << specs[sg.entries[k]].name << " differs from "
+             << specs[sg.entries.front()].name << " in " << diff << ".";
+        }
+      }
+      md << "\n\n| Group | Sequences | AUC mean | AUC min | AUC max | mIoU mean | CSRT AUC | "
+            "AUC mean / CSRT |\n|---|---|---|---|---|---|---|---|\n";
+      for (size_t gi = 0; gi < groups.size(); ++gi) {
+        const SeedRow r = seedRow(sg, gi);
+        md << "| " << (groups[gi].all ? std::string("All") : groups[gi].name) << " | "
+           << groups[gi].seqs.size() << " | **" << fixed(r.auc_mean, 3) << "** | "
+           << fixed(r.auc_min, 3) << " | " << fixed(r.auc_max, 3) << " | " << fixed(r.iou_mean, 3)
+           << " | " << (csrt_i < nt ? fixed(r.csrt_auc, 3) : std::string("(CSRT not run)"))
+           << " | " << (csrt_i < nt ? "**" + fixed(r.auc_mean / r.csrt_auc, 3) + "**" : "–")
+           << " |\n";
+      }
+    }
+  }
   writeSetup(md);
 
-  // Per-sequence tables: one per metric, rows = sequences, columns = trackers; best in bold.
+  // Per-sequence tables: one per metric, rows = sequences (each group's followed by its
+  // overall row), columns = trackers; best in bold.
   md << "\n## Per sequence\n";
-  const MetricColumn metrics[] = {{"Success AUC", true, 3},
-                                  {"Mean IoU", true, 3},
-                                  {"Precision at 20 px", true, 3},
-                                  {"Mean centre error (px)", false, 1},
-                                  {"Mean IoU at the true size (position alone)", true, 3},
-                                  {"Size ratio (tracked side / true side, geometric mean)",
-                                   false, 2, true},
-                                  {"Frames per second (wall clock)", true, 1},
-                                  {"CPU milliseconds per frame", false, 2}};
+  const MetricColumn metrics[] = {
+      {"Success AUC", true, 3},
+      {"Mean IoU", true, 3},
+      {"Precision at 20 px", true, 3},
+      {"Mean centre error (px)", false, 1},
+      {"Mean IoU at the true size (position alone)", true, 3},
+      {"Size ratio (tracked side / true side, geometric mean)", false, 2, true},
+      {"False tracking (share of the frames reported tracking with IoU < 0.1)", false, 3, false,
+       true},
+      {"Missed (share of the frames with IoU ≥ 0.5 reported not tracking)", false, 3, false,
+       true},
+      {"Frames per second (wall clock)", true, 1, false, true},
+      {"CPU milliseconds per frame", false, 2, false, true}};
   const int num_metrics = int(sizeof(metrics) / sizeof(metrics[0]));
+  // The rows: a sequence (index < ns) or a group's overall row (ns + group index).
+  std::vector<size_t> table_rows;
+  for (size_t gi = 0; gi < groups.size(); ++gi) {
+    if (!groups[gi].all) {
+      for (size_t si : groups[gi].seqs) table_rows.push_back(si);
+    } else if (!named_groups) {
+      for (size_t si = 0; si < ns; ++si) table_rows.push_back(si);
+    }
+    table_rows.push_back(ns + gi);
+  }
   for (int m = 0; m < num_metrics; ++m) {
     md << "\n### " << metrics[m].title << "\n\n| Sequence |";
     for (const TrackerSpec& s : specs) md << " " << s.name << " |";
     md << "\n|---|";
     for (size_t ti = 0; ti < nt; ++ti) md << "---|";
     md << "\n";
-    auto value = [&](size_t si, size_t ti) {  // si == ns: the overall row
-      const sht::Scores& s = si < ns ? results[si][ti].scores : overall[ti];
+    auto value = [&](size_t row, size_t ti) {
+      const Aggregate& a = row < ns ? per_run[row][ti] : agg[row - ns][ti];
+      const sht::Scores& s = a.scores;
       switch (m) {
         case 0:
           return s.auc;
@@ -960,20 +1297,20 @@ int main(int argc, char** argv) {
         case 5:
           return s.size_ratio;
         case 6:
-          return si < ns ? fpsOf(si, ti) : overall_fps[ti];
-        default: {
-          const double cpu = si < ns ? results[si][ti].total_cpu_ms : total_cpu_ms[ti];
-          const double frames =
-              si < ns ? double(results[si][ti].boxes.size()) : double(frames_run[ti]);
-          return frames > 0 ? cpu / frames : NAN;
-        }
+          return a.status.falseTrackingShare();
+        case 7:
+          return a.status.missedShare();
+        case 8:
+          return a.fps();
+        default:
+          return a.frames > 0 ? a.cpuMsPerFrame() : NAN;
       }
     };
-    for (size_t si = 0; si <= ns; ++si) {
+    for (size_t row : table_rows) {
       double best = metrics[m].higher_is_better ? -1e300 : 1e300;
       double best_distance = 1e300;  // best_is_one: |log v| of the best so far
       for (size_t ti = 0; ti < nt; ++ti) {
-        const double v = value(si, ti);
+        const double v = value(row, ti);
         if (!std::isfinite(v)) continue;
         if (metrics[m].best_is_one) {
           if (v > 0.0 && std::fabs(std::log(v)) < best_distance) {
@@ -984,12 +1321,18 @@ int main(int argc, char** argv) {
           best = metrics[m].higher_is_better ? std::max(best, v) : std::min(best, v);
         }
       }
-      md << "| "
-         << (si < ns ? seqs[si].name
-                     : (m >= 6 ? std::string("**All frames**") : std::string("**Mean**")))
-         << " |";
+      std::string label;
+      if (row < ns) {
+        label = seqs[row].name;
+      } else {
+        const Group& g = groups[row - ns];
+        label = std::string("**") + (metrics[m].over_frames ? "All frames" : "Mean") +
+                (named_groups ? " " + (g.all ? std::string("all") : g.name) : std::string()) +
+                "**";
+      }
+      md << "| " << label << " |";
       for (size_t ti = 0; ti < nt; ++ti) {
-        const std::string text = fixed(value(si, ti), metrics[m].decimals);
+        const std::string text = fixed(value(row, ti), metrics[m].decimals);
         const bool is_best = text == fixed(best, metrics[m].decimals);
         md << " " << (is_best ? "**" + text + "**" : text) << " |";
       }
@@ -1063,9 +1406,8 @@ int main(int argc, char** argv) {
   {
     std::ostringstream rows;
     for (size_t ti : sht_entries) {
-      std::map<std::string, double> all;
-      int all_frames = 0;
-      overallStages(ti, &all, &all_frames);
+      const std::map<std::string, double>& all = overall[ti].stage_sum;
+      const int all_frames = overall[ti].stage_frames;
       auto saliency = all.find("saliency");
       if (all_frames == 0 || saliency == all.end() || saliency->second <= 0.0) continue;
       rows << "| " << specs[ti].name << " |";
@@ -1095,12 +1437,21 @@ int main(int argc, char** argv) {
   }
 
   md << "\n## Files\n\n"
-        "- `benchmark/success.png`, `benchmark/precision.png`: the plots above.\n"
+        "- `benchmark/success.png`, `benchmark/precision.png`: the plots above"
+     << (named_groups ? " (every sequence); `benchmark/success_NAME.png`, "
+                        "`benchmark/precision_NAME.png`: group NAME's"
+                      : "")
+     << ".\n"
         "- `benchmark/results.csv`: every number of the tables, one row per sequence and "
-        "tracker (`ALL` rows: overall).\n"
-        "- `raw/<sequence>/<tracker>.csv` (in the output folder of the run): per frame the box "
-        "(OTB 1-based x, y, w, h), IoU, centre error, wall-clock and CPU milliseconds and the "
-        "loss flag.\n";
+        "tracker, with its group (`ALL` rows: overall, one per group and tracker"
+     << (named_groups ? ", group `all` over every sequence" : "") << ").\n";
+  if (!seed_groups.empty()) {
+    md << "- `benchmark/seeds.csv`: the seed groups' AUC mean, min and max and ratio to CSRT, "
+          "per group.\n";
+  }
+  md << "- `raw/<sequence>/<tracker>.csv` (in the output folder of the run): per frame the box "
+        "(OTB 1-based x, y, w, h), IoU, centre error, wall-clock and CPU milliseconds, the "
+        "loss flag and the reported status (`tracking`).\n";
 
   const fs::path report = out_dir / "BENCHMARK.md";
   {

@@ -1,11 +1,14 @@
 // Runs the sht_bench binary on the first 10 frames of the bundled Bird2 with every built-in
-// tracker and one --params entry, and checks every output file and its contents; then a
-// two-target folder with :TARGET, and refusals of bad input. Last, sht_track's per-frame log.
+// tracker and one --params entry, and checks every output file and its contents; then two
+// sequence groups with a seed group and the status columns, a two-target folder with :TARGET,
+// and refusals of bad input. Last, sht_track's per-frame log.
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -103,10 +106,10 @@ TEST_F(BenchRun, RawResultsHoldEveryFrameScoredByTheSharedCode) {
   for (const std::string& e : kEntries) {
     const std::vector<std::string> lines = readLines(out_ / "raw" / "Bird2" / (e + ".csv"));
     ASSERT_EQ(lines.size(), 11u) << e;
-    EXPECT_EQ(lines[0], "frame,x,y,w,h,iou,centre_error,ms,cpu_ms,lost");
+    EXPECT_EQ(lines[0], "frame,x,y,w,h,iou,centre_error,ms,cpu_ms,lost,tracking");
     for (size_t i = 1; i < lines.size(); ++i) {
       const std::vector<std::string> f = split(lines[i], ',');
-      ASSERT_EQ(f.size(), 10u) << e << ": " << lines[i];
+      ASSERT_EQ(f.size(), 11u) << e << ": " << lines[i];
       EXPECT_EQ(std::stoi(f[0]), int(i)) << e;
       const cv::Rect2d box(std::stod(f[1]), std::stod(f[2]), std::stod(f[3]), std::stod(f[4]));
       if (i == 1) {
@@ -119,6 +122,9 @@ TEST_F(BenchRun, RawResultsHoldEveryFrameScoredByTheSharedCode) {
       EXPECT_GE(std::stod(f[7]), 0.0) << e;
       EXPECT_GE(std::stod(f[8]), 0.0) << e;
       EXPECT_TRUE(f[9] == "0" || f[9] == "1") << e;
+      EXPECT_TRUE(f[10] == "0" || f[10] == "1") << e;
+      // Reporting tracking and reporting loss exclude each other.
+      EXPECT_FALSE(f[9] == "1" && f[10] == "1") << e << ": " << lines[i];
     }
   }
 }
@@ -127,8 +133,9 @@ TEST_F(BenchRun, ResultsTableAndReportCoverEveryTracker) {
   ASSERT_EQ(status_, 0) << stderr_;
   const std::vector<std::string> rows = readLines(out_ / "benchmark" / "results.csv");
   ASSERT_EQ(rows.size(), 1 + 2 * kEntries.size());  // header, Bird2 rows, ALL rows
-  EXPECT_EQ(rows[0].rfind("sequence,tracker,frames,mean_iou,auc,precision20,centre_error,"
-                          "iou_true_size,size_ratio,",
+  EXPECT_EQ(rows[0].rfind("group,sequence,tracker,frames,mean_iou,auc,precision20,centre_error,"
+                          "iou_true_size,size_ratio,fps,ms_per_frame,cpu_ms_per_frame,lost_frames,"
+                          "false_tracking,missed,",
                           0),
             0u);
   for (size_t i = 0; i < rows.size() - 1; ++i) {
@@ -137,23 +144,32 @@ TEST_F(BenchRun, ResultsTableAndReportCoverEveryTracker) {
     std::vector<std::string> f;
     std::stringstream ss(rows[1 + i]);
     for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
-    ASSERT_GE(f.size(), 9u) << rows[1 + i];
-    EXPECT_GT(std::stod(f[8]), 0.0) << rows[1 + i];
-    EXPECT_GE(std::stod(f[7]), 0.0) << rows[1 + i];
-    EXPECT_LE(std::stod(f[7]), 1.0) << rows[1 + i];
+    ASSERT_GE(f.size(), 10u) << rows[1 + i];
+    EXPECT_GT(std::stod(f[9]), 0.0) << rows[1 + i];
+    EXPECT_GE(std::stod(f[8]), 0.0) << rows[1 + i];
+    EXPECT_LE(std::stod(f[8]), 1.0) << rows[1 + i];
   }
+  // Without --group every sequence is in group "all", and the ALL rows are that group's.
   for (size_t i = 0; i < kEntries.size(); ++i) {
-    EXPECT_EQ(rows[1 + i].rfind("Bird2," + kEntries[i] + ",10,", 0), 0u) << rows[1 + i];
-    EXPECT_EQ(rows[1 + kEntries.size() + i].rfind("ALL," + kEntries[i] + ",10,", 0), 0u);
+    EXPECT_EQ(rows[1 + i].rfind("all,Bird2," + kEntries[i] + ",10,", 0), 0u) << rows[1 + i];
+    EXPECT_EQ(rows[1 + kEntries.size() + i].rfind("all,ALL," + kEntries[i] + ",10,", 0), 0u);
   }
   const std::string report = readText(out_ / "BENCHMARK.md");
   for (const char* needle :
        {"| SHT-NSGS |", "| MedianFlow |", "| KCF-noloss |", "Speed ratio SHT / CSRT",
         "## SHT per-stage times", "](benchmark/success.png)", "](benchmark/precision.png)",
         "gtest run", "cv::setNumThreads(0)", "### Size ratio (tracked side / true side",
-        "### Mean IoU at the true size", "use_global_search=false", "| Bird2 | 10 | 720×400"}) {
+        "### Mean IoU at the true size", "use_global_search=false", "| Bird2 | 10 | 720×400",
+        "| Lost frames | False tracking | Missed |", "**False tracking** = of the frames reported",
+        "### False tracking (share of the frames", "### Missed (share of the frames"}) {
     EXPECT_NE(report.find(needle), std::string::npos) << needle;
   }
+  // One group: one overall table right under the heading, no per-group plots or headings.
+  EXPECT_NE(report.find("## Overall\n\n| Tracker |"), std::string::npos);
+  for (const char* absent : {"success_", "### All (", "**Mean all**", "## Over seeds"}) {
+    EXPECT_EQ(report.find(absent), std::string::npos) << absent;
+  }
+  EXPECT_FALSE(fs::exists(out_ / "benchmark" / "seeds.csv"));
 }
 
 TEST_F(BenchRun, GlobalSearchStepsAddUpToTheSaliencyStage) {
@@ -182,6 +198,263 @@ TEST_F(BenchRun, GlobalSearchStepsAddUpToTheSaliencyStage) {
   // it (plus the rounding of five 2-decimal cells) and misses only the bookkeeping between.
   EXPECT_LE(steps, saliency + 0.03) << section;
   EXPECT_GE(steps, 0.8 * saliency - 0.03) << section;
+}
+
+namespace {
+
+const fs::path kJogging = fs::path(SHT_TEST_DATA) / "sequences" / "Jogging_occlusion";
+const std::vector<std::string> kGroupEntries = {"SHT", "SHT-seed2", "CSRT", "KCF", "MOSSE"};
+
+// A CSV file as rows of named cells.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  // The row with these values in the first three columns (group, sequence, tracker); empty if
+  // none.
+  std::map<std::string, std::string> find(const std::string& a, const std::string& b,
+                                          const std::string& c) const {
+    for (const auto& r : rows) {
+      if (r.at(header[0]) == a && r.at(header[1]) == b && r.at(header[2]) == c) return r;
+    }
+    return {};
+  }
+};
+
+Table readTable(const fs::path& p) {
+  Table t;
+  const std::vector<std::string> lines = readLines(p);
+  if (lines.empty()) return t;
+  t.header = split(lines[0], ',');
+  for (size_t i = 1; i < lines.size(); ++i) {
+    std::vector<std::string> f = split(lines[i], ',');
+    f.resize(t.header.size());  // trailing empty stage cells
+    std::map<std::string, std::string> row;
+    for (size_t c = 0; c < t.header.size(); ++c) row[t.header[c]] = f[c];
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+// Status counts recomputed from a raw per-frame CSV, by the report's definitions.
+struct StatusCount {
+  int tracking = 0, false_tracking = 0, overlapping = 0, missed = 0;
+  void add(const StatusCount& o) {
+    tracking += o.tracking;
+    false_tracking += o.false_tracking;
+    overlapping += o.overlapping;
+    missed += o.missed;
+  }
+};
+
+StatusCount countStatus(const fs::path& raw) {
+  StatusCount c;
+  const std::vector<std::string> lines = readLines(raw);
+  for (size_t i = 2; i < lines.size(); ++i) {  // lines[1] is frame 1, the init frame
+    const std::vector<std::string> f = split(lines[i], ',');
+    const double iou = std::stod(f[5]);
+    const bool tracking = f[10] == "1";
+    if (tracking) {
+      ++c.tracking;
+      if (iou < 0.1) ++c.false_tracking;
+    }
+    if (iou >= 0.5) {
+      ++c.overlapping;
+      if (!tracking) ++c.missed;
+    }
+  }
+  return c;
+}
+
+// A share as results.csv writes it: 4 decimals, "n/a" when nothing qualifies.
+void expectShare(const std::string& cell, int num, int den, const std::string& what) {
+  if (den == 0) {
+    EXPECT_EQ(cell, "n/a") << what;
+  } else {
+    ASSERT_NE(cell, "n/a") << what;
+    EXPECT_NEAR(std::stod(cell), double(num) / den, 0.6e-4) << what;
+  }
+}
+
+// Two groups: dev = Bird2 and Bird2-late (Bird2's frames 21-50 as a sequence of their own),
+// val = Jogging_occlusion (the runner hidden behind the pole on frames 21-25); 30 frames each;
+// SHT with seeds 1 and 2 as a seed group beside CSRT, KCF and MOSSE.
+class BenchGroups : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    fs::remove_all(tempRoot());
+    const fs::path late = tempRoot() / "seqs" / "Bird2-late";
+    fs::create_directories(late / "img");
+    std::vector<cv::Rect2d> truth;
+    std::string error;
+    sht::readGroundTruth((kBird2 / "groundtruth_rect.txt").string(), &truth, &error);
+    std::ofstream gt(late / "groundtruth_rect.txt");
+    for (int k = 21; k <= 50 && k <= int(truth.size()); ++k) {
+      char name[16], renamed[16];
+      std::snprintf(name, sizeof(name), "%04d.jpg", k);
+      std::snprintf(renamed, sizeof(renamed), "%04d.jpg", k - 20);
+      fs::copy_file(kBird2 / "img" / name, late / "img" / renamed);
+      const cv::Rect2d& b = truth[size_t(k - 1)];
+      gt << b.x << "," << b.y << "," << b.width << "," << b.height << "\n";
+    }
+    gt.close();
+    out_ = tempRoot() / "groups";
+    status_ = runBench("--quiet --max-frames 30 --trackers SHT,CSRT,KCF,MOSSE --params "
+                       "'SHT-seed2=" + std::string(SHT_CONFIG_DIR) + "/seeds/sht_seed2.yaml' "
+                       "--seed-group SHT=SHT,SHT-seed2 --output '" + out_.string() +
+                           "' --group dev '" + kBird2.string() + "' '" + late.string() +
+                           "' --group val '" + kJogging.string() + "'",
+                       &stderr_);
+  }
+  static void TearDownTestSuite() { fs::remove_all(tempRoot()); }
+  static fs::path out_;
+  static int status_;
+  static std::string stderr_;
+  const std::vector<std::string> dev_ = {"Bird2", "Bird2-late"};
+  const std::vector<std::string> val_ = {"Jogging_occlusion"};
+};
+fs::path BenchGroups::out_;
+int BenchGroups::status_ = -1;
+std::string BenchGroups::stderr_;
+
+}  // namespace
+
+TEST_F(BenchGroups, EveryGroupHasItsRowsAndAllIsTheMeanOverEverySequence) {
+  ASSERT_EQ(status_, 0) << stderr_;
+  const Table t = readTable(out_ / "benchmark" / "results.csv");
+  ASSERT_GE(t.header.size(), 3u);
+  EXPECT_EQ(t.header[0], "group");
+  EXPECT_EQ(t.header[1], "sequence");
+  // 3 sequences and 3 ALL rows (dev, val, all) for each of the 5 entries.
+  ASSERT_EQ(t.rows.size(), 6 * kGroupEntries.size());
+  const std::vector<std::string> all_seqs = {"Bird2", "Bird2-late", "Jogging_occlusion"};
+  for (const std::string& e : kGroupEntries) {
+    for (const std::string& seq : dev_) ASSERT_FALSE(t.find("dev", seq, e).empty()) << seq << e;
+    ASSERT_FALSE(t.find("val", "Jogging_occlusion", e).empty()) << e;
+    // Means over the sequences (dev's two, val's one, and all three: not the mean of the two
+    // group means, which would weigh Jogging_occlusion 1/2 instead of 1/3).
+    const struct {
+      const char* group;
+      std::vector<std::string> seqs;
+    } groups[] = {{"dev", dev_}, {"val", val_}, {"all", all_seqs}};
+    for (const auto& g : groups) {
+      const auto all = t.find(g.group, "ALL", e);
+      ASSERT_FALSE(all.empty()) << g.group << " " << e;
+      for (const char* col : {"mean_iou", "auc", "precision20", "centre_error", "iou_true_size"}) {
+        double mean = 0.0;
+        for (const std::string& seq : g.seqs) {
+          const char* group = seq == "Jogging_occlusion" ? "val" : "dev";
+          mean += std::stod(t.find(group, seq, e).at(col)) / double(g.seqs.size());
+        }
+        // Cells have 4 decimals (centre error 2).
+        const double tol = std::string(col) == "centre_error" ? 0.01 : 2e-4;
+        EXPECT_NEAR(std::stod(all.at(col)), mean, tol) << g.group << " " << e << " " << col;
+      }
+      EXPECT_EQ(std::stoi(all.at("frames")), 30 * int(g.seqs.size())) << g.group << " " << e;
+    }
+  }
+  // The all group's mean differs from the mean of the group means here, for at least one entry.
+  bool differs = false;
+  for (const std::string& e : kGroupEntries) {
+    const double dev = std::stod(t.find("dev", "ALL", e).at("auc"));
+    const double val = std::stod(t.find("val", "ALL", e).at("auc"));
+    differs = differs || std::fabs(std::stod(t.find("all", "ALL", e).at("auc")) -
+                                   (dev + val) / 2.0) > 1e-3;
+  }
+  EXPECT_TRUE(differs);
+
+  const std::string report = readText(out_ / "BENCHMARK.md");
+  for (const char* needle :
+       {"### dev (2 sequences)", "### val (1 sequence)", "### All (3 sequences)",
+        "](benchmark/success_dev.png)", "](benchmark/precision_val.png)",
+        "](benchmark/success.png)", "| Groups | dev: Bird2, Bird2-late; val: Jogging_occlusion.",
+        "| Bird2-late | dev | 30 |", "| **Mean dev** |", "| **Mean val** |", "| **Mean all** |",
+        "| **All frames dev** |"}) {
+    EXPECT_NE(report.find(needle), std::string::npos) << needle;
+  }
+  for (const char* f : {"success.png", "precision.png", "success_dev.png", "precision_dev.png",
+                        "success_val.png", "precision_val.png"}) {
+    EXPECT_TRUE(fs::exists(out_ / "benchmark" / f)) << f;
+  }
+}
+
+TEST_F(BenchGroups, StatusSharesFollowTheRawPerFrameStatus) {
+  ASSERT_EQ(status_, 0) << stderr_;
+  const Table t = readTable(out_ / "benchmark" / "results.csv");
+  int sht_low_confidence = 0;  // SHT frames neither tracking nor lost
+  for (const std::string& e : kGroupEntries) {
+    std::map<std::string, StatusCount> pooled;
+    for (const std::string seq : {"Bird2", "Bird2-late", "Jogging_occlusion"}) {
+      const std::string group = seq == "Jogging_occlusion" ? "val" : "dev";
+      const fs::path raw = out_ / "raw" / seq / (e + ".csv");
+      const StatusCount c = countStatus(raw);
+      const auto row = t.find(group, seq, e);
+      ASSERT_FALSE(row.empty()) << seq << " " << e;
+      expectShare(row.at("false_tracking"), c.false_tracking, c.tracking, seq + " " + e);
+      expectShare(row.at("missed"), c.missed, c.overlapping, seq + " " + e);
+      pooled[group].add(c);
+      pooled["all"].add(c);
+      const std::vector<std::string> lines = readLines(raw);
+      ASSERT_EQ(lines.size(), 31u);
+      for (size_t i = 2; i < lines.size(); ++i) {
+        const std::vector<std::string> f = split(lines[i], ',');
+        // OpenCV: tracking is update()'s return value, the opposite of the loss flag.
+        if (e == "CSRT" || e == "KCF" || e == "MOSSE") {
+          EXPECT_NE(f[9], f[10]) << e << lines[i];
+        }
+        if (e == "SHT" && f[9] == "0" && f[10] == "0") ++sht_low_confidence;
+      }
+    }
+    // Overall: pooled over the frames of the group's sequences.
+    for (const auto& kv : pooled) {
+      const auto row = t.find(kv.first, "ALL", e);
+      ASSERT_FALSE(row.empty()) << kv.first << " " << e;
+      expectShare(row.at("false_tracking"), kv.second.false_tracking, kv.second.tracking,
+                  kv.first + " ALL " + e);
+      expectShare(row.at("missed"), kv.second.missed, kv.second.overlapping,
+                  kv.first + " ALL " + e);
+    }
+  }
+  // The runner hidden behind the pole: SHT reports low confidence, which is not "tracking"
+  // (and not loss).
+  EXPECT_GT(sht_low_confidence, 0);
+}
+
+TEST_F(BenchGroups, SeedGroupAveragesTheEntriesPerGroupAgainstCsrt) {
+  ASSERT_EQ(status_, 0) << stderr_;
+  const Table t = readTable(out_ / "benchmark" / "results.csv");
+  const Table seeds = readTable(out_ / "benchmark" / "seeds.csv");
+  ASSERT_EQ(seeds.rows.size(), 3u);  // dev, val, all
+  const std::string report = readText(out_ / "BENCHMARK.md");
+  const size_t section = report.find("## Over seeds");
+  ASSERT_NE(section, std::string::npos);
+  EXPECT_NE(report.find("### SHT over seeds 1, 2"), std::string::npos);
+  EXPECT_EQ(report.find("**Not seeds alone:**"), std::string::npos);
+  for (const std::string g : {"dev", "val", "all"}) {
+    const double a = std::stod(t.find(g, "ALL", "SHT").at("auc"));
+    const double b = std::stod(t.find(g, "ALL", "SHT-seed2").at("auc"));
+    const double csrt = std::stod(t.find(g, "ALL", "CSRT").at("auc"));
+    std::map<std::string, std::string> row;
+    for (const auto& r : seeds.rows) {
+      if (r.at("group") == g) row = r;
+    }
+    ASSERT_FALSE(row.empty()) << g;
+    EXPECT_EQ(row.at("seed_group"), "SHT");
+    EXPECT_EQ(row.at("entries"), "SHT;SHT-seed2");
+    EXPECT_NEAR(std::stod(row.at("auc_mean")), (a + b) / 2.0, 2e-4) << g;
+    EXPECT_NEAR(std::stod(row.at("auc_min")), std::min(a, b), 1e-4) << g;
+    EXPECT_NEAR(std::stod(row.at("auc_max")), std::max(a, b), 1e-4) << g;
+    EXPECT_NEAR(std::stod(row.at("csrt_auc")), csrt, 1e-4) << g;
+    EXPECT_NEAR(std::stod(row.at("auc_mean_to_csrt")), (a + b) / 2.0 / csrt, 2e-3) << g;
+    // The report's row: | group | sequences | **mean** | min | max | mIoU mean | CSRT | ratio |
+    const size_t at = report.find("\n| " + std::string(g == "all" ? "All" : g) + " | ", section);
+    ASSERT_NE(at, std::string::npos) << g;
+    const std::vector<std::string> cells =
+        split(report.substr(at + 1, report.find('\n', at + 1) - at - 1), '|');
+    ASSERT_GE(cells.size(), 9u) << g;
+    char mean[32];
+    std::snprintf(mean, sizeof(mean), " **%.3f** ", std::stod(row.at("auc_mean")));
+    EXPECT_EQ(cells[3], mean) << g;
+  }
 }
 
 TEST(BenchTargets, ColonPicksOneTargetOfAMultiTargetFolder) {
@@ -268,6 +541,15 @@ TEST(BenchRefusals, BadInputIsRefusedWithAMessage) {
       {out + "--repeat 11" + bird, "--repeat 11: expected a whole number in [1, 10]", 2},
       {out + "--trackers none" + bird, "no trackers to run", 2},
       {"'" + kBird2.string() + "'", "give --output DIR", 2},
+      {out + "--group all" + bird, "--group name 'all' is reserved", 2},
+      {out + "--group dev --group val" + bird, "--group 'dev' has no sequences", 2},
+      {out + "--group dev" + bird + " --group val", "--group 'val' has no sequences", 2},
+      {out + bird + " --group dev" + bird, "comes before the first --group", 2},
+      {out + "--group dev" + bird + " --group dev" + bird, "--group 'dev' given twice", 2},
+      {out + "--seed-group SHT=SHT" + bird, "--seed-group SHT: needs at least two entries", 2},
+      {out + "--seed-group SHT=SHT,CSRT" + bird, "'CSRT' is not an SHT entry", 2},
+      {out + "--seed-group SHT=SHT,Nope" + bird, "no tracker entry 'Nope'", 2},
+      {out + "--seed-group SHT" + bird, "is not BASE=NAME,NAME", 2},
   };
   for (const Case& c : cases) {
     std::string err;
