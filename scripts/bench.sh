@@ -1,20 +1,25 @@
 #!/usr/bin/env bash
-# Builds the package (scripts/setup.sh), runs sht_bench on the seven shared OTB sequences (Bird2,
-# Boy, Dog, DragonBaby, Girl, Jogging-1, MountainBike) with SHT, its NSGS/NSM/NLRS ablations,
-# SHT without the scale filter (SHT-noscale), L2-RLS alone, L2-RLS + global
-# search, seeds 2 and 3 of SHT, L2-RLS and L2-RLS + global search (config/seeds) and OpenCV's
-# trackers, writes everything to ${OUT:-out/bench} and copies the report, the plots and
-# results.csv into docs/ (docs/BENCHMARK.md, docs/benchmark/). Every tracker runs ${REPEAT:-3}
-# times on every sequence (sht_bench --repeat: times from the fastest run, boxes checked
-# identical), about 5.5 min per repeat. Extra arguments go to sht_bench,
-# e.g. --params NAME=FILE.yaml or --jobs 2 (sht_bench runs in the repository
-# root, so relative paths there are relative to it). DATA overrides the sequence folder, OUT the
+# Builds the package (scripts/setup.sh), runs sht_bench once on two groups of sequences: dev, the
+# seven shared OTB sequences (Bird2, Boy, Dog, DragonBaby, Girl, Jogging-1, MountainBike), and
+# val, every folder of the shared validation set (Biker, Bird1, DTB-MountainBike6,
+# DTB-Surfing06, Singer2, Subway, Suv, Toy, UAV-building5). Entries: SHT, its seeds 2-5
+# (config/seeds; summarised as "SHT over seeds 1-5" per group with the ratio to CSRT's AUC),
+# SHT-paper (config/paper.yaml: the paper's stages and updates alone), SHT-noscale, L2-RLS alone
+# and OpenCV's CSRT, KCF and MOSSE. ALL_ENTRIES=1 adds the NSGS/NSM/NLRS ablations, L2-RLS +
+# global search, the seeds 2 and 3 of L2-RLS and of L2-RLS + global search, and OpenCV's
+# KCF-noloss, MIL and MedianFlow. Writes everything to ${OUT:-out/bench} and copies the report,
+# the plots and the CSV files into docs/ (docs/BENCHMARK.md, docs/benchmark/). Every tracker runs
+# ${REPEAT:-1} times on every sequence (sht_bench --repeat: times from the fastest run, boxes
+# checked identical; REPEAT=3 for the timing figures). Extra arguments go to sht_bench, e.g.
+# --params NAME=FILE.yaml or --jobs 2 (sht_bench runs in the repository root, so relative paths
+# there are relative to it). DATA overrides the dev folder, VAL_DATA the val folder, OUT the
 # output folder, BUILD_DIR the build folder.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="$(realpath -m "${BUILD_DIR:-$here/build}")"
 out_dir="$(realpath -m "${OUT:-$here/out/bench}")"
 data="$(realpath -m "${DATA:-$here/../shared/datasets/otb}")"
+val_data="$(realpath -m "${VAL_DATA:-$here/../shared/datasets/val}")"
 
 BUILD_DIR="$build_dir" "$here/scripts/setup.sh"
 
@@ -24,12 +29,46 @@ for candidate in "$build_dir/devel/lib/sht_tracker/sht_bench" "$build_dir/bin/sh
 done
 [ -n "$bench" ] || { echo "bench: sht_bench not found under $build_dir"; exit 1; }
 
-sequences=()
+dev=()
 for name in Bird2 Boy Dog DragonBaby Girl Jogging:1 MountainBike; do
   dir="${name%%:*}"
   [ -d "$data/$dir" ] || { echo "bench: sequence folder $data/$dir not found (set DATA=...)"; exit 1; }
-  sequences+=("$data/$name")
+  dev+=("$data/$name")
 done
+# Every sequence folder of the val set (one with img/), in name order.
+val=()
+[ -d "$val_data" ] || { echo "bench: val folder $val_data not found (set VAL_DATA=...)"; exit 1; }
+for dir in "$val_data"/*/; do
+  [ -d "$dir/img" ] && val+=("${dir%/}")
+done
+[ "${#val[@]}" -gt 0 ] || { echo "bench: no sequence folders in $val_data"; exit 1; }
+
+entries=(
+  --params "SHT-seed2=config/seeds/sht_seed2.yaml"
+  --params "SHT-seed3=config/seeds/sht_seed3.yaml"
+  --params "SHT-seed4=config/seeds/sht_seed4.yaml"
+  --params "SHT-seed5=config/seeds/sht_seed5.yaml"
+  --params "SHT-paper=config/paper.yaml"
+  --params "SHT-noscale=config/ablation_noscale.yaml"
+  --params "L2-RLS=config/l2rls_only.yaml"
+  --seed-group "SHT=SHT,SHT-seed2,SHT-seed3,SHT-seed4,SHT-seed5"
+)
+trackers="SHT,CSRT,KCF,MOSSE"
+if [ "${ALL_ENTRIES:-0}" = 1 ]; then
+  entries+=(
+    --params "SHT-NSGS=config/ablation_nsgs.yaml"
+    --params "SHT-NSM=config/ablation_nsm.yaml"
+    --params "SHT-NLRS=config/ablation_nlrs.yaml"
+    --params "SHT-global-only=config/global_search_only.yaml"
+    --params "L2-RLS-seed2=config/seeds/l2rls_seed2.yaml"
+    --params "L2-RLS-seed3=config/seeds/l2rls_seed3.yaml"
+    --params "SHT-global-only-seed2=config/seeds/global_only_seed2.yaml"
+    --params "SHT-global-only-seed3=config/seeds/global_only_seed3.yaml"
+    --seed-group "L2-RLS=L2-RLS,L2-RLS-seed2,L2-RLS-seed3"
+    --seed-group "SHT-global-only=SHT-global-only,SHT-global-only-seed2,SHT-global-only-seed3"
+  )
+  trackers="SHT,CSRT,KCF,KCF-noloss,MIL,MOSSE,MedianFlow"
+fi
 
 # COMMIT names the source of a tree without .git (e.g. one exported with git archive).
 note="run by scripts/bench.sh"
@@ -45,24 +84,12 @@ fi
 rm -rf "$out_dir"
 start=$(date +%s)
 cd "$here"  # the report names the parameter files relative to the repository
-"$bench" --output "$out_dir" \
-  --params "SHT-NSGS=config/ablation_nsgs.yaml" \
-  --params "SHT-NSM=config/ablation_nsm.yaml" \
-  --params "SHT-NLRS=config/ablation_nlrs.yaml" \
-  --params "SHT-noscale=config/ablation_noscale.yaml" \
-  --params "L2-RLS=config/l2rls_only.yaml" \
-  --params "SHT-global-only=config/global_search_only.yaml" \
-  --params "SHT-seed2=config/seeds/sht_seed2.yaml" \
-  --params "SHT-seed3=config/seeds/sht_seed3.yaml" \
-  --params "L2-RLS-seed2=config/seeds/l2rls_seed2.yaml" \
-  --params "L2-RLS-seed3=config/seeds/l2rls_seed3.yaml" \
-  --params "SHT-global-only-seed2=config/seeds/global_only_seed2.yaml" \
-  --params "SHT-global-only-seed3=config/seeds/global_only_seed3.yaml" \
-  --repeat "${REPEAT:-3}" --note "$note" "$@" "${sequences[@]}"
+"$bench" --output "$out_dir" --trackers "$trackers" "${entries[@]}" \
+  --repeat "${REPEAT:-1}" --note "$note" "$@" \
+  --group dev "${dev[@]}" --group val "${val[@]}"
 echo "bench: sht_bench took $(( $(date +%s) - start )) s"
 
 mkdir -p "$here/docs/benchmark"
 cp "$out_dir/BENCHMARK.md" "$here/docs/BENCHMARK.md"
-cp "$out_dir/benchmark/success.png" "$out_dir/benchmark/precision.png" \
-   "$out_dir/benchmark/results.csv" "$here/docs/benchmark/"
+cp "$out_dir"/benchmark/*.png "$out_dir"/benchmark/*.csv "$here/docs/benchmark/"
 echo "bench: report in $here/docs/BENCHMARK.md (raw per-frame results in $out_dir/raw)"

@@ -1,7 +1,8 @@
 // Runs the sht_bench binary on the first 10 frames of the bundled Bird2 with every built-in
 // tracker and one --params entry, and checks every output file and its contents; then two
 // sequence groups with a seed group and the status columns, a two-target folder with :TARGET,
-// and refusals of bad input. Last, sht_track's per-frame log.
+// and refusals of bad input; the parameter files scripts/bench.sh names. Last, sht_track's
+// per-frame log.
 #include <unistd.h>
 
 #include <cmath>
@@ -9,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -16,6 +19,8 @@
 #include <gtest/gtest.h>
 
 #include "sht_tracker/metrics.hpp"
+#include "sht_tracker/params.hpp"
+#include "sht_tracker/params_io.hpp"
 #include "sht_tracker/sequence.hpp"
 
 namespace fs = std::filesystem;
@@ -557,6 +562,62 @@ TEST(BenchRefusals, BadInputIsRefusedWithAMessage) {
     EXPECT_NE(err.find(c.message), std::string::npos) << c.args << "\n" << err;
   }
   fs::remove_all(tempRoot());
+}
+
+// The parameter files scripts/bench.sh runs: every one loads and is valid; its SHT seed entries
+// restate the defaults with seeds 2-5; config/paper.yaml switches every addition off.
+TEST(BenchConfigs, EveryParameterFileOfTheScriptLoads) {
+  const fs::path root = fs::path(SHT_CONFIG_DIR).parent_path();
+  const std::string script = readText(root / "scripts" / "bench.sh");
+  const std::regex file_re("config/[A-Za-z0-9_./-]+\\.yaml");
+  std::set<std::string> files;
+  for (auto it = std::sregex_iterator(script.begin(), script.end(), file_re);
+       it != std::sregex_iterator(); ++it) {
+    files.insert(it->str());
+  }
+  for (const char* f : {"config/paper.yaml", "config/seeds/sht_seed4.yaml",
+                        "config/seeds/sht_seed5.yaml", "config/ablation_noscale.yaml"}) {
+    EXPECT_EQ(files.count(f), 1u) << f;
+  }
+  for (const std::string& f : files) {
+    sht::Params p;
+    std::string error;
+    ASSERT_TRUE(sht::loadParamsYaml((root / f).string(), &p, &error)) << error;
+    const std::vector<std::string> problems = p.validate();
+    EXPECT_TRUE(problems.empty()) << f << ": " << (problems.empty() ? "" : problems.front());
+  }
+  const sht::Params defaults;
+  for (int seed = 2; seed <= 5; ++seed) {
+    const std::string f = "config/seeds/sht_seed" + std::to_string(seed) + ".yaml";
+    sht::Params p;
+    std::string error;
+    ASSERT_TRUE(sht::loadParamsYaml((root / f).string(), &p, &error)) << error;
+    EXPECT_EQ(p.seed, seed) << f;
+    for (const sht::ParamInfo& info : sht::paramTable()) {
+      if (info.name != "seed") {
+        EXPECT_EQ(info.read(p), info.read(defaults)) << f << " " << info.name;
+      }
+    }
+  }
+  sht::Params paper;
+  std::string error;
+  ASSERT_TRUE(sht::loadParamsYaml((root / "config" / "paper.yaml").string(), &paper, &error))
+      << error;
+  EXPECT_FALSE(paper.use_scale_filter);
+  EXPECT_FALSE(paper.use_aspect_filter);
+  EXPECT_FALSE(paper.use_mirror);
+  EXPECT_FALSE(paper.dual_local_search);
+  EXPECT_FALSE(paper.refine_mask_occlusion);
+  EXPECT_FALSE(paper.refine_guard);
+  EXPECT_EQ(paper.template_anchor, 0.0);
+  EXPECT_EQ(paper.local_keep_last_share, 0.0);
+  EXPECT_EQ(paper.recovery_share, 0.0);
+  EXPECT_EQ(paper.jump_penalty, 0.0);
+  EXPECT_EQ(paper.candidate_samples, 1);
+  // The paper's three stages stay on.
+  EXPECT_TRUE(paper.use_global_search);
+  EXPECT_TRUE(paper.use_superpixel_matching);
+  EXPECT_TRUE(paper.use_refinement);
 }
 
 // sht_track --log on the bundled Bird2 (L2-RLS + global search): the diagnostic columns
