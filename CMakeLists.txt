@@ -55,6 +55,7 @@ add_library(sht_tracker_core
   src/core/superpixel_matching.cpp
   src/core/refinement.cpp
   src/core/scale_filter.cpp
+  src/core/translation_filter.cpp
   src/core/global_search.cpp
   src/core/tracker.cpp)
 target_include_directories(sht_tracker_core PUBLIC

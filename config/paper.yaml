@@ -18,6 +18,7 @@
 #   refine_mask_occlusion  false  the refinement's dictionary is the PCA template alone, no
 #                                 occluded rows left out
 #   refine_guard           false  the refined state is output without checking its cost
+#   use_translation_filter false  no correlation filter of the target against its surroundings
 # The last three and use_aspect_filter are already off by default; they are listed so that this
 # file stays the paper's if a default changes.
 # Kept: every value the paper leaves open or tuned per sequence, as one set for all sequences
@@ -37,3 +38,4 @@ use_mirror: false
 dual_local_search: false
 refine_mask_occlusion: false
 refine_guard: false
+use_translation_filter: false

@@ -48,7 +48,8 @@ from sensor_msgs.msg import CompressedImage, Image
 
 from sht_tracker.msg import TrackedObject
 
-STAGES = ["l2rls", "saliency", "saliency_update", "superpixel", "refinement", "scale"]
+STAGES = ["l2rls", "saliency", "saliency_update", "superpixel", "refinement", "scale",
+          "translation"]
 
 
 def load_bag(path, bag_topic, max_frames=0):

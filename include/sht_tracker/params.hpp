@@ -261,6 +261,28 @@ struct Params {
   /// come first (test_scale_filter.cpp follows a stretch with the scale filter off). With 17
   /// samples at 1.03: 0.643 (seeds 1-3); the factor applied half-way: 0.634.
   bool use_aspect_filter = false;
+  // ---- translation filter (not in the paper; translation_filter.hpp) -----------------------
+  /// A correlation filter trained on the target against its surroundings (gradient-orientation
+  /// and Lab cells) scores the particles: each pays translation_filter_weight · (1 − r), r the
+  /// filter's response at its centre relative to the peak. Gap: the paper's model is generative
+  /// only (docs/ACCURACY.md, "A model of the background").
+  bool use_translation_filter = false;
+  double translation_filter_weight = 1.0;   ///< weight of 1 − r in the particles' MAP cost
+  /// Centre the local search on the filter's peak instead of the last estimate.
+  bool translation_filter_centre = true;
+  /// A saliency candidate moves the search only if the filter answers it better than the
+  /// window around the last estimate.
+  bool translation_filter_check_candidates = false;
+  double translation_filter_padding = 1.5;  ///< window = box × (1 + padding)
+  int translation_filter_cell = 4;          ///< cell side, pixels of the resampled window
+  double translation_filter_sigma = 0.1;    ///< σ of the desired response / target side
+  double translation_filter_lambda = 0.01;  ///< regularisation λ
+  double translation_filter_rate = 0.02;    ///< learning rate
+  /// Share of the colour model's response (target against window histograms, as Staple) in the
+  /// filter's; 0 = the correlation filter alone.
+  double translation_filter_colour_weight = 0.0;
+  double translation_filter_colour_rate = 0.04;  ///< learning rate of the colour histograms
+
   /// The σ of log-scale in force: scale_filter_sigma_scale with the scale filter, else
   /// sigma_scale.
   double effectiveSigmaScale() const {
@@ -270,6 +292,10 @@ struct Params {
   // ---- reported status ---------------------------------------------------------------------
   double low_confidence_threshold = 0.35;  ///< confidence below: status kLowConfidence
   double lost_threshold = 0.15;            ///< confidence below: status kLost
+  /// With the translation filter, its peak-to-sidelobe ratio below these also reports low
+  /// confidence / lost (the reported status only: the search uses the confidence alone).
+  double status_low_psr = 0.0;
+  double status_lost_psr = 0.0;
 
   /// Every problem found, one message per bad value naming it and its allowed range.
   std::vector<std::string> validate() const;

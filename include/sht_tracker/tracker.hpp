@@ -11,6 +11,7 @@
 #include "sht_tracker/saliency.hpp"
 #include "sht_tracker/scale_filter.hpp"
 #include "sht_tracker/superpixel_matching.hpp"
+#include "sht_tracker/translation_filter.hpp"
 #include "sht_tracker/types.hpp"
 
 namespace sht {
@@ -81,6 +82,12 @@ class Tracker {
  private:
   // Converts an accepted frame into frame_ (grey float [0,1], grey and BGR 8-bit); false + error.
   bool prepareFrame(const cv::Mat& image, std::string* error);
+  // Runs the translation filter around the last estimate (use_translation_filter): its
+  // response then scores the local search's particles; false when it gave none.
+  bool detectTranslation(TrackResult* result);
+  // translation_filter_weight · (1 − r) for the filter's relative response r at the state's
+  // centre, clamped to [−1, 1]; 0 without a response this frame.
+  double translationCost(const AffineState& s) const;
   // Trains the scale or aspect filter from scratch at `at` on the current frame.
   void initShapeFilter(ScaleFilter* filter, const AffineState& at);
   // Clamps a state to the frame so that a drifting estimate stays a valid warp.
@@ -113,10 +120,12 @@ class Tracker {
   SuperpixelMatcher matcher_;
   ScaleFilter scale_filter_;  // use_scale_filter (scale_filter.hpp)
   ScaleFilter aspect_filter_{ScaleFilter::Axis::kAspect};  // use_aspect_filter
+  TranslationFilter translation_filter_;  // use_translation_filter
   bool initialised_ = false;
   AffineState state_;
   cv::Size frame_size_;
-  TrackStatus last_status_ = TrackStatus::kNoTarget;
+  TrackStatus last_status_ = TrackStatus::kNoTarget;      // from the L2-RLS confidence alone
+  TrackStatus reported_status_ = TrackStatus::kNoTarget;  // with the filter's PSR as well
   AffineState last_confident_;     // the last estimate with status tracking (recovery_share)
   int frames_since_confident_ = 0; // frames since last_confident_
   // The current frame as grey float [0, 1], grey 8-bit and BGR 8-bit; its buffers are reused

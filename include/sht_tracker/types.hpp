@@ -44,7 +44,8 @@ const char* toString(SearchCase search_case);
 /// The stages TrackResult::timings_ms and cpu_timings_ms time, in pipeline order (each is
 /// absent or 0 on a frame it did not run). scripts/bag_player.py keeps the same list in Python.
 inline constexpr const char* kStageNames[] = {"l2rls",      "saliency", "saliency_update",
-                                              "superpixel", "refinement", "scale"};
+                                              "superpixel", "refinement", "scale",
+                                              "translation"};
 /// The sub-steps of "saliency" (wall clock, in TrackResult::timings_ms only; "saliency" is their
 /// sum): the 13 pyramid subbands; resize, subband maps, colour maps and normalisation; weighted
 /// map, distance prior and regions; the L2-RLS scoring of the candidates.
@@ -63,6 +64,10 @@ struct TrackResult {
   double confidence = 0.0;         ///< calibrated L2-RLS confidence of the estimate, in [0, 1]
   double occlusion_ratio = 0.0;    ///< fraction of the estimate's pixels marked occluded
   double best_candidate_confidence = 0.0;  ///< θ* of the global search (0 if none)
+  /// The translation filter's peak-to-sidelobe ratio this frame and its response at the
+  /// estimate relative to the peak (use_translation_filter; 0 without it).
+  double translation_psr = 0.0;
+  double translation_response = 0.0;
   std::vector<AffineState> candidates;     ///< saliency candidates X_c of this frame
   bool saliency_weights_updated = false;
   /// True when part of the local search's particles were drawn around the last confident

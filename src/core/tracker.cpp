@@ -288,6 +288,11 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   if (active_.use_scale_filter) initShapeFilter(&scale_filter_, state_);
   aspect_filter_.reset();
   if (active_.use_aspect_filter) initShapeFilter(&aspect_filter_, state_);
+  translation_filter_.reset();
+  if (active_.use_translation_filter) {
+    const CentreSize b = centreSize(state_, active_.template_size);
+    translation_filter_.init(frame_.bgr, b.centre, b.size, active_);
+  }
   saliency_.reset();  // keeps the pyramid masks (about 16 ms to rebuild)
   if (active_.use_global_search) {
     StageTimer ts;
@@ -298,6 +303,7 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   }
   initialised_ = true;
   last_status_ = TrackStatus::kTracking;
+  reported_status_ = TrackStatus::kTracking;
   last_confident_ = state_;
   frames_since_confident_ = 0;
 
@@ -316,9 +322,31 @@ void Tracker::initShapeFilter(ScaleFilter* filter, const AffineState& at) {
   filter->init(frame_.grey8, b.centre, b.size, active_);
 }
 
+bool Tracker::detectTranslation(TrackResult* result) {
+  const Params& p = active_;
+  if (!p.use_translation_filter) {
+    translation_filter_.reset();  // switched on again, it starts afresh
+    return false;
+  }
+  StageTimer t;
+  const CentreSize b = centreSize(state_, p.template_size);
+  // Switched on after an init made without it: trained from the last estimate.
+  if (!translation_filter_.initialised()) translation_filter_.init(frame_.bgr, b.centre, b.size, p);
+  const bool ok = translation_filter_.detect(frame_.bgr, b.centre, b.size, p);
+  t.addTo(result, "translation");
+  return ok;
+}
+
+double Tracker::translationCost(const AffineState& s) const {
+  if (!translation_filter_.hasResponse()) return 0.0;
+  const double r = translation_filter_.relativeResponseAt(cv::Point2d(s.cx, s.cy));
+  return active_.translation_filter_weight * (1.0 - std::min(1.0, std::max(-1.0, r)));
+}
+
 void Tracker::stop() {
   initialised_ = false;
   last_status_ = TrackStatus::kNoTarget;
+  reported_status_ = TrackStatus::kNoTarget;
 }
 
 void Tracker::orientedPatches(const std::vector<AffineState>& states, bool mirrored,
@@ -369,6 +397,13 @@ AffineState Tracker::localSearch(const AffineState& centre, bool centre_mirrored
     cost(static_cast<int>(i)) = static_cast<float>(
         scores.error(static_cast<int>(i)) / p.likelihood_scale +
         p.motion_prior_weight * transitionCost(particles[i], *drawn_around[i], p));
+  }
+  // The translation filter's verdict (use_translation_filter): a particle whose centre the
+  // filter of target against surroundings does not answer pays for it.
+  if (translation_filter_.hasResponse()) {
+    for (size_t i = 0; i < particles.size(); ++i) {
+      cost(static_cast<int>(i)) += static_cast<float>(translationCost(particles[i]));
+    }
   }
   // The jump penalty (params.hpp, jump_penalty): with a second cloud, the particles drawn
   // around `centre` pay for their distance from the last estimate beyond the free distance. In
@@ -489,8 +524,9 @@ AffineState Tracker::localSearch(const AffineState& centre, bool centre_mirrored
         orientedPatches({combined}, *estimate_mirrored, &patch);
         L2RlsScores s;
         model_.evaluate(patch, p, &s);
-        const double c = s.error(0) / p.likelihood_scale +
-                         p.motion_prior_weight * transitionCost(combined, *drawn_around[order[0]], p);
+        double c = s.error(0) / p.likelihood_scale +
+                   p.motion_prior_weight * transitionCost(combined, *drawn_around[order[0]], p);
+        c += translationCost(combined);
         accept = c <= cost(order[0]);
       }
       if (accept) estimate = combined;
@@ -511,7 +547,7 @@ TrackResult Tracker::update(const cv::Mat& image) {
   std::string error;
   if (!prepareFrame(image, &error)) {
     result.error = error;
-    result.status = last_status_;
+    result.status = reported_status_;
     fillResult(state_, &result);
     return result;
   }
@@ -538,6 +574,37 @@ TrackResult Tracker::update(const cv::Mat& image) {
     globalSearch(&result, &centre, &best_candidate, &theta_star, &skip_local, &candidate_mirrored);
   }
 
+  // ---- translation filter (not in the paper, params.hpp use_translation_filter) ----
+  // A saliency candidate that would move the search (cases (i) and (ii)) must also answer the
+  // filter better than the window around the last estimate does; otherwise case (iii).
+  double candidate_peak = 0.0;
+  const bool moved = result.search_case == SearchCase::kAcceptCandidate ||
+                     result.search_case == SearchCase::kLocalAtCandidate;
+  if (moved && p.use_translation_filter && p.translation_filter_check_candidates &&
+      translation_filter_.initialised()) {
+    StageTimer tc;
+    const CentreSize c = centreSize(best_candidate, p.template_size);
+    if (translation_filter_.detect(frame_.bgr, c.centre, c.size, p)) {
+      candidate_peak = translation_filter_.peakValue();
+    }
+    tc.addTo(&result, "translation");
+  }
+  const bool have_translation = detectTranslation(&result);
+  if (moved && have_translation && p.translation_filter_check_candidates &&
+      candidate_peak < translation_filter_.peakValue()) {
+    result.search_case = SearchCase::kLocalAtLast;
+    centre = state_;
+    skip_local = false;
+    candidate_mirrored = mirrored_;
+  }
+  AffineState at_peak = state_;  // the last estimate moved to the filter's peak
+  if (have_translation && p.translation_filter_centre) {
+    at_peak.cx = translation_filter_.peak().x;
+    at_peak.cy = translation_filter_.peak().y;
+    at_peak = clampToFrame(at_peak);
+    if (result.search_case != SearchCase::kLocalAtCandidate) centre = at_peak;
+  }
+
   // use_superpixel_matching is a live parameter: switched on after an init made without it, the
   // HSV template H_t starts from the last estimate (as init starts it from the init box).
   if (p.use_superpixel_matching && !matcher_.initialised()) matcher_.init(frame_.bgr, state_, p);
@@ -551,7 +618,7 @@ TrackResult Tracker::update(const cv::Mat& image) {
   const AffineState* other = nullptr;
   double share = 0.0;
   if (at_candidate && last_status_ == TrackStatus::kTracking) {
-    other = &state_;
+    other = &at_peak;
     share = p.local_keep_last_share;
   } else if (last_status_ != TrackStatus::kTracking && p.recovery_share > 0.0 &&
              frames_since_confident_ <= p.recovery_frames) {
@@ -610,12 +677,27 @@ TrackResult Tracker::update(const cv::Mat& image) {
   model_.evaluate(patch, p, &scores);
   result.confidence = scores.confidence(0);
   result.occlusion_ratio = scores.occlusion_ratio(0);
+  if (have_translation) {
+    result.translation_psr = translation_filter_.psr();
+    result.translation_response =
+        translation_filter_.relativeResponseAt(cv::Point2d(estimate.cx, estimate.cy));
+  }
+  // The model's status (the L2-RLS confidence alone) steers the next frame's search; the
+  // reported one also needs the translation filter's peak to stand out (status_*_psr), so the
+  // status thresholds never change the boxes.
+  TrackStatus model_status = TrackStatus::kTracking;
   if (result.confidence < p.lost_threshold) {
-    result.status = TrackStatus::kLost;
+    model_status = TrackStatus::kLost;
   } else if (result.confidence < p.low_confidence_threshold) {
-    result.status = TrackStatus::kLowConfidence;
-  } else {
-    result.status = TrackStatus::kTracking;
+    model_status = TrackStatus::kLowConfidence;
+  }
+  result.status = model_status;
+  if (have_translation) {
+    if (result.translation_psr < p.status_lost_psr) {
+      result.status = TrackStatus::kLost;
+    } else if (result.translation_psr < p.status_low_psr && result.status == TrackStatus::kTracking) {
+      result.status = TrackStatus::kLowConfidence;
+    }
   }
 
   // ---- model updates (paper Algorithm 2, lines 22-25); none below update_min_confidence, so
@@ -632,6 +714,12 @@ TrackResult Tracker::update(const cv::Mat& image) {
     if (scale_filter_.initialised()) scale_filter_.update(frame_.grey8, b.centre, b.size, p);
     if (aspect_filter_.initialised()) aspect_filter_.update(frame_.grey8, b.centre, b.size, p);
     t0.addTo(&result, "scale");
+  }
+  if (have_translation && learn) {
+    t0.restart();
+    const CentreSize b = centreSize(estimate, p.template_size);
+    translation_filter_.update(frame_.bgr, b.centre, b.size, p);
+    t0.addTo(&result, "translation");
   }
   if (p.use_superpixel_matching && matcher_.initialised() && learn) {
     t0.restart();
@@ -652,8 +740,9 @@ TrackResult Tracker::update(const cv::Mat& image) {
   }
 
   state_ = estimate;
-  last_status_ = result.status;
-  if (result.status == TrackStatus::kTracking) {
+  last_status_ = model_status;
+  reported_status_ = result.status;
+  if (model_status == TrackStatus::kTracking) {
     last_confident_ = estimate;
     frames_since_confident_ = 0;
   } else if (frames_since_confident_ < std::numeric_limits<int>::max()) {

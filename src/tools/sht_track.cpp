@@ -209,7 +209,8 @@ int main(int argc, char** argv) {
     // the IoU of the reported box. A frame where truth_confidence is below the confidence of the
     // box the tracker chose is lost to the model, not to the search.
     log << "frame,status,confidence,occlusion_ratio,search_case,best_candidate_confidence,"
-           "candidates,ms_total,recovery_search,mirrored,truth_confidence,iou\n";
+           "candidates,ms_total,recovery_search,mirrored,truth_confidence,iou,translation_psr,"
+           "translation_response\n";
   }
   for (int f = 0;; ++f) {
     cv::Mat frame;
@@ -277,7 +278,7 @@ int main(int argc, char** argv) {
       if (std::isfinite(truth_confidence)) log << truth_confidence;
       log << ",";
       if (has_truth) log << sht::iou(truth[size_t(f)], track.back());
-      log << "\n";
+      log << "," << r.translation_psr << "," << r.translation_response << "\n";
     }
     if (!video_out.empty() && !frame.empty()) {
       cv::Mat canvas;

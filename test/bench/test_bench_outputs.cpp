@@ -641,14 +641,19 @@ TEST(TrackLog, TruthConfidenceAndIouAreLoggedWithoutChangingTheTrack) {
   const std::vector<std::string> lines = readLines(log);
   ASSERT_EQ(lines.size(), 100u);  // header + 99 frames
   const std::vector<std::string> header = split(lines[0], ',');
-  ASSERT_GE(header.size(), 2u);
-  EXPECT_EQ(header[header.size() - 2], "truth_confidence");
-  EXPECT_EQ(header.back(), "iou");
+  const auto column = [&header](const std::string& name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const size_t tc_col = column("truth_confidence"), iou_col = column("iou");
+  ASSERT_LT(tc_col, header.size());
+  ASSERT_EQ(iou_col, tc_col + 1);
+  EXPECT_EQ(header[header.size() - 2], "translation_psr");
+  EXPECT_EQ(header.back(), "translation_response");
   double iou_sum = 0.0;
   for (size_t i = 1; i < lines.size(); ++i) {
     const std::vector<std::string> f = split(lines[i], ',');
     ASSERT_EQ(f.size(), header.size()) << lines[i];
-    const std::string& tc = f[header.size() - 2];
+    const std::string& tc = f[tc_col];
     if (i == 1) {
       EXPECT_TRUE(tc.empty()) << "frame 1 is the init frame: nothing to score";
     } else {
@@ -656,7 +661,7 @@ TEST(TrackLog, TruthConfidenceAndIouAreLoggedWithoutChangingTheTrack) {
       EXPECT_GT(std::stod(tc), 0.0) << lines[i];
       EXPECT_LE(std::stod(tc), 1.0) << lines[i];
     }
-    const double iou = std::stod(f[header.size() - 1]);
+    const double iou = std::stod(f[iou_col]);
     EXPECT_GE(iou, 0.0);
     EXPECT_LE(iou, 1.0);
     iou_sum += iou;

@@ -77,6 +77,8 @@ TEST(Params, SeedConfigurationsDifferFromTheirBaseOnlyInTheSeed) {
     const char* base;  // empty: the defaults
   } pairs[] = {{"sht_seed2", ""},
                {"sht_seed3", ""},
+               {"sht_seed4", ""},
+               {"sht_seed5", ""},
                {"l2rls_seed2", "l2rls_only"},
                {"l2rls_seed3", "l2rls_only"},
                {"global_only_seed2", "global_search_only"},

@@ -1,0 +1,91 @@
+// A discriminative correlation filter over translation: a model of the target against its
+// surroundings (not in SHT). The paper's observation model is generative: the L2-RLS templates
+// know only what the target looks like, so a box that slides onto background resembling the
+// target keeps scoring well. This filter is trained on the whole window around the target, with
+// the surroundings as negatives (the multi-channel linear filter of DSST's translation part:
+// Danelljan et al., BMVC 2014, on gradient-orientation and Lab colour cells), and its response
+// scores the particles and the saliency candidates (tracker.cpp).
+//
+// Written here because OpenCV keeps its correlation filters inside cv::TrackerKCF/CSRT, with no
+// access to the response map. The parts come from OpenCV: cv::Sobel, cv::cartToPolar, cv::resize
+// (cell pooling), cv::cvtColor (Lab), cv::dft.
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "sht_tracker/params.hpp"
+
+namespace sht {
+
+class TranslationFilter {
+ public:
+  /// Trains the filter from scratch on the box of size `size` centred at `centre` of `bgr`
+  /// (CV_8UC3). The window (the box times 1 + translation_filter_padding) is resampled to a
+  /// fixed model grid, so the filter follows the box's scale at detection.
+  void init(const cv::Mat& bgr, const cv::Point2d& centre, const cv::Size2d& size,
+            const Params& params);
+  bool initialised() const { return initialised_; }
+  void reset();
+
+  /// The response over the window around `centre` for a box of `size`. false when not
+  /// initialised or the input is unusable (the response is then empty).
+  bool detect(const cv::Mat& bgr, const cv::Point2d& centre, const cv::Size2d& size,
+              const Params& params);
+  /// Of the last detect(): the peak's frame position (sub-cell), its value, and the
+  /// peak-to-sidelobe ratio (peak minus the mean outside the peak's neighbourhood, over their
+  /// standard deviation).
+  bool hasResponse() const { return !response_.empty(); }
+  cv::Point2d peak() const { return peak_; }
+  double peakValue() const { return peak_value_; }
+  double psr() const { return psr_; }
+  /// The last response at a frame position, bilinear between cells, divided by the peak value;
+  /// the response's minimum divided by the peak outside the window. 0 without a response.
+  double relativeResponseAt(const cv::Point2d& p) const;
+
+  /// Blends the filter learnt at this box into the model with rate translation_filter_rate.
+  void update(const cv::Mat& bgr, const cv::Point2d& centre, const cv::Size2d& size,
+              const Params& params);
+  /// The model grid (cells) and the response of the last detect() (for tests and display).
+  cv::Size grid() const { return grid_; }
+  const cv::Mat& response() const { return response_; }
+
+ private:
+  // Feature cells of the window of a box of `size` at `centre`, cosine-windowed, one DFT per
+  // channel (CV_32FC2, full complex spectra).
+  bool spectra(const cv::Mat& bgr, const cv::Point2d& centre, const cv::Size2d& size,
+               std::vector<cv::Mat>* out);
+  void train(const std::vector<cv::Mat>& f, double rate);
+  // The colour model (Staple's: Bertinetto et al., CVPR 2016): RGB histograms of the target box
+  // and of the rest of the window, blended with `rate`, on the window resized_ holds.
+  void trainColour(double rate);
+  // Per cell, the mean over a target-sized box of P(target | colour) on resized_.
+  void colourResponse(cv::Mat* out);
+
+  bool initialised_ = false;
+  cv::Size grid_;          // cells of the model window
+  cv::Size model_px_;      // pixels of the resampled window
+  cv::Size window_px_;     // frame pixels of the window the last spectra() cut
+  int cell_ = 4;
+  double padding_ = 1.5;
+  cv::Mat cosine_;         // Hann window over the cells, CV_32F
+  cv::Mat g_hat_;          // DFT of the desired Gaussian response (peak at cell 0), CV_32FC2
+  std::vector<cv::Mat> numerator_;  // G·conj(F_c) per channel, CV_32FC2
+  cv::Mat denominator_;    // Σ_c |F_c|², CV_32F
+  // The last response (peak-centred: cell (grid/2) is zero displacement) and its geometry.
+  cv::Mat response_;
+  cv::Point2d centre_;     // the window centre of the last detect()
+  double cell_px_x_ = 0.0; // frame pixels per cell in the last detect()
+  double cell_px_y_ = 0.0;
+  cv::Point2d peak_;
+  double peak_value_ = 0.0;
+  double min_value_ = 0.0;
+  double psr_ = 0.0;
+  std::vector<float> fg_hist_, bg_hist_;  // colour densities (sum 1), 32 bins per channel
+  // Scratch buffers reused every frame.
+  cv::Mat patch_, resized_, grey_, lab_, gx_, gy_, mag_, ang_, bins_, pooled_;
+  std::vector<cv::Mat> channels_;
+};
+
+}  // namespace sht
