@@ -52,6 +52,12 @@ entries=(
   --params "SHT-noscale=config/ablation_noscale.yaml"
   --params "L2-RLS=config/l2rls_only.yaml"
   --seed-group "SHT=SHT,SHT-seed2,SHT-seed3,SHT-seed4,SHT-seed5"
+  --params "SHT-TF=config/translation.yaml"
+  --params "SHT-TF-seed2=config/seeds/translation_seed2.yaml"
+  --params "SHT-TF-seed3=config/seeds/translation_seed3.yaml"
+  --params "SHT-TF-seed4=config/seeds/translation_seed4.yaml"
+  --params "SHT-TF-seed5=config/seeds/translation_seed5.yaml"
+  --seed-group "SHT-TF=SHT-TF,SHT-TF-seed2,SHT-TF-seed3,SHT-TF-seed4,SHT-TF-seed5"
 )
 trackers="SHT,CSRT,KCF,MOSSE"
 if [ "${ALL_ENTRIES:-0}" = 1 ]; then
