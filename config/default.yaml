@@ -76,19 +76,21 @@ scale_filter_rate: 0.01
 scale_filter_lambda: 0.01
 scale_filter_sigma_scale: 0.005
 use_aspect_filter: false
-use_translation_filter: false
-translation_filter_weight: 1.0
+use_translation_filter: true
+translation_filter_weight: 3.0
 translation_filter_centre: true
-translation_filter_check_candidates: false
+translation_filter_check_candidates: true
 translation_filter_padding: 1.5
 translation_filter_cell: 4
 translation_filter_sigma: 0.1
 translation_filter_lambda: 0.01
 translation_filter_rate: 0.02
+translation_filter_support: 1.2
+translation_filter_support_floor: 0.25
 translation_filter_colour_weight: 0.0
 translation_filter_colour_rate: 0.04
 # ---- status
 low_confidence_threshold: 0.35
 lost_threshold: 0.15
-status_low_psr: 0.0
+status_low_psr: 11.0
 status_lost_psr: 0.0

@@ -19,3 +19,4 @@ motion_prior_weight: 0.15
 # 0.496 / 0.512), 0.571 with the jump penalty alone, 0.565 with the mirror alone
 # (docs/ACCURACY.md, "A mirror hypothesis").
 use_mirror: true
+use_translation_filter: false

@@ -12,3 +12,4 @@ motion_prior_weight: 0.15
 # No jump penalty (jump_penalty, set for the full SHT; measured with the paper's unpenalised
 # search): the L2-RLS figures stay those of issue 2.
 jump_penalty: 0.0
+use_translation_filter: false

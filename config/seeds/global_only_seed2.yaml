@@ -14,3 +14,4 @@ update_min_confidence: 0.3
 motion_prior_weight: 0.15
 # The mirror hypothesis with the jump penalty at its default, as config/global_search_only.yaml.
 use_mirror: true
+use_translation_filter: false

@@ -11,3 +11,4 @@ update_min_confidence: 0.3
 motion_prior_weight: 0.15
 # No jump penalty, as config/l2rls_only.yaml.
 jump_penalty: 0.0
+use_translation_filter: false

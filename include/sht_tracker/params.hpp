@@ -266,18 +266,22 @@ struct Params {
   /// and Lab cells) scores the particles: each pays translation_filter_weight · (1 − r), r the
   /// filter's response at its centre relative to the peak. Gap: the paper's model is generative
   /// only (docs/ACCURACY.md, "A model of the background").
-  bool use_translation_filter = false;
-  double translation_filter_weight = 1.0;   ///< weight of 1 − r in the particles' MAP cost
+  bool use_translation_filter = true;
+  double translation_filter_weight = 3.0;   ///< weight of 1 − r in the particles' MAP cost
   /// Centre the local search on the filter's peak instead of the last estimate.
   bool translation_filter_centre = true;
   /// A saliency candidate moves the search only if the filter answers it better than the
   /// window around the last estimate.
-  bool translation_filter_check_candidates = false;
+  bool translation_filter_check_candidates = true;
   double translation_filter_padding = 1.5;  ///< window = box × (1 + padding)
   int translation_filter_cell = 4;          ///< cell side, pixels of the resampled window
   double translation_filter_sigma = 0.1;    ///< σ of the desired response / target side
   double translation_filter_lambda = 0.01;  ///< regularisation λ
   double translation_filter_rate = 0.02;    ///< learning rate
+  /// The filter's spatial support in target sizes (0 = the whole window, as DSST).
+  double translation_filter_support = 1.2;
+  /// The share of the filter kept outside that support (1 = the whole filter).
+  double translation_filter_support_floor = 0.25;
   /// Share of the colour model's response (target against window histograms, as Staple) in the
   /// filter's; 0 = the correlation filter alone.
   double translation_filter_colour_weight = 0.0;
@@ -290,11 +294,14 @@ struct Params {
   }
 
   // ---- reported status ---------------------------------------------------------------------
-  double low_confidence_threshold = 0.35;  ///< confidence below: status kLowConfidence
+  /// Confidence below: status kLowConfidence. With the translation filter it steers the search
+  /// only (recovery_share, local_keep_last_share), and status_low_psr sets the reported status.
+  double low_confidence_threshold = 0.35;
   double lost_threshold = 0.15;            ///< confidence below: status kLost
-  /// With the translation filter, its peak-to-sidelobe ratio below these also reports low
-  /// confidence / lost (the reported status only: the search uses the confidence alone).
-  double status_low_psr = 0.0;
+  /// With the translation filter, the reported status is low confidence while the filter's
+  /// peak-to-sidelobe ratio is below status_low_psr, lost below status_lost_psr (0: off);
+  /// calibrated on dev + val (docs/ACCURACY.md, "A status a robot can act on").
+  double status_low_psr = 11.0;
   double status_lost_psr = 0.0;
 
   /// Every problem found, one message per bad value naming it and its allowed range.

@@ -57,6 +57,9 @@ class TranslationFilter {
   bool spectra(const cv::Mat& bgr, const cv::Point2d& centre, const cv::Size2d& size,
                std::vector<cv::Mat>* out);
   void train(const std::vector<cv::Mat>& f, double rate);
+  // The filter A_c / (B + λ) cut to the target's cells times `support` in space, `floor` of it
+  // kept outside (the background's shifts still train it, but it answers less from them).
+  void buildMaskedFilter(float lambda, double support, float floor);
   // The colour model (Staple's: Bertinetto et al., CVPR 2016): RGB histograms of the target box
   // and of the rest of the window, blended with `rate`, on the window resized_ holds.
   void trainColour(double rate);
@@ -73,6 +76,10 @@ class TranslationFilter {
   cv::Mat g_hat_;          // DFT of the desired Gaussian response (peak at cell 0), CV_32FC2
   std::vector<cv::Mat> numerator_;  // G·conj(F_c) per channel, CV_32FC2
   cv::Mat denominator_;    // Σ_c |F_c|², CV_32F
+  std::vector<cv::Mat> masked_;  // buildMaskedFilter's spectra (empty: to be built)
+  float masked_lambda_ = 0.0f;
+  double masked_support_ = 0.0;
+  float masked_floor_ = 0.0f;
   // The last response (peak-centred: cell (grid/2) is zero displacement) and its geometry.
   cv::Mat response_;
   cv::Point2d centre_;     // the window centre of the last detect()

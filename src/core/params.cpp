@@ -211,6 +211,10 @@ std::vector<ParamInfo> buildTable() {
       row("translation_filter_rate", &P::translation_filter_rate, 0.0, 1.0, "refinement", false,
           "learning rate of the translation filter"),
 
+      row("translation_filter_support", &P::translation_filter_support, 0.0, 3.0, "refinement",
+          false, "spatial support of the translation filter in target sizes (0 = the window)"),
+      row("translation_filter_support_floor", &P::translation_filter_support_floor, 0.0, 1.0,
+          "refinement", false, "share of the translation filter kept outside its support"),
       row("translation_filter_colour_weight", &P::translation_filter_colour_weight, 0.0, 1.0,
           "refinement", false, "share of the colour histogram model in the translation response"),
       row("translation_filter_colour_rate", &P::translation_filter_colour_rate, 0.0, 1.0,

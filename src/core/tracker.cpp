@@ -682,9 +682,10 @@ TrackResult Tracker::update(const cv::Mat& image) {
     result.translation_response =
         translation_filter_.relativeResponseAt(cv::Point2d(estimate.cx, estimate.cy));
   }
-  // The model's status (the L2-RLS confidence alone) steers the next frame's search; the
-  // reported one also needs the translation filter's peak to stand out (status_*_psr), so the
-  // status thresholds never change the boxes.
+  // The model's status (the L2-RLS confidence alone) steers the next frame's search. With the
+  // translation filter the reported one is the filter's peak-to-sidelobe ratio against
+  // status_low_psr / status_lost_psr (calibrated on dev + val, docs/ACCURACY.md), lost below
+  // lost_threshold as well; the status thresholds never change the boxes.
   TrackStatus model_status = TrackStatus::kTracking;
   if (result.confidence < p.lost_threshold) {
     model_status = TrackStatus::kLost;
@@ -693,10 +694,12 @@ TrackResult Tracker::update(const cv::Mat& image) {
   }
   result.status = model_status;
   if (have_translation) {
-    if (result.translation_psr < p.status_lost_psr) {
+    if (result.confidence < p.lost_threshold || result.translation_psr < p.status_lost_psr) {
       result.status = TrackStatus::kLost;
-    } else if (result.translation_psr < p.status_low_psr && result.status == TrackStatus::kTracking) {
+    } else if (result.translation_psr < p.status_low_psr) {
       result.status = TrackStatus::kLowConfidence;
+    } else {
+      result.status = TrackStatus::kTracking;
     }
   }
 

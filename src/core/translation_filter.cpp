@@ -38,6 +38,7 @@ void TranslationFilter::reset() {
   initialised_ = false;
   numerator_.clear();
   denominator_.release();
+  masked_.clear();
   response_.release();
 }
 
@@ -196,6 +197,7 @@ void TranslationFilter::colourResponse(cv::Mat* out) {
 }
 
 void TranslationFilter::train(const std::vector<cv::Mat>& f, double rate) {
+  masked_.clear();
   std::vector<cv::Mat> num(f.size());
   cv::Mat den = cv::Mat::zeros(grid_, CV_32F);
   for (size_t k = 0; k < f.size(); ++k) {
@@ -223,6 +225,39 @@ void TranslationFilter::train(const std::vector<cv::Mat>& f, double rate) {
   cv::addWeighted(denominator_, 1.0 - r, den, r, 0.0, denominator_);
 }
 
+void TranslationFilter::buildMaskedFilter(float lambda, double support, float floor) {
+  // The filter's support: the target's cells (times `support`) around the window's centre,
+  // where the spatial filter G·conj(F)/(B + λ) holds the target (conj flips the window).
+  cv::Mat mask(grid_, CV_32FC2);
+  const double hw = 0.5 * support * grid_.width / (1.0 + padding_);
+  const double hh = 0.5 * support * grid_.height / (1.0 + padding_);
+  for (int y = 0; y < grid_.height; ++y) {
+    const int dy = y - grid_.height / 2;
+    for (int x = 0; x < grid_.width; ++x) {
+      const int dx = x - grid_.width / 2;
+      const float m = std::abs(dx) <= hw && std::abs(dy) <= hh ? 1.0f : floor;
+      mask.at<cv::Vec2f>(y, x) = cv::Vec2f(m, m);
+    }
+  }
+  masked_.resize(numerator_.size());
+  cv::Mat h, spatial;
+  for (size_t k = 0; k < numerator_.size(); ++k) {
+    h.create(grid_, CV_32FC2);
+    for (int y = 0; y < grid_.height; ++y) {
+      const cv::Vec2f* A = numerator_[k].ptr<cv::Vec2f>(y);
+      const float* B = denominator_.ptr<float>(y);
+      cv::Vec2f* H = h.ptr<cv::Vec2f>(y);
+      for (int x = 0; x < grid_.width; ++x) H[x] = A[x] * (1.0f / (B[x] + lambda));
+    }
+    cv::dft(h, spatial, cv::DFT_INVERSE | cv::DFT_SCALE);
+    spatial = spatial.mul(mask);
+    cv::dft(spatial, masked_[k]);
+  }
+  masked_lambda_ = lambda;
+  masked_support_ = support;
+  masked_floor_ = floor;
+}
+
 bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
                                const cv::Size2d& size, const Params& params) {
   response_.release();
@@ -232,7 +267,23 @@ bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
   // Y = Σ_c A_c·Z_c / (B + λ); A_c = G·conj(F_c), B = Σ_c |F_c|².
   cv::Mat y_hat = cv::Mat::zeros(grid_, CV_32FC2);
   const float lambda = static_cast<float>(params.translation_filter_lambda);
-  for (int y = 0; y < grid_.height; ++y) {
+  const double support = params.translation_filter_support;
+  if (support > 0.0) {
+    const float floor = static_cast<float>(params.translation_filter_support_floor);
+    if (masked_.empty() || masked_lambda_ != lambda || masked_support_ != support ||
+        masked_floor_ != floor) {
+      buildMaskedFilter(lambda, support, floor);
+    }
+    for (int y = 0; y < grid_.height; ++y) {
+      cv::Vec2f* Y = y_hat.ptr<cv::Vec2f>(y);
+      for (size_t k = 0; k < z.size(); ++k) {
+        const cv::Vec2f* H = masked_[k].ptr<cv::Vec2f>(y);
+        const cv::Vec2f* Z = z[k].ptr<cv::Vec2f>(y);
+        for (int x = 0; x < grid_.width; ++x) Y[x] += mul(H[x], Z[x]);
+      }
+    }
+  }
+  for (int y = 0; y < grid_.height && support <= 0.0; ++y) {
     cv::Vec2f* Y = y_hat.ptr<cv::Vec2f>(y);
     for (size_t k = 0; k < z.size(); ++k) {
       const cv::Vec2f* A = numerator_[k].ptr<cv::Vec2f>(y);

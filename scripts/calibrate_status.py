@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""Chooses the status thresholds on dev + val: runs sht_track --log on every sequence with every
+seed, then, over a grid of the reported status's thresholds (the L2-RLS confidence below which
+the status is low confidence, and the translation filter's PSR, status_low_psr), prints the
+false-tracking and missed shares pooled over all frames, and the pair that misses least with
+false tracking at most --max-false.
+
+The reported status does not feed back into the search (tracker.cpp: the search uses the
+confidence alone), so the logs of one run serve every status_low_psr; low_confidence_threshold
+also steers the search, so its rows are indicative only and the chosen pair is re-measured by
+the benchmark.
+
+  scripts/calibrate_status.py --params config/default.yaml --seeds 1,2,3 --out out/calibrate
+"""
+import argparse
+import concurrent.futures
+import csv
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(HERE, "scripts"))
+from sweep import DEV, VAL  # noqa: E402  (the same two sets)
+
+
+def run(track, seq_dir, gt, params, seed, log):
+    cmd = [track, "--sequence", seq_dir, "--output", log + ".txt", "--log", log, "--quiet",
+           "--params", params, "--set", "seed=%d" % seed]
+    if gt:
+        cmd += ["--groundtruth", gt]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    rows = []
+    with open(log) as f:
+        for i, r in enumerate(csv.DictReader(f)):
+            if i == 0 or r["iou"] == "":
+                continue  # the init frame is not scored
+            rows.append((float(r["confidence"]), float(r["translation_psr"]), float(r["iou"]),
+                         r["status"]))
+    return rows
+
+
+def shares(rows, conf_low, psr_low):
+    tracking = [(c >= conf_low and p >= psr_low, iou) for c, p, iou, _ in rows]
+    reported = [iou for t, iou in tracking if t]
+    good = [t for t, iou in tracking if iou >= 0.5]
+    false = sum(1 for iou in reported if iou < 0.1) / max(1, len(reported))
+    missed = sum(1 for t in good if not t) / max(1, len(good))
+    return false, missed, len(reported)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--params", default=os.path.join(HERE, "config", "default.yaml"))
+    ap.add_argument("--seeds", default="1,2,3")
+    ap.add_argument("--out", default=os.path.join(HERE, "out", "calibrate"))
+    ap.add_argument("--dev", default=os.path.join(HERE, "..", "shared", "datasets", "otb"))
+    ap.add_argument("--val", default=os.path.join(HERE, "..", "shared", "datasets", "val"))
+    ap.add_argument("--track", default=os.path.join(HERE, "build", "devel", "lib", "sht_tracker",
+                                                     "sht_track"))
+    ap.add_argument("--max-false", type=float, default=0.05)
+    ap.add_argument("--jobs", type=int, default=2)
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    jobs = []
+    for group, root, names in (("dev", a.dev, DEV), ("val", a.val, VAL)):
+        for name in names:
+            base, _, target = name.partition(":")
+            gt = os.path.join(root, base, "groundtruth_rect.%s.txt" % target) if target else ""
+            for seed in (int(s) for s in a.seeds.split(",")):
+                log = os.path.join(a.out, "%s_%s_s%d.csv" % (group, name.replace(":", "-"), seed))
+                jobs.append((group, (a.track, os.path.join(root, base), gt, a.params, seed, log)))
+    rows = {"dev": [], "val": []}
+    with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
+        futures = [(g, pool.submit(run, *args)) for g, args in jobs]
+        for g, fut in futures:
+            rows[g] += fut.result()
+    every = rows["dev"] + rows["val"]
+    print("reported as now (status column): " + ", ".join(
+        "%s false %.3f missed %.3f" % (g, *shares([(1.0 if s == "tracking" else 0.0, 0.0, iou, s)
+                                                    for _, _, iou, s in rows[g]], 0.5, 0.0)[:2])
+        for g in ("dev", "val")))
+    print("%8s %8s %18s %18s %18s" % ("conf", "psr", "dev false/missed", "val false/missed",
+                                      "all false/missed"))
+    best = None
+    for conf in (0.35, 0.40, 0.45, 0.50, 0.55, 0.60):
+        for psr in (0.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 12.0, 14.0):
+            cols = [shares(rows[g], conf, psr) for g in ("dev", "val")] + [shares(every, conf, psr)]
+            print("%8.2f %8.1f %s" % (conf, psr, " ".join("%8.3f/%-9.3f" % c[:2] for c in cols)))
+            f_all, m_all, _ = cols[2]
+            if f_all <= a.max_false and (best is None or m_all < best[2]):
+                best = (conf, psr, m_all, f_all)
+    if best:
+        print("chosen: confidence %.2f, psr %.1f: missed %.3f, false tracking %.3f (all)" % best)
+    else:
+        print("no pair keeps false tracking at or below %.2f" % a.max_false)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
