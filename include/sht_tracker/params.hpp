@@ -265,7 +265,7 @@ struct Params {
   /// A correlation filter trained on the target against its surroundings (gradient-orientation
   /// and Lab cells) scores the particles: each pays translation_filter_weight · (1 − r), r the
   /// filter's response at its centre relative to the peak. Gap: the paper's model is generative
-  /// only (docs/ACCURACY.md, "A model of the background").
+  /// only. Measured on dev + val: docs/ACCURACY.md, "Dev + val: a model of the background".
   bool use_translation_filter = true;
   double translation_filter_weight = 3.0;   ///< weight of 1 − r in the particles' MAP cost
   /// Centre the local search on the filter's peak instead of the last estimate.
