@@ -107,6 +107,21 @@ sht::Params smallLambda() {
   return p;
 }
 
+// The same with DSST's whole-window filter (translation_filter_support 0). The closed form of
+// test 1 (on the trained window the response is the desired Gaussian filtered by real, even
+// gains: its peak exactly at zero displacement, on a cell, near 1) holds for that filter only.
+// The default since 08785bd cuts the spatial filter to 1.2 target sizes and keeps 0.25 of it
+// outside, which breaks those gains: measured at the translation-filter defaults (small λ, seeds
+// 3 / 9 / 29 of scene()), the peak on the trained window is 0.087 / 0.113 / 0.129 px off the
+// centre (a tenth of the quarter-cell tolerance, 1.17 px), its value 0.765 / 0.728 / 0.734, its
+// bilinear relative response 0.995 / 0.991 / 0.992, its PSR 49.9 / 51.5 / 42.4 (21,180 whole).
+// So the exact figures are asserted on the whole-window filter, and the cut one is held to the
+// tolerances the other tests use.
+sht::Params wholeWindow(sht::Params p) {
+  p.translation_filter_support = 0.0;
+  return p;
+}
+
 }  // namespace
 
 // 1. The same frame, the search centre moved by d: the target is at −d in the window and the
@@ -123,14 +138,21 @@ TEST(TranslationFilter, FindsTheTargetFromAnOffsetSearchCentre) {
   EXPECT_EQ(f.grid(), cv::Size(128 / p.translation_filter_cell, 128 / p.translation_filter_cell));
   const double tol = tolerance(f, kSize, p);
 
-  ASSERT_TRUE(f.detect(frame, kCentre, kSize, p));
+  // The closed form: the whole-window filter (wholeWindow() says why).
+  ASSERT_TRUE(f.detect(frame, kCentre, kSize, wholeWindow(p)));
   ASSERT_TRUE(f.hasResponse());
   EXPECT_EQ(f.response().size(), f.grid());
   EXPECT_LT(distance(f.peak(), kCentre), 1e-3) << f.peak();
   EXPECT_LE(f.peakValue(), 1.0 + 1e-3);
   EXPECT_GT(f.peakValue(), 0.9);
-  const double psr_trained = f.psr();
   // MOSSE calls a PSR of 20 and more a strong peak (7 and less a lost target).
+  EXPECT_GT(f.psr(), 20.0);
+
+  // The default filter, cut to its support, on the same window: the peak within the tolerance.
+  ASSERT_TRUE(f.detect(frame, kCentre, kSize, p));
+  EXPECT_LT(distance(f.peak(), kCentre), tol) << f.peak();
+  EXPECT_LE(f.peakValue(), 1.0 + 1e-3);
+  const double psr_trained = f.psr();
   EXPECT_GT(psr_trained, 20.0);
 
   const std::vector<cv::Point2d> offsets = {{3, 0},   {0, -5},  {7, 4},   {-10, 6},
@@ -224,9 +246,11 @@ TEST(TranslationFilter, RelativeResponseAtIsTheResponseOverThePeak) {
   EXPECT_FALSE(f.hasResponse());
   EXPECT_EQ(f.relativeResponseAt(kCentre), 0.0);  // no detect yet
 
-  ASSERT_TRUE(f.detect(frame, kCentre, kSize, p));
-  // The peak falls on a cell here (test 1), so its bilinear value is the peak value.
+  // The peak falls on a cell here with the whole-window filter (test 1), so its bilinear value
+  // is the peak value (0.991 with the default, cut filter, whose peak is 0.11 px off a cell).
+  ASSERT_TRUE(f.detect(frame, kCentre, kSize, wholeWindow(p)));
   EXPECT_NEAR(f.relativeResponseAt(f.peak()), 1.0, 1e-3);
+  ASSERT_TRUE(f.detect(frame, kCentre, kSize, p));  // the rest with the default filter
   // Three σ of the desired Gaussian away (exp(−4.5) ≈ 0.01 there), in eight directions.
   const double cx = cellPx(f, kSize, p), cy = cellPxY(f, kSize, p);
   const double away = 3.0 * sigmaCells(f, p);
@@ -439,10 +463,14 @@ TEST(TranslationFilter, UpdateLearnsTheNewBox) {
 
   p.translation_filter_rate = 1.0;
   f.update(moved, c2, s2, p);
-  ASSERT_TRUE(f.detect(moved, c2, s2, p));
+  // As a fresh init there: test 1's closed form on the whole-window filter (wholeWindow(); the
+  // default, cut filter's peak is 0.125 px off, its value 0.733), and the very response of the
+  // fresh model with the default filter.
+  ASSERT_TRUE(f.detect(moved, c2, s2, wholeWindow(p)));
   EXPECT_LT(distance(f.peak(), c2), 1e-3) << f.peak();
   EXPECT_GT(f.peakValue(), 0.9);
   EXPECT_LE(f.peakValue(), 1.0 + 1e-3);
+  ASSERT_TRUE(f.detect(moved, c2, s2, p));
   EXPECT_LT(cv::norm(f.response(), fresh.response(), cv::NORM_INF), 1e-5);
 
   // Rate 0: nothing learnt.
