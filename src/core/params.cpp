@@ -200,6 +200,8 @@ std::vector<ParamInfo> buildTable() {
       row("translation_filter_check_candidates", &P::translation_filter_check_candidates, 0, 1,
           "refinement", false,
           "a saliency candidate moves the search only if the translation filter prefers it"),
+      row("translation_filter_min_psr", &P::translation_filter_min_psr, 0.0, 1000.0,
+          "refinement", false, "PSR below which the translation filter does not steer the search"),
       row("translation_filter_padding", &P::translation_filter_padding, 0.2, 4.0, "refinement",
           true, "translation filter window: the box times 1 + padding"),
       row("translation_filter_cell", &P::translation_filter_cell, 1, 8, "refinement", true,

@@ -338,7 +338,7 @@ bool Tracker::detectTranslation(TrackResult* result) {
 }
 
 double Tracker::translationCost(const AffineState& s) const {
-  if (!translation_filter_.hasResponse()) return 0.0;
+  if (!translation_sure_ || !translation_filter_.hasResponse()) return 0.0;
   const double r = translation_filter_.relativeResponseAt(cv::Point2d(s.cx, s.cy));
   return active_.translation_filter_weight * (1.0 - std::min(1.0, std::max(-1.0, r)));
 }
@@ -400,7 +400,7 @@ AffineState Tracker::localSearch(const AffineState& centre, bool centre_mirrored
   }
   // The translation filter's verdict (use_translation_filter): a particle whose centre the
   // filter of target against surroundings does not answer pays for it.
-  if (translation_filter_.hasResponse()) {
+  if (translation_sure_) {
     for (size_t i = 0; i < particles.size(); ++i) {
       cost(static_cast<int>(i)) += static_cast<float>(translationCost(particles[i]));
     }
@@ -590,7 +590,10 @@ TrackResult Tracker::update(const cv::Mat& image) {
     tc.addTo(&result, "translation");
   }
   const bool have_translation = detectTranslation(&result);
-  if (moved && have_translation && p.translation_filter_check_candidates &&
+  // The filter steers the search only while its own peak stands out (translation_filter_min_psr):
+  // after the target has left or changed, its peak is wherever the window resembles the model.
+  translation_sure_ = have_translation && translation_filter_.psr() >= p.translation_filter_min_psr;
+  if (moved && translation_sure_ && p.translation_filter_check_candidates &&
       candidate_peak < translation_filter_.peakValue()) {
     result.search_case = SearchCase::kLocalAtLast;
     centre = state_;
@@ -598,7 +601,7 @@ TrackResult Tracker::update(const cv::Mat& image) {
     candidate_mirrored = mirrored_;
   }
   AffineState at_peak = state_;  // the last estimate moved to the filter's peak
-  if (have_translation && p.translation_filter_centre) {
+  if (translation_sure_ && p.translation_filter_centre) {
     at_peak.cx = translation_filter_.peak().x;
     at_peak.cy = translation_filter_.peak().y;
     at_peak = clampToFrame(at_peak);

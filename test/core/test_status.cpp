@@ -49,7 +49,7 @@ StatusRun track(const sht::Params& p, int n, int blank_from = -1) {
 // lost_threshold), and changing it leaves every box as it was.
 TEST(Status, FollowsThePsrAndNeverMovesTheBox) {
   sht::Params p;
-  ASSERT_TRUE(p.use_translation_filter);
+  p.use_translation_filter = true;  // config/translation.yaml
   const int n = 20;
   const StatusRun base = track(p, n);
   sht::Params strict = p;
@@ -90,7 +90,8 @@ TEST(Status, FollowsThePsrAndNeverMovesTheBox) {
 // A target that vanishes (the frame turns uniform grey) gives no clear peak: the status must
 // not stay tracking.
 TEST(Status, NotTrackingWhenTheTargetVanishes) {
-  const sht::Params p;
+  sht::Params p;
+  p.use_translation_filter = true;
   const int n = 16, blank_from = 10;
   const StatusRun run = track(p, n, blank_from);
   ASSERT_EQ(run.results.size(), static_cast<size_t>(n));

@@ -1,0 +1,3 @@
+# config/translation.yaml with another seed of the particle generator (the benchmark's seed group).
+use_translation_filter: true
+seed: 3
