@@ -282,16 +282,17 @@ bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
         for (int x = 0; x < grid_.width; ++x) Y[x] += mul(H[x], Z[x]);
       }
     }
-  }
-  for (int y = 0; y < grid_.height && support <= 0.0; ++y) {
-    cv::Vec2f* Y = y_hat.ptr<cv::Vec2f>(y);
-    for (size_t k = 0; k < z.size(); ++k) {
-      const cv::Vec2f* A = numerator_[k].ptr<cv::Vec2f>(y);
-      const cv::Vec2f* Z = z[k].ptr<cv::Vec2f>(y);
-      for (int x = 0; x < grid_.width; ++x) Y[x] += mul(A[x], Z[x]);
+  } else {
+    for (int y = 0; y < grid_.height; ++y) {
+      cv::Vec2f* Y = y_hat.ptr<cv::Vec2f>(y);
+      for (size_t k = 0; k < z.size(); ++k) {
+        const cv::Vec2f* A = numerator_[k].ptr<cv::Vec2f>(y);
+        const cv::Vec2f* Z = z[k].ptr<cv::Vec2f>(y);
+        for (int x = 0; x < grid_.width; ++x) Y[x] += mul(A[x], Z[x]);
+      }
+      const float* B = denominator_.ptr<float>(y);
+      for (int x = 0; x < grid_.width; ++x) Y[x] *= 1.0f / (B[x] + lambda);
     }
-    const float* B = denominator_.ptr<float>(y);
-    for (int x = 0; x < grid_.width; ++x) Y[x] *= 1.0f / (B[x] + lambda);
   }
   cv::Mat wrapped;
   cv::dft(y_hat, wrapped, cv::DFT_INVERSE | cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
