@@ -27,7 +27,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 
 set(SHT_ROS_COMPONENTS roscpp nodelet cv_bridge image_transport dynamic_reconfigure sensor_msgs
-    geometry_msgs std_msgs std_srvs message_generation)
+    geometry_msgs std_msgs std_srvs diagnostic_msgs diagnostic_updater opencv_apps message_generation)
 if(SHT_BUILD_ROS)
   find_package(catkin REQUIRED COMPONENTS ${SHT_ROS_COMPONENTS})
   include(cmake/ros_interfaces.cmake)   # messages, services, dynamic_reconfigure
@@ -35,7 +35,8 @@ if(SHT_BUILD_ROS)
     INCLUDE_DIRS include
     LIBRARIES sht_tracker_core
     CATKIN_DEPENDS roscpp nodelet cv_bridge image_transport dynamic_reconfigure sensor_msgs
-                   geometry_msgs std_msgs std_srvs message_runtime
+                   geometry_msgs std_msgs std_srvs diagnostic_msgs diagnostic_updater opencv_apps
+                   message_runtime
     DEPENDS OpenCV)
   set(SHT_BIN_DIR ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 else()

@@ -22,6 +22,9 @@
   <depend>geometry_msgs</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>opencv_apps</depend>
   <depend>libopencv-dev</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>

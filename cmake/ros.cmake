@@ -7,6 +7,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_library(sht_tracker_ros STATIC
   src/ros/config_conversion.cpp
   src/ros/conversions.cpp
+  src/ros/diagnostics.cpp
   src/ros/frame_buffer.cpp
   src/ros/overlay.cpp)
 target_link_libraries(sht_tracker_ros PUBLIC sht_tracker_core ${catkin_LIBRARIES})
@@ -68,6 +69,7 @@ if(CATKIN_ENABLE_TESTING)
   endfunction()
   sht_ros_test(test_ros_config test/ros/test_ros_config.cpp)
   sht_ros_test(test_ros_conversions test/ros/test_ros_conversions.cpp)
+  sht_ros_test(test_ros_outputs test/ros/test_ros_outputs.cpp)
 
   # The main job, scripts/demo.sh, on this build (it starts and stops a master of its own).
   add_test(NAME test_demo
@@ -97,6 +99,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/debug_topics.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
   add_rostest(test/ros/reconfigure_reinit.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
   add_rostest(test/ros/bad_input.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
+  # ~track_box, /diagnostics, ~init_box, the counters after a stamped init, the buffer's bytes.
+  add_rostest(test/ros/track_box.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
+  add_rostest(test/ros/diagnostics.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
+  add_rostest(test/ros/counters.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
   # Node faults (docs/RELIABILITY.md): playback at 5x/10x, unload/reload in a running manager,
   # dynamic_reconfigure on every frame.
   add_rostest(test/ros/fast_playback.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})

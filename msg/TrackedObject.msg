@@ -16,6 +16,9 @@ uint8 search_case
 
 uint32 track_id                 # 1 at the first init, +1 at every re-init; 0 before any
 bool init_frame                 # true: this frame initialised track_id (state = the init box)
+bool retracked                  # true: a second answer for this stamp: a stamped init started on
+                                # an older buffered frame and the frames after it were tracked
+                                # again with the new target (counted in frames_retracked)
 string error                    # empty when the frame was tracked; else why it was rejected
                                 # (status and state then hold the last estimate)
 string init_error               # non-empty: an init request was rejected (why); tracking went on as before
@@ -46,7 +49,13 @@ uint8 debug_published           # bits of the debug images computed and publishe
 float64 processing_ms           # wall time in the nodelet: decode + track + publish
 float64 queue_ms                # wall time from the frame's arrival to the start of its processing
 
-uint32 frames_received          # counters since start-up
-uint32 frames_processed
+# Counters since start-up. Every received frame is processed (its first answer) or dropped:
+# frames_received = frames_processed + frames_dropped, plus one while a frame waits in the slot.
+uint32 frames_received
+uint32 frames_processed         # frames answered on arrival (their first answer)
 uint32 frames_dropped           # arrived while another was processed and replaced by a newer one
-uint32 frames_rejected          # bad encoding, empty, wrong size, undecodable
+uint32 frames_rejected          # bad encoding, empty, wrong size, undecodable (among the answered)
+uint32 frames_retracked         # second answers: frames tracked again after a stamped init
+                                # (not in frames_processed; the dropped frames it reaches too)
+uint32 frames_evicted           # frames taken out of the stamped-init buffer before
+                                # ~frame_buffer_size was reached, to stay under ~frame_buffer_bytes

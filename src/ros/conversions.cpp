@@ -260,6 +260,47 @@ bool roiToInit(const sensor_msgs::RegionOfInterest& roi, InitTarget* target, std
   return true;
 }
 
+bool initBoxToPolygon(const std::vector<double>& box, geometry_msgs::Polygon* polygon,
+                      std::string* error) {
+  if (box.size() != 4) {
+    *error = "~init_box has " + std::to_string(box.size()) + " values; expected [x, y, w, h]";
+    return false;
+  }
+  for (double v : box) {
+    if (!std::isfinite(v)) {
+      *error = "~init_box has a non-finite value; expected [x, y, w, h]";
+      return false;
+    }
+  }
+  if (box[2] < 2.0 || box[3] < 2.0) {
+    std::ostringstream os;
+    os << "~init_box size " << box[2] << "x" << box[3] << " is smaller than the minimum 2x2";
+    *error = os.str();
+    return false;
+  }
+  polygon->points.resize(2);
+  polygon->points[0].x = float(box[0]);
+  polygon->points[0].y = float(box[1]);
+  polygon->points[1].x = float(box[0] + box[2]);
+  polygon->points[1].y = float(box[1] + box[3]);
+  polygon->points[0].z = polygon->points[1].z = 0.0f;
+  return true;
+}
+
+opencv_apps::RotatedRect toRotatedRect(const sht::TrackResult& result) {
+  opencv_apps::RotatedRect r;
+  r.center.x = result.state.cx;
+  r.center.y = result.state.cy;
+  r.size.width = result.box.width;
+  r.size.height = result.box.height;
+  // AffineState::rotation turns the template's x axis to (cos θ, sin θ) in image coordinates,
+  // as cv::RotatedRect's angle turns its width axis (warp.cpp, rot()).
+  double degrees = std::remainder(result.state.rotation * 180.0 / CV_PI, 360.0);
+  if (degrees <= -180.0) degrees += 360.0;
+  r.angle = degrees;
+  return r;
+}
+
 sensor_msgs::RegionOfInterest clippedRoi(const cv::Rect2d& box, cv::Size size) {
   sensor_msgs::RegionOfInterest roi;
   if (!(std::isfinite(box.x) && std::isfinite(box.y) && std::isfinite(box.width) &&

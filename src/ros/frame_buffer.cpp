@@ -4,9 +4,23 @@
 
 namespace sht_tracker {
 
-void FrameBuffer::push(const BufferedFrame& frame) {
+size_t frameBytes(const BufferedFrame& frame) {
+  if (frame.image) return frame.image->data.size();
+  if (frame.compressed) return frame.compressed->data.size();
+  return 0;
+}
+
+size_t FrameBuffer::push(const BufferedFrame& frame) {
   frames_.push_back(frame);
-  while (frames_.size() > capacity_) frames_.pop_front();
+  bytes_ += frameBytes(frame);
+  size_t by_bytes = 0;
+  while (frames_.size() > 1 && (frames_.size() > capacity_ || bytes_ > max_bytes_)) {
+    if (frames_.size() <= capacity_) ++by_bytes;  // the count alone would have kept it
+    bytes_ -= frameBytes(frames_.front());
+    frames_.pop_front();
+  }
+  evicted_by_bytes_ += by_bytes;
+  return by_bytes;
 }
 
 FrameBuffer::Match FrameBuffer::find(const ros::Time& stamp, size_t* position) const {

@@ -4,8 +4,16 @@
 //              (sensor_msgs/CompressedImage, decoded here: Debian ships no compressed plugin)
 //              ~init      geometry_msgs/PolygonStamped: 2 points = box corners, 4 = quadrilateral
 //              ~init_roi  sensor_msgs/RegionOfInterest, applied to the next frame
-// Publishes    ~track     sht_tracker/TrackedObject, one per processed frame
-//              ~polygon   geometry_msgs/PolygonStamped, the tracked quadrilateral (when tracking)
+//              ~init_box  parameter [x, y, w, h]: an init applied to the first frame received
+// Publishes    ~track     sht_tracker/TrackedObject, one per processed frame (and one more per
+//                         frame re-tracked after a stamped init: `retracked` true)
+//              ~polygon   geometry_msgs/PolygonStamped, the tracked quadrilateral (every frame
+//                         with an estimate, whatever its status)
+//              ~track_box opencv_apps/RotatedRectStamped (CamShift's type and topic): centre,
+//                         size and angle (degrees) of the box, only on frames tracked here with
+//                         status TRACKING (nothing while low confidence, lost or no target)
+//              /diagnostics  diagnostic_updater: status task "tracker" (OK / WARN / ERROR, see
+//                         README "Diagnostics") and "<~track> topic status" (rate, stamp delay)
 //              ~debug/saliency (mono8), ~debug/superpixels, ~debug/overlay (bgr8): computed only
 //              while subscribed
 // Service      ~stop      std_srvs/Empty: stops tracking (status NO_TARGET until the next init)
@@ -13,13 +21,23 @@
 //              the private namespace, e.g. config/default.yaml), plus
 //              ~compressed (bool, false), ~debug_images (bool, true: advertise the debug
 //              topics; false: never compute them), ~frame_buffer_size (int, 10 frames kept for
-//              stamped inits), ~opencv_threads (int, 0 = no OpenCV thread pool, -1 = leave OpenCV's
-//              setting; process-wide), ~image_transport (image_transport's transport hint)
+//              stamped inits), ~frame_buffer_bytes (number, 268435456 = 256 MiB: the same buffer's
+//              bound in message bytes; older frames go first, the newest is always kept),
+//              ~init_box ([x, y, w, h], unset), ~opencv_threads (int, 0 = no OpenCV thread pool,
+//              -1 = leave OpenCV's setting; process-wide), ~image_transport (image_transport's
+//              transport hint), ~diagnostic_period (s, 1.0), ~diagnostics_timeout (s, 5.0: ERROR
+//              without a frame for this long), ~diagnostics_max_drop_rate (0.5: WARN above this
+//              share of frames dropped since the last report), ~diagnostics_min_rate /
+//              ~diagnostics_max_rate (Hz, 1 / 100: ~track frequency bounds, WARN outside),
+//              ~diagnostics_max_delay (s, 1.0: ERROR when a ~track stamp is older than now by more)
 //
 // Threads: the subscription callbacks only store message pointers; one worker thread decodes
 // and tracks. A frame that arrives while another is processed waits in a single slot; a newer
 // arrival replaces it and the replaced frame counts as dropped (TrackedObject.frames_dropped),
-// so the queue never grows. The worker copies the parameter set under the lock at the start of
+// so the queue never grows. Counters: every received frame is either processed (its first
+// answer) or dropped, so frames_received = frames_processed + frames_dropped once no frame waits;
+// answers to frames tracked again after a stamped init count in frames_retracked. The worker
+// copies the parameter set under the lock at the start of
 // each frame, so changes apply between frames.
 #include <condition_variable>
 #include <memory>
@@ -30,10 +48,13 @@
 #include <thread>
 
 #include <cv_bridge/cv_bridge.h>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/publisher.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PolygonStamped.h>
 #include <image_transport/image_transport.h>
 #include <nodelet/nodelet.h>
+#include <opencv_apps/RotatedRectStamped.h>
 #include <ros/ros.h>
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/RegionOfInterest.h>
@@ -45,6 +66,7 @@
 #include "sht_tracker/TrackerConfig.h"
 #include "sht_tracker/ros/config_conversion.hpp"
 #include "sht_tracker/ros/conversions.hpp"
+#include "sht_tracker/ros/diagnostics.hpp"
 #include "sht_tracker/ros/frame_buffer.hpp"
 #include "sht_tracker/ros/overlay.hpp"
 #include "sht_tracker/tracker.hpp"
@@ -88,8 +110,18 @@ class TrackerNodelet : public nodelet::Nodelet {
   // ---- worker thread ----
   void workerLoop();
   // A buffered stamped init is due: true and the frames from its frame to the newest.
-  bool takeBufferedInit(InitRequest* request, std::vector<BufferedFrame>* frames);
-  void process(const BufferedFrame& frame, const InitRequest* init, bool* init_consumed);
+  // *slot_index: the index of the frame waiting in the slot if it is among *frames (else 0).
+  bool takeBufferedInit(InitRequest* request, std::vector<BufferedFrame>* frames,
+                        uint64_t* slot_index);
+  // Tracks (or with `init`, initialises on) one frame and publishes its answer; `retrack`: the
+  // frame was answered or dropped before (a stamped init's catch-up). A retrack whose init
+  // fails publishes nothing and returns false: the track stays as it was on the newest frame.
+  bool process(const BufferedFrame& frame, const InitRequest* init, bool* init_consumed,
+               bool retrack);
+  // Reported with the next first answer (~track init_error) and in /diagnostics.
+  void addInitError(const std::string& error);
+  void diagnosticsTask(diagnostic_updater::DiagnosticStatusWrapper& status);
+  void readDiagnosticParams();
   bool decode(const BufferedFrame& frame, cv::Mat* image, std::string* error) const;
   sht::TrackResult lastEstimate() const;
   void publish(const BufferedFrame& frame, const cv::Mat& image, const sht::TrackResult& result,
@@ -99,12 +131,21 @@ class TrackerNodelet : public nodelet::Nodelet {
   std::unique_ptr<image_transport::ImageTransport> it_, private_it_;
   image_transport::Subscriber image_sub_;
   ros::Subscriber compressed_sub_, init_sub_, roi_sub_;
-  ros::Publisher track_pub_, polygon_pub_;
+  ros::Publisher track_pub_, polygon_pub_, track_box_pub_;
   image_transport::Publisher saliency_pub_, superpixel_pub_, overlay_pub_;
   ros::ServiceServer stop_srv_;
   bool debug_images_ = true;
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<TrackerConfig>> reconfigure_server_;
+
+  // /diagnostics: the updater runs on a wall-clock timer (a stopped camera or a paused bag must
+  // still be reported); FrequencyStatus reads the rate bounds through these pointers.
+  DiagnosticThresholds thresholds_;
+  double min_rate_ = 1.0, max_rate_ = 100.0;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  std::unique_ptr<diagnostic_updater::TopicDiagnostic> track_diagnostic_;
+  ros::WallTimer diagnostics_timer_;
+  uint64_t report_received_ = 0, report_dropped_ = 0, report_rejected_ = 0;  // timer only
 
   // Shared between callbacks and the worker, under mutex_.
   std::mutex mutex_;
@@ -120,13 +161,21 @@ class TrackerNodelet : public nodelet::Nodelet {
   uint64_t next_index_ = 1;
   uint64_t last_processed_index_ = 0;
   uint32_t frames_received_ = 0, frames_dropped_ = 0;
+  ros::WallTime start_time_, last_arrival_;
+  bool any_frame_ = false;
+  // Copies of the worker's state for /diagnostics, written at each publish.
+  uint32_t shared_processed_ = 0, shared_rejected_ = 0, shared_retracked_ = 0;
+  sht::TrackStatus shared_status_ = sht::TrackStatus::kNoTarget;
+  double shared_confidence_ = 0.0;
+  uint32_t shared_track_id_ = 0;
+  std::string last_error_, last_init_error_;
 
   // Worker-only state.
   std::thread worker_;
   sht::Tracker tracker_;
   sht::TrackStatus last_status_ = sht::TrackStatus::kNoTarget;
   uint32_t track_id_ = 0;
-  uint32_t frames_processed_ = 0, frames_rejected_ = 0;
+  uint32_t frames_processed_ = 0, frames_rejected_ = 0, frames_retracked_ = 0;
 };
 
 TrackerNodelet::~TrackerNodelet() {
@@ -135,6 +184,7 @@ TrackerNodelet::~TrackerNodelet() {
   // destroyed before the subscribers (declaration order). shutdown() removes a subscription's
   // callbacks from the queue and waits for one in progress, so none runs after it returns
   // (ThreadSanitizer found enqueue() signalling wake_ while this destructor destroyed it).
+  diagnostics_timer_.stop();  // its task reads mutex_ and the counters
   image_sub_.shutdown();
   compressed_sub_.shutdown();
   init_sub_.shutdown();
@@ -154,16 +204,25 @@ void TrackerNodelet::onInit() {
   pnh_ = getPrivateNodeHandle();
 
   int buffer_size = 10, opencv_threads = 0;
+  double buffer_bytes = double(FrameBuffer::kDefaultMaxBytes);
   bool compressed = false;
   pnh_.param("debug_images", debug_images_, debug_images_);
   pnh_.param("frame_buffer_size", buffer_size, buffer_size);
+  pnh_.param("frame_buffer_bytes", buffer_bytes, buffer_bytes);
   pnh_.param("opencv_threads", opencv_threads, opencv_threads);
   pnh_.param("compressed", compressed, compressed);
   if (buffer_size < 1 || buffer_size > 1000) {
     NODELET_ERROR("~frame_buffer_size = %d is outside [1, 1000]; using 10", buffer_size);
     buffer_size = 10;
   }
-  buffer_ = FrameBuffer(size_t(buffer_size));
+  // A double: rosparam integers are 32-bit, and a buffer of large frames may want more.
+  if (!(buffer_bytes >= 1.0 && buffer_bytes <= 1e13)) {
+    NODELET_ERROR("~frame_buffer_bytes = %g is outside [1, 1e13]; using %zu", buffer_bytes,
+                  FrameBuffer::kDefaultMaxBytes);
+    buffer_bytes = double(FrameBuffer::kDefaultMaxBytes);
+  }
+  buffer_ = FrameBuffer(size_t(buffer_size), size_t(buffer_bytes));
+  readDiagnosticParams();
   // The tracker has its own thread; OpenCV's pool costs more than it gains on its small patches
   // (PLATFORM.md, 7) and would compete with the other nodes for the cores.
   if (opencv_threads >= 0) cv::setNumThreads(opencv_threads);
@@ -182,12 +241,35 @@ void TrackerNodelet::onInit() {
       NODELET_ERROR("parameters rejected: %s", error.c_str());
     params_changed_ = false;
     running_ = true;
+    start_time_ = ros::WallTime::now();
+  }
+  // ~init_box: a start-up init for the first frame, checked like every other init (the core's
+  // checks against the image run at that frame; a failure is its answer's init_error).
+  if (pnh_.hasParam("init_box")) {
+    std::vector<double> box;
+    geometry_msgs::Polygon polygon;
+    std::string error;
+    if (!pnh_.getParam("init_box", box)) {
+      error = "~init_box is not a list of numbers; expected [x, y, w, h]";
+    } else if (initBoxToPolygon(box, &polygon, &error)) {
+      InitRequest r;
+      r.polygon = polygon;
+      std::lock_guard<std::mutex> lock(mutex_);
+      pending_init_ = r;
+      NODELET_INFO("~init_box [%g, %g, %g, %g] will initialise on the first frame", box[0],
+                   box[1], box[2], box[3]);
+    }
+    if (!error.empty()) {
+      NODELET_ERROR("init rejected: %s", error.c_str());
+      addInitError(error);
+    }
   }
 
   it_ = std::make_unique<image_transport::ImageTransport>(nh_);
   private_it_ = std::make_unique<image_transport::ImageTransport>(pnh_);
   track_pub_ = pnh_.advertise<TrackedObject>("track", 10);
   polygon_pub_ = pnh_.advertise<geometry_msgs::PolygonStamped>("polygon", 10);
+  track_box_pub_ = pnh_.advertise<opencv_apps::RotatedRectStamped>("track_box", 10);
   if (debug_images_) {
     saliency_pub_ = private_it_->advertise("debug/saliency", 1);
     superpixel_pub_ = private_it_->advertise("debug/superpixels", 1);
@@ -211,13 +293,93 @@ void TrackerNodelet::onInit() {
     NODELET_INFO("tracking sensor_msgs/Image on %s (transport %s)", image_sub_.getTopic().c_str(),
                  image_sub_.getTransport().c_str());
   }
+  // /diagnostics (diagnostic_updater reads ~diagnostic_period itself).
+  updater_ = std::make_unique<diagnostic_updater::Updater>(nh_, pnh_, getName());
+  updater_->setHardwareID("none");  // a software component, no device
+  updater_->add("tracker", this, &TrackerNodelet::diagnosticsTask);
+  track_diagnostic_ = std::make_unique<diagnostic_updater::TopicDiagnostic>(
+      track_pub_.getTopic(), *updater_,
+      diagnostic_updater::FrequencyStatusParam(&min_rate_, &max_rate_, 0.1, 5),
+      diagnostic_updater::TimeStampStatusParam(-1.0, thresholds_.max_delay));
+  diagnostics_timer_ = nh_.createWallTimer(
+      ros::WallDuration(std::max(0.01, updater_->getPeriod())),
+      [this](const ros::WallTimerEvent&) { updater_->force_update(); });
+
   // Last: frames that arrive meanwhile wait in the slot.
   worker_ = std::thread(&TrackerNodelet::workerLoop, this);
 }
 
+void TrackerNodelet::readDiagnosticParams() {
+  DiagnosticThresholds t;
+  pnh_.param("diagnostics_timeout", t.timeout, t.timeout);
+  pnh_.param("diagnostics_max_drop_rate", t.max_drop_rate, t.max_drop_rate);
+  pnh_.param("diagnostics_min_rate", t.min_rate, t.min_rate);
+  pnh_.param("diagnostics_max_rate", t.max_rate, t.max_rate);
+  pnh_.param("diagnostics_max_delay", t.max_delay, t.max_delay);
+  const std::vector<std::string> problems = t.validate();
+  if (!problems.empty()) {
+    std::ostringstream os;
+    for (size_t i = 0; i < problems.size(); ++i) os << (i ? "; " : "") << problems[i];
+    NODELET_ERROR("diagnostics parameters rejected, the defaults stay in force: %s",
+                  os.str().c_str());
+    t = DiagnosticThresholds();
+  }
+  thresholds_ = t;
+  min_rate_ = t.min_rate;
+  max_rate_ = t.max_rate;
+}
+
+void TrackerNodelet::addInitError(const std::string& error) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  // Appended: two bad inits before a frame both say why.
+  pending_init_error_ += (pending_init_error_.empty() ? "" : "; ") + error;
+  last_init_error_ = error;
+}
+
+void TrackerNodelet::diagnosticsTask(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  DiagnosticSnapshot s;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::WallTime now = ros::WallTime::now();
+    s.any_frame = any_frame_;
+    s.seconds_since_frame = ((any_frame_ ? last_arrival_ : start_time_) - now).toSec() * -1.0;
+    s.status = shared_status_;
+    s.confidence = shared_confidence_;
+    s.track_id = shared_track_id_;
+    s.received = frames_received_;
+    s.dropped = frames_dropped_;
+    s.processed = shared_processed_;
+    s.rejected = shared_rejected_;
+    s.retracked = shared_retracked_;
+    s.buffer_frames = buffer_.frames().size();
+    s.buffer_bytes = buffer_.bytes();
+    s.buffer_evicted = buffer_.evictedByBytes();
+    s.last_error = last_error_;
+    s.last_init_error = last_init_error_;
+  }
+  s.received_since_report = s.received - report_received_;
+  s.dropped_since_report = s.dropped - report_dropped_;
+  s.rejected_since_report = s.rejected - report_rejected_;
+  report_received_ = s.received;
+  report_dropped_ = s.dropped;
+  report_rejected_ = s.rejected;
+  fillDiagnostics(s, thresholds_, &status);
+}
+
 void TrackerNodelet::warnUnknownParameters() {
-  std::set<std::string> known = {"compressed", "debug_images", "frame_buffer_size",
-                                 "opencv_threads", "image_transport"};
+  std::set<std::string> known = {"compressed",
+                                 "debug_images",
+                                 "frame_buffer_size",
+                                 "frame_buffer_bytes",
+                                 "init_box",
+                                 "opencv_threads",
+                                 "image_transport",
+                                 "diagnostic_period",
+                                 "diagnostics_timeout",
+                                 "diagnostics_max_drop_rate",
+                                 "diagnostics_min_rate",
+                                 "diagnostics_max_rate",
+                                 "diagnostics_max_delay"};
   for (const sht::ParamInfo& info : sht::paramTable()) known.insert(info.name);
   std::vector<std::string> names;
   if (!ros::param::getParamNames(names)) return;
@@ -253,16 +415,31 @@ void TrackerNodelet::compressedCallback(const sensor_msgs::CompressedImageConstP
 }
 
 void TrackerNodelet::enqueue(BufferedFrame frame) {
+  size_t evicted = 0, kept = 0, bytes = 0, max_bytes = 0;
+  uint64_t evicted_total = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     frame.index = next_index_++;
     frame.arrival = ros::WallTime::now();
+    last_arrival_ = frame.arrival;
+    any_frame_ = true;
     ++frames_received_;
-    buffer_.push(frame);
+    evicted = buffer_.push(frame);
+    kept = buffer_.frames().size();
+    bytes = buffer_.bytes();
+    max_bytes = buffer_.maxBytes();
+    evicted_total = buffer_.evictedByBytes();
     if (latest_) ++frames_dropped_;  // the waiting frame was never processed
     latest_ = std::move(frame);
   }
   wake_.notify_one();
+  if (evicted > 0) {
+    NODELET_WARN_THROTTLE(kThrottle,
+                          "frame buffer: older frames dropped to stay under ~frame_buffer_bytes = "
+                          "%zu (%llu so far); it holds %zu frames (%zu bytes), as far back as a "
+                          "stamped init can reach",
+                          max_bytes, static_cast<unsigned long long>(evicted_total), kept, bytes);
+  }
 }
 
 void TrackerNodelet::initCallback(const geometry_msgs::PolygonStampedConstPtr& msg) {
@@ -293,14 +470,11 @@ void TrackerNodelet::requestInit(const InitRequest& request) {
                                    : polygonToInit(request.polygon, template_size, &target, &error);
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (ok) {
-      pending_init_ = request;  // a newer request replaces an unapplied one
-    } else {
-      pending_init_error_ = error;
-    }
+    if (ok) pending_init_ = request;  // a newer request replaces an unapplied one
   }
   if (!ok) {
     NODELET_ERROR("init rejected: %s", error.c_str());
+    addInitError(error);
   } else {
     NODELET_INFO("init received (%s, stamp %.6f)",
                  request.from_roi                     ? "region of interest"
@@ -392,18 +566,31 @@ void TrackerNodelet::workerLoop() {
     }
     InitRequest request;
     std::vector<BufferedFrame> frames;
-    if (takeBufferedInit(&request, &frames)) {
+    uint64_t slot_index = 0;
+    if (takeBufferedInit(&request, &frames, &slot_index)) {
       lock.unlock();
-      // Init on the frame the box was drawn on, then catch up to the newest frame.
-      bool consumed = false;
-      process(frames.front(), &request, &consumed);
-      for (size_t i = 1; i < frames.size(); ++i) process(frames[i], nullptr, nullptr);
+      // Init on the frame the box was drawn on, then catch up to the newest frame. The frame
+      // waiting in the slot, if among them, gets its first answer here (frames_processed); the
+      // others were answered or dropped before (frames_retracked).
+      bool consumed = false, caught_up = true;
+      for (size_t i = 0; i < frames.size() && caught_up; ++i) {
+        bool first = false;
+        if (frames[i].index == slot_index) {
+          std::lock_guard<std::mutex> slot_lock(mutex_);
+          if (latest_ && latest_->index == slot_index) {
+            latest_.reset();
+            first = true;
+          }
+        }
+        caught_up = process(frames[i], i == 0 ? &request : nullptr, i == 0 ? &consumed : nullptr,
+                            !first);
+      }
       lock.lock();
       if (!consumed && !pending_init_) {
         pending_init_ = request;  // the frame was unreadable: try the next one
         pending_init_->stamp = ros::Time();
       }
-      last_processed_index_ = std::max(last_processed_index_, frames.back().index);
+      if (caught_up) last_processed_index_ = std::max(last_processed_index_, frames.back().index);
       continue;
     }
     if (!latest_) continue;
@@ -417,14 +604,15 @@ void TrackerNodelet::workerLoop() {
     }
     lock.unlock();
     bool consumed = false;
-    process(frame, init ? &*init : nullptr, &consumed);
+    process(frame, init ? &*init : nullptr, &consumed, false);
     lock.lock();
     last_processed_index_ = std::max(last_processed_index_, frame.index);
     if (init && !consumed && !pending_init_) pending_init_ = init;
   }
 }
 
-bool TrackerNodelet::takeBufferedInit(InitRequest* request, std::vector<BufferedFrame>* frames) {
+bool TrackerNodelet::takeBufferedInit(InitRequest* request, std::vector<BufferedFrame>* frames,
+                                      uint64_t* slot_index) {
   if (!pending_init_ || pending_init_->stamp.isZero()) return false;
   size_t pos = 0;
   const FrameBuffer::Match m = buffer_.find(pending_init_->stamp, &pos);
@@ -439,7 +627,9 @@ bool TrackerNodelet::takeBufferedInit(InitRequest* request, std::vector<Buffered
   *request = *pending_init_;
   pending_init_.reset();
   frames->assign(buffer_.frames().begin() + long(pos), buffer_.frames().end());
-  if (latest_ && latest_->index <= frames->back().index) latest_.reset();
+  // The slot's frame stays there until the catch-up reaches it: should the init fail, it is
+  // tracked as usual.
+  *slot_index = latest_ && latest_->index <= frames->back().index ? latest_->index : 0;
   return true;
 }
 
@@ -461,13 +651,15 @@ sht::TrackResult TrackerNodelet::lastEstimate() const {
   return r;
 }
 
-void TrackerNodelet::process(const BufferedFrame& frame, const InitRequest* init,
-                             bool* init_consumed) {
+bool TrackerNodelet::process(const BufferedFrame& frame, const InitRequest* init,
+                             bool* init_consumed, bool retrack) {
   const ros::WallTime start = ros::WallTime::now();
   TrackedObject msg;
   msg.header = frame.header;
   msg.queue_ms = (start - frame.arrival).toSec() * 1e3;
-  {
+  msg.retracked = retrack;
+  if (!retrack) {
+    // Errors of earlier requests go with a first answer, the one a client waits for.
     std::lock_guard<std::mutex> lock(mutex_);
     msg.init_error.swap(pending_init_error_);
   }
@@ -477,6 +669,9 @@ void TrackerNodelet::process(const BufferedFrame& frame, const InitRequest* init
   sht::TrackResult result;
   bool updated = false;  // update() ran on this frame (the debug maps belong to it)
   if (!decode(frame, &image, &error)) {
+    // A stamped init on an unreadable old frame: nothing is re-tracked, the init waits for
+    // the next frame (its first answer said why this one was rejected).
+    if (retrack && init != nullptr) return false;
     ++frames_rejected_;
     msg.error = error;
     NODELET_ERROR_THROTTLE(kThrottle, "frame rejected: %s", error.c_str());
@@ -505,8 +700,18 @@ void TrackerNodelet::process(const BufferedFrame& frame, const InitRequest* init
         }
       }
       if (!ok) {
-        msg.init_error = error;  // tracking goes on with the previous target, if any
         NODELET_ERROR("init rejected: %s", error.c_str());
+        if (retrack) {
+          // The init was stamped with an old frame: its error goes with the next first answer
+          // (not a second answer to that old frame, which clients have seen already), and the
+          // newer frames are not tracked again (the track stays as it was on the newest).
+          addInitError(error);
+          return false;
+        }
+        // tracking goes on with the previous target, if any
+        msg.init_error += (msg.init_error.empty() ? "" : "; ") + error;
+        std::lock_guard<std::mutex> lock(mutex_);
+        last_init_error_ = error;
       }
     }
     if (!msg.init_frame) {
@@ -527,8 +732,13 @@ void TrackerNodelet::process(const BufferedFrame& frame, const InitRequest* init
   }
   if (!tracker_.tracking()) result.status = sht::TrackStatus::kNoTarget;
   last_status_ = result.status;
-  ++frames_processed_;
+  if (retrack) {
+    ++frames_retracked_;
+  } else {
+    ++frames_processed_;
+  }
   publish(frame, image, result, updated, start, &msg);
+  return true;
 }
 
 void TrackerNodelet::publish(const BufferedFrame& frame, const cv::Mat& image,
@@ -541,10 +751,19 @@ void TrackerNodelet::publish(const BufferedFrame& frame, const cv::Mat& image,
   msg->track_id = track_id_;
   msg->frames_processed = frames_processed_;
   msg->frames_rejected = frames_rejected_;
+  msg->frames_retracked = frames_retracked_;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     msg->frames_received = frames_received_;
     msg->frames_dropped = frames_dropped_;
+    msg->frames_evicted = uint32_t(buffer_.evictedByBytes());
+    shared_processed_ = frames_processed_;
+    shared_rejected_ = frames_rejected_;
+    shared_retracked_ = frames_retracked_;
+    shared_status_ = result.status;
+    shared_confidence_ = has_estimate ? result.confidence : 0.0;
+    shared_track_id_ = track_id_;
+    if (!msg->error.empty()) last_error_ = msg->error;
   }
 
   if (has_estimate && polygon_pub_.getNumSubscribers() > 0) {
@@ -557,6 +776,15 @@ void TrackerNodelet::publish(const BufferedFrame& frame, const cv::Mat& image,
       poly.polygon.points.push_back(p);
     }
     polygon_pub_.publish(poly);
+  }
+  // CamShift's consumers have no status: they get a box only when this frame was tracked and
+  // the tracker trusts it (a rejected frame's or a doubtful box would be taken as the target).
+  if ((updated || msg->init_frame) && result.status == sht::TrackStatus::kTracking &&
+      track_box_pub_.getNumSubscribers() > 0) {
+    opencv_apps::RotatedRectStamped box;
+    box.header = frame.header;
+    box.rect = toRotatedRect(result);
+    track_box_pub_.publish(box);
   }
   // Debug images only while someone listens: each costs a copy and drawing.
   if (!image.empty() && overlay_pub_.getNumSubscribers() > 0) {
@@ -581,6 +809,7 @@ void TrackerNodelet::publish(const BufferedFrame& frame, const cv::Mat& image,
   }
   msg->processing_ms = (ros::WallTime::now() - start).toSec() * 1e3;
   track_pub_.publish(*msg);
+  track_diagnostic_->tick(msg->header.stamp);
 }
 
 }  // namespace sht_tracker

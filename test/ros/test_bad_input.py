@@ -105,6 +105,7 @@ class BadInputTest(unittest.TestCase):
         last = self.start_tracking()
         tid = last.track_id
         cases = [([(5000, 5000), (5100, 5100)], "less than half inside"),  # outside the image
+                 ([(0, 0), (1e12, 1e12)], "init box (0, 0, 1e+12, 1e+12) lies less than half"),
                  ([(100, 100), (100, 140)], "0x40 is smaller than the minimum 2x2"),
                  ([(100, 100), (100, 100)], "0x0 is smaller than the minimum 2x2"),
                  ([(0, 0), (0, 10), (10, 10), (10, 0)], "degenerate or mirrored"),

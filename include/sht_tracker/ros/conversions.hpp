@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <geometry_msgs/Polygon.h>
+#include <opencv_apps/RotatedRect.h>
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/RegionOfInterest.h>
@@ -54,6 +55,20 @@ bool polygonToInit(const geometry_msgs::Polygon& polygon, int template_size, Ini
 /// Decodes an init RegionOfInterest (x_offset, y_offset, width, height). False and *error for a
 /// width or height below 2 px.
 bool roiToInit(const sensor_msgs::RegionOfInterest& roi, InitTarget* target, std::string* error);
+
+/// Decodes the start-up parameter ~init_box [x, y, w, h] (0-based top-left, pixels) into the
+/// 2-point init polygon ~init takes. False and *error (naming the parameter) for another
+/// length, a non-finite value, or a width or height below 2 px.
+bool initBoxToPolygon(const std::vector<double>& box, geometry_msgs::Polygon* polygon,
+                      std::string* error);
+
+/// The estimate as opencv_apps/RotatedRect, the convention of cv::RotatedRect that opencv_apps'
+/// CamShift publishes on its ~track_box: centre = the state's (cx, cy); size = the box's
+/// rotation-free size (scale·T × scale·aspect·T, TrackedObject.box's width and height); angle =
+/// the state's rotation in degrees in (-180, 180], positive from the image's x axis towards its
+/// y axis (clockwise on screen). The state's skew is not represented (~polygon has the exact
+/// quadrilateral); with no skew, cv::RotatedRect::points() gives the tracked corners.
+opencv_apps::RotatedRect toRotatedRect(const sht::TrackResult& result);
 
 /// Box clipped to an image of `size`, rounded outwards to whole pixels; all zero when the box
 /// does not overlap the image or has a non-finite field.

@@ -22,7 +22,12 @@ struct BufferedFrame {
   ros::WallTime arrival;  ///< wall clock at receipt
 };
 
-/// Keeps the last `capacity` frames in arrival order.
+/// Bytes of a frame's message data (the pixels or the compressed stream).
+size_t frameBytes(const BufferedFrame& frame);
+
+/// Keeps the last `capacity` frames in arrival order, and no more than `max_bytes` of message
+/// data: older frames go first. The newest frame is always kept, whatever its size (the
+/// nodelet's waiting slot holds it anyway, so keeping it costs nothing more).
 class FrameBuffer {
  public:
   /// Where a stamp falls relative to the buffered frames.
@@ -33,20 +38,34 @@ class FrameBuffer {
     kNewer,  ///< newer than every frame (beyond tolerance): belongs to a frame still to come
   };
 
-  explicit FrameBuffer(size_t capacity = 10) : capacity_(capacity < 1 ? 1 : capacity) {}
+  explicit FrameBuffer(size_t capacity = 10, size_t max_bytes = kDefaultMaxBytes)
+      : capacity_(capacity < 1 ? 1 : capacity), max_bytes_(max_bytes) {}
 
-  /// Appends a frame, dropping the oldest beyond the capacity.
-  void push(const BufferedFrame& frame);
+  static constexpr size_t kDefaultMaxBytes = size_t(256) << 20;  ///< 256 MiB
+
+  /// Appends a frame, dropping the oldest beyond the capacity or the byte bound. Returns the
+  /// number of frames dropped because of the byte bound alone (0 when the frame count did it).
+  size_t push(const BufferedFrame& frame);
   /// Locates `stamp`. The tolerance beyond the first and last stamps is half the mean frame
   /// interval of the buffer (0 with a single frame), so a stamp a little off still matches.
   Match find(const ros::Time& stamp, size_t* position) const;
 
   const std::deque<BufferedFrame>& frames() const { return frames_; }
   size_t capacity() const { return capacity_; }
-  void clear() { frames_.clear(); }
+  size_t maxBytes() const { return max_bytes_; }
+  size_t bytes() const { return bytes_; }  ///< message data of the buffered frames
+  /// Frames dropped because of the byte bound alone, since construction.
+  uint64_t evictedByBytes() const { return evicted_by_bytes_; }
+  void clear() {
+    frames_.clear();
+    bytes_ = 0;
+  }
 
  private:
   size_t capacity_;
+  size_t max_bytes_;
+  size_t bytes_ = 0;
+  uint64_t evicted_by_bytes_ = 0;
   std::deque<BufferedFrame> frames_;
 };
 

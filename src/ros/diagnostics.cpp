@@ -1,0 +1,114 @@
+#include "sht_tracker/ros/diagnostics.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <diagnostic_msgs/DiagnosticStatus.h>
+
+namespace sht_tracker {
+namespace {
+
+using diagnostic_msgs::DiagnosticStatus;
+
+std::string format(const char* fmt, double a, double b = 0.0) {
+  char text[200];
+  std::snprintf(text, sizeof(text), fmt, a, b);
+  return text;
+}
+
+}  // namespace
+
+std::vector<std::string> DiagnosticThresholds::validate() const {
+  std::vector<std::string> problems;
+  auto check = [&](const char* name, double v, double lo, double hi) {
+    if (!(v >= lo && v <= hi)) {
+      std::ostringstream os;
+      os << "~" << name << " = " << v << " is outside [" << lo << ", " << hi << "]";
+      problems.push_back(os.str());
+    }
+  };
+  check("diagnostics_timeout", timeout, 0.01, 1e6);
+  check("diagnostics_max_drop_rate", max_drop_rate, 0.0, 1.0);
+  check("diagnostics_min_rate", min_rate, 0.0, 1e6);
+  check("diagnostics_max_rate", max_rate, 0.0, 1e6);
+  check("diagnostics_max_delay", max_delay, 0.0, 1e6);
+  if (problems.empty() && max_rate < min_rate) {
+    std::ostringstream os;
+    os << "~diagnostics_max_rate = " << max_rate << " is below ~diagnostics_min_rate = "
+       << min_rate;
+    problems.push_back(os.str());
+  }
+  return problems;
+}
+
+DiagnosticSummary summarizeDiagnostics(const DiagnosticSnapshot& s, const DiagnosticThresholds& t) {
+  std::vector<std::string> errors, warnings;
+  if (s.seconds_since_frame > t.timeout) {
+    errors.push_back(format(s.any_frame ? "no frame received for %.1f s (~diagnostics_timeout %g s)"
+                                        : "no frame received since start-up %.1f s ago "
+                                          "(~diagnostics_timeout %g s)",
+                            s.seconds_since_frame, t.timeout));
+  }
+  if (s.rejected_since_report > 0) {
+    std::ostringstream os;
+    os << s.rejected_since_report << " frame" << (s.rejected_since_report == 1 ? "" : "s")
+       << " rejected since the last report: " << s.last_error;
+    errors.push_back(os.str());
+  }
+  if (s.status == sht::TrackStatus::kLost) {
+    warnings.push_back(format("target lost (confidence %.2f)", s.confidence));
+  } else if (s.status == sht::TrackStatus::kLowConfidence) {
+    warnings.push_back(format("low confidence (%.2f)", s.confidence));
+  }
+  if (s.received_since_report > 0) {
+    const double rate = double(s.dropped_since_report) / double(s.received_since_report);
+    if (rate > t.max_drop_rate) {
+      warnings.push_back(format("%.0f%% of the frames since the last report dropped "
+                                "(~diagnostics_max_drop_rate %.0f%%): tracking is slower than "
+                                "the frame rate",
+                                100.0 * rate, 100.0 * t.max_drop_rate));
+    }
+  }
+  DiagnosticSummary out;
+  const std::vector<std::string>* reasons = nullptr;
+  if (!errors.empty()) {
+    out.level = DiagnosticStatus::ERROR;
+    reasons = &errors;
+  } else if (!warnings.empty()) {
+    out.level = DiagnosticStatus::WARN;
+    reasons = &warnings;
+  } else {
+    out.level = DiagnosticStatus::OK;
+    out.message = s.status == sht::TrackStatus::kTracking ? "tracking"
+                                                          : "no target (waiting for an init)";
+    return out;
+  }
+  for (size_t i = 0; i < reasons->size(); ++i) out.message += (i ? "; " : "") + (*reasons)[i];
+  return out;
+}
+
+void fillDiagnostics(const DiagnosticSnapshot& s, const DiagnosticThresholds& t,
+                     diagnostic_updater::DiagnosticStatusWrapper* status) {
+  const DiagnosticSummary summary = summarizeDiagnostics(s, t);
+  status->summary(summary.level, summary.message);
+  status->add("status", sht::toString(s.status));
+  status->addf("confidence", "%.3f", s.confidence);
+  status->add("track id", s.track_id);
+  status->addf("seconds since last frame", "%.2f", s.seconds_since_frame);
+  status->add("frames received", s.received);
+  status->add("frames processed", s.processed);
+  status->add("frames dropped", s.dropped);
+  status->add("frames rejected", s.rejected);
+  status->add("frames retracked", s.retracked);
+  status->add("frames received since last report", s.received_since_report);
+  status->add("frames dropped since last report", s.dropped_since_report);
+  status->add("frames rejected since last report", s.rejected_since_report);
+  status->add("buffered frames", s.buffer_frames);
+  status->add("buffered bytes", s.buffer_bytes);
+  status->add("frames evicted from the buffer by ~frame_buffer_bytes", s.buffer_evicted);
+  status->add("last error", s.last_error.empty() ? "none" : s.last_error);
+  status->add("last init error", s.last_init_error.empty() ? "none" : s.last_init_error);
+}
+
+}  // namespace sht_tracker

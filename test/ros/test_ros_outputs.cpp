@@ -1,0 +1,251 @@
+// The nodelet's standard outputs and start-up init without a ROS master: ~track_box's
+// convention (opencv_apps/RotatedRect as cv::RotatedRect), ~init_box decoding, the frame
+// buffer's byte bound, and the /diagnostics status task.
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <diagnostic_msgs/DiagnosticStatus.h>
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "sht_tracker/ros/conversions.hpp"
+#include "sht_tracker/ros/diagnostics.hpp"
+#include "sht_tracker/ros/frame_buffer.hpp"
+#include "sht_tracker/warp.hpp"
+
+namespace {
+
+using diagnostic_msgs::DiagnosticStatus;
+using sht_tracker::DiagnosticSnapshot;
+using sht_tracker::DiagnosticThresholds;
+
+sht::TrackResult resultAt(const sht::AffineState& s, int template_size) {
+  sht::TrackResult r;
+  r.ok = true;
+  r.status = sht::TrackStatus::kTracking;
+  r.state = s;
+  r.corners = sht::stateCorners(s, template_size);
+  r.box = sht::stateBox(s, template_size);
+  return r;
+}
+
+// ---- ~track_box ------------------------------------------------------------------------------
+
+TEST(TrackBox, RotatedRectCornersAreTheTrackedCorners) {
+  // cv::RotatedRect::points() of the message must give the tracked quadrilateral: that pins the
+  // sign and unit of the angle (a radian or counter-clockwise angle puts the corners elsewhere).
+  for (double degrees : {0.0, 20.0, -35.0, 90.0, 170.0, -179.0}) {
+    sht::AffineState s;
+    s.cx = 200.0;
+    s.cy = 120.0;
+    s.scale = 2.0;
+    s.aspect = 1.5;
+    s.rotation = degrees * CV_PI / 180.0;
+    const sht::TrackResult r = resultAt(s, 32);
+    const opencv_apps::RotatedRect m = sht_tracker::toRotatedRect(r);
+    EXPECT_NEAR(m.angle, degrees, 1e-9);
+    EXPECT_NEAR(m.size.width, 64.0, 1e-9);
+    EXPECT_NEAR(m.size.height, 96.0, 1e-9);
+    EXPECT_NEAR(m.center.x, 200.0, 1e-12);
+    EXPECT_NEAR(m.center.y, 120.0, 1e-12);
+    const cv::RotatedRect rect(cv::Point2f(float(m.center.x), float(m.center.y)),
+                               cv::Size2f(float(m.size.width), float(m.size.height)),
+                               float(m.angle));
+    cv::Point2f pts[4];
+    rect.points(pts);
+    // points() gives BL, TL, TR, BR (for angle 0).
+    const int order[4] = {1, 2, 3, 0};  // tracked TL, TR, BR, BL -> points() index
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_NEAR(pts[order[k]].x, r.corners[size_t(k)].x, 1e-3) << degrees << " corner " << k;
+      EXPECT_NEAR(pts[order[k]].y, r.corners[size_t(k)].y, 1e-3) << degrees << " corner " << k;
+    }
+  }
+}
+
+TEST(TrackBox, AngleIsWrappedToHalfOpenRange) {
+  sht::AffineState s;
+  s.rotation = 3.0 * CV_PI;  // 540 degrees
+  EXPECT_NEAR(sht_tracker::toRotatedRect(resultAt(s, 32)).angle, 180.0, 1e-9);
+  s.rotation = -CV_PI / 2.0 - 2.0 * CV_PI;
+  EXPECT_NEAR(sht_tracker::toRotatedRect(resultAt(s, 32)).angle, -90.0, 1e-9);
+}
+
+// ---- ~init_box -------------------------------------------------------------------------------
+
+TEST(InitBox, DecodesToTheBoxCorners) {
+  geometry_msgs::Polygon p;
+  std::string error;
+  ASSERT_TRUE(sht_tracker::initBoxToPolygon({81, 217, 69, 73}, &p, &error)) << error;
+  ASSERT_EQ(p.points.size(), 2u);
+  EXPECT_FLOAT_EQ(p.points[0].x, 81.0f);
+  EXPECT_FLOAT_EQ(p.points[0].y, 217.0f);
+  EXPECT_FLOAT_EQ(p.points[1].x, 150.0f);
+  EXPECT_FLOAT_EQ(p.points[1].y, 290.0f);
+  // ~init takes it: the same box.
+  sht_tracker::InitTarget t;
+  ASSERT_TRUE(sht_tracker::polygonToInit(p, 32, &t, &error));
+  EXPECT_EQ(t.box, cv::Rect2d(81, 217, 69, 73));
+}
+
+TEST(InitBox, BadBoxesSayWhy) {
+  geometry_msgs::Polygon p;
+  std::string error;
+  EXPECT_FALSE(sht_tracker::initBoxToPolygon({1, 2, 3}, &p, &error));
+  EXPECT_EQ(error, "~init_box has 3 values; expected [x, y, w, h]");
+  EXPECT_FALSE(sht_tracker::initBoxToPolygon(
+      {1, std::numeric_limits<double>::quiet_NaN(), 10, 10}, &p, &error));
+  EXPECT_EQ(error, "~init_box has a non-finite value; expected [x, y, w, h]");
+  // A negative width would otherwise flip into a valid box on the other side.
+  EXPECT_FALSE(sht_tracker::initBoxToPolygon({100, 100, -40, 40}, &p, &error));
+  EXPECT_EQ(error, "~init_box size -40x40 is smaller than the minimum 2x2");
+  EXPECT_FALSE(sht_tracker::initBoxToPolygon({100, 100, 40, 1}, &p, &error));
+  EXPECT_EQ(error, "~init_box size 40x1 is smaller than the minimum 2x2");
+}
+
+// ---- frame buffer byte bound -----------------------------------------------------------------
+
+sht_tracker::BufferedFrame frameOf(size_t bytes, uint64_t index) {
+  sht_tracker::BufferedFrame f;
+  f.index = index;
+  f.header.stamp = ros::Time(100.0 + double(index));
+  auto msg = boost::make_shared<sensor_msgs::Image>();
+  msg->data.assign(bytes, 0);
+  f.image = msg;
+  return f;
+}
+
+TEST(FrameBufferBytes, OldestFramesGoToStayUnderTheBound) {
+  sht_tracker::FrameBuffer buffer(10, 3000);
+  EXPECT_EQ(buffer.push(frameOf(1000, 1)), 0u);
+  EXPECT_EQ(buffer.push(frameOf(1000, 2)), 0u);
+  EXPECT_EQ(buffer.push(frameOf(1000, 3)), 0u);
+  EXPECT_EQ(buffer.bytes(), 3000u);
+  EXPECT_EQ(buffer.push(frameOf(1500, 4)), 2u);  // 4500 -> 2500: frames 1 and 2 go
+  EXPECT_EQ(buffer.frames().size(), 2u);
+  EXPECT_EQ(buffer.frames().front().index, 3u);
+  EXPECT_EQ(buffer.bytes(), 2500u);
+  EXPECT_EQ(buffer.evictedByBytes(), 2u);
+  // A frame larger than the bound stays alone: the newest is always kept.
+  EXPECT_EQ(buffer.push(frameOf(5000, 5)), 2u);
+  ASSERT_EQ(buffer.frames().size(), 1u);
+  EXPECT_EQ(buffer.frames().front().index, 5u);
+  EXPECT_EQ(buffer.bytes(), 5000u);
+  EXPECT_EQ(buffer.evictedByBytes(), 4u);
+  buffer.clear();
+  EXPECT_EQ(buffer.bytes(), 0u);
+}
+
+TEST(FrameBufferBytes, TheFrameCountAloneIsNotCountedAsEvicted) {
+  sht_tracker::FrameBuffer buffer(2, 1 << 20);
+  for (uint64_t i = 1; i <= 5; ++i) EXPECT_EQ(buffer.push(frameOf(100, i)), 0u);
+  EXPECT_EQ(buffer.frames().size(), 2u);
+  EXPECT_EQ(buffer.bytes(), 200u);
+  EXPECT_EQ(buffer.evictedByBytes(), 0u);
+  // Compressed frames count their compressed bytes.
+  sht_tracker::BufferedFrame c;
+  auto msg = boost::make_shared<sensor_msgs::CompressedImage>();
+  msg->data.assign(77, 0);
+  c.compressed = msg;
+  EXPECT_EQ(sht_tracker::frameBytes(c), 77u);
+  EXPECT_EQ(sht_tracker::FrameBuffer().maxBytes(), size_t(256) << 20);
+}
+
+// ---- /diagnostics ----------------------------------------------------------------------------
+
+DiagnosticSnapshot tracking() {
+  DiagnosticSnapshot s;
+  s.any_frame = true;
+  s.seconds_since_frame = 0.05;
+  s.status = sht::TrackStatus::kTracking;
+  s.confidence = 0.8;
+  s.received_since_report = 30;
+  return s;
+}
+
+TEST(Diagnostics, LevelsFollowTheDocumentedConditions) {
+  const DiagnosticThresholds t;
+  DiagnosticSnapshot s = tracking();
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).level, DiagnosticStatus::OK);
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).message, "tracking");
+
+  s.status = sht::TrackStatus::kNoTarget;
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).level, DiagnosticStatus::OK);
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).message, "no target (waiting for an init)");
+
+  s = tracking();
+  s.status = sht::TrackStatus::kLowConfidence;
+  s.confidence = 0.31;
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).level, DiagnosticStatus::WARN);
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).message, "low confidence (0.31)");
+  s.status = sht::TrackStatus::kLost;
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).level, DiagnosticStatus::WARN);
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).message, "target lost (confidence 0.31)");
+
+  // Drop rate: at the threshold OK, above it WARN.
+  s = tracking();
+  s.received_since_report = 10;
+  s.dropped_since_report = 5;
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).level, DiagnosticStatus::OK);
+  s.dropped_since_report = 6;
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).level, DiagnosticStatus::WARN);
+  EXPECT_NE(sht_tracker::summarizeDiagnostics(s, t).message.find("60% of the frames"),
+            std::string::npos);
+
+  // ERROR outranks WARN, and names every error.
+  s.rejected_since_report = 2;
+  s.last_error = "image encoding '32FC1' is not supported";
+  s.seconds_since_frame = 7.5;
+  const sht_tracker::DiagnosticSummary e = sht_tracker::summarizeDiagnostics(s, t);
+  EXPECT_EQ(e.level, DiagnosticStatus::ERROR);
+  EXPECT_EQ(e.message,
+            "no frame received for 7.5 s (~diagnostics_timeout 5 s); 2 frames rejected since the "
+            "last report: image encoding '32FC1' is not supported");
+
+  DiagnosticSnapshot idle;
+  idle.seconds_since_frame = 6.0;
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(idle, t).message,
+            "no frame received since start-up 6.0 s ago (~diagnostics_timeout 5 s)");
+  DiagnosticThresholds patient;
+  patient.timeout = 10.0;
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(idle, patient).level, DiagnosticStatus::OK);
+}
+
+TEST(Diagnostics, StatusCarriesTheValues) {
+  DiagnosticSnapshot s = tracking();
+  s.received = 55;
+  s.processed = 50;
+  s.dropped = 5;
+  s.retracked = 3;
+  s.last_init_error = "init box 0x0 is smaller than the minimum 2x2";
+  diagnostic_updater::DiagnosticStatusWrapper status;
+  sht_tracker::fillDiagnostics(s, DiagnosticThresholds(), &status);
+  EXPECT_EQ(status.level, DiagnosticStatus::OK);
+  std::map<std::string, std::string> values;
+  for (const auto& kv : status.values) values[kv.key] = kv.value;
+  EXPECT_EQ(values["status"], "tracking");
+  EXPECT_EQ(values["frames received"], "55");
+  EXPECT_EQ(values["frames processed"], "50");
+  EXPECT_EQ(values["frames dropped"], "5");
+  EXPECT_EQ(values["frames retracked"], "3");
+  EXPECT_EQ(values["last error"], "none");
+  EXPECT_EQ(values["last init error"], s.last_init_error);
+}
+
+TEST(Diagnostics, BadThresholdsAreNamed) {
+  DiagnosticThresholds t;
+  EXPECT_TRUE(t.validate().empty());
+  t.timeout = 0.0;
+  t.max_drop_rate = 1.5;
+  const std::vector<std::string> p = t.validate();
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0], "~diagnostics_timeout = 0 is outside [0.01, 1e+06]");
+  EXPECT_EQ(p[1], "~diagnostics_max_drop_rate = 1.5 is outside [0, 1]");
+  DiagnosticThresholds r;
+  r.min_rate = 30.0;
+  r.max_rate = 10.0;
+  ASSERT_EQ(r.validate().size(), 1u);
+  EXPECT_EQ(r.validate()[0], "~diagnostics_max_rate = 10 is below ~diagnostics_min_rate = 30");
+}
+
+}  // namespace
