@@ -77,6 +77,7 @@ class Tracker {
   const cv::Mat& binarySaliencyMap() const { return saliency_.binaryMap(); }
   const cv::Mat& superpixelImage() const { return matcher_.lastSegmentation(); }
   const SaliencySearch& saliency() const { return saliency_; }
+  const SuperpixelMatcher& superpixelMatcher() const { return matcher_; }
   const L2RlsModel& appearance() const { return model_; }
 
  private:

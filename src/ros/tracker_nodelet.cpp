@@ -14,8 +14,8 @@
 //                         status TRACKING (nothing while low confidence, lost or no target)
 //              /diagnostics  diagnostic_updater: status task "tracker" (OK / WARN / ERROR, see
 //                         README "Diagnostics") and "<~track> topic status" (rate, stamp delay)
-//              ~debug/saliency (mono8), ~debug/superpixels, ~debug/overlay (bgr8): computed only
-//              while subscribed
+//              ~debug/saliency, ~debug/superpixels, ~debug/overlay (bgr8, frame size): computed
+//              only while subscribed
 // Service      ~stop      std_srvs/Empty: stops tracking (status NO_TARGET until the next init)
 // Parameters   every core parameter (cfg/Tracker.cfg, dynamic_reconfigure; start-up values from
 //              the private namespace, e.g. config/default.yaml), plus
@@ -794,14 +794,18 @@ void TrackerNodelet::publish(const BufferedFrame& frame, const cv::Mat& image,
     msg->debug_published |= TrackedObject::DEBUG_OVERLAY;
   }
   if (updated && saliency_pub_.getNumSubscribers() > 0) {
-    const cv::Mat s = saliencyToMono8(tracker_.saliencyMap(), size);
+    const sht::Params& p = tracker_.params();
+    const cv::Mat s =
+        drawSaliency(tracker_.saliencyMap(), tracker_.binarySaliencyMap(), size, result,
+                     p.template_size, p.tau_low, p.tau_high);
     if (!s.empty()) {
-      saliency_pub_.publish(cv_bridge::CvImage(frame.header, "mono8", s).toImageMsg());
+      saliency_pub_.publish(cv_bridge::CvImage(frame.header, "bgr8", s).toImageMsg());
       msg->debug_published |= TrackedObject::DEBUG_SALIENCY;
     }
   }
   if (updated && superpixel_pub_.getNumSubscribers() > 0) {
-    const cv::Mat s = superpixelsToBgr8(tracker_.superpixelImage());
+    const cv::Mat s = drawSuperpixels(image, result, tracker_.superpixelMatcher().histogramTemplate(),
+                                      tracker_.params());
     if (!s.empty()) {
       superpixel_pub_.publish(cv_bridge::CvImage(frame.header, "bgr8", s).toImageMsg());
       msg->debug_published |= TrackedObject::DEBUG_SUPERPIXELS;

@@ -1,11 +1,15 @@
 #!/usr/bin/python3
 """rostest: raw sensor_msgs/Image input, and the debug images computed and published only
-while subscribed (TrackedObject.debug_published says which ones were made for each frame)."""
+while subscribed (TrackedObject.debug_published says which ones were made for each frame), at
+the frame's size and with the content the README describes: the saliency map with the
+candidates, the estimate and the chosen candidate marked; the superpixels of the search region
+coloured over the dimmed frame."""
 import sys
 import threading
 import time
 import unittest
 
+import numpy as np
 import rospy
 import rostest
 from geometry_msgs.msg import PolygonStamped
@@ -17,11 +21,21 @@ from sht_tracker.msg import TrackedObject
 
 DEBUG_TOPICS = {
     "/sht_tracker/debug/overlay": ("bgr8", TrackedObject.DEBUG_OVERLAY),
-    "/sht_tracker/debug/saliency": ("mono8", TrackedObject.DEBUG_SALIENCY),
+    "/sht_tracker/debug/saliency": ("bgr8", TrackedObject.DEBUG_SALIENCY),
     "/sht_tracker/debug/superpixels": ("bgr8", TrackedObject.DEBUG_SUPERPIXELS),
 }
 ALL_BITS = (TrackedObject.DEBUG_OVERLAY | TrackedObject.DEBUG_SALIENCY |
             TrackedObject.DEBUG_SUPERPIXELS)
+GREEN, YELLOW, MAGENTA = (0, 255, 0), (0, 255, 255), (255, 0, 255)  # BGR
+
+
+def pixels(msg):
+    return np.frombuffer(msg.data, np.uint8).reshape(msg.height, msg.step)[:, :msg.width * 3] \
+        .reshape(msg.height, msg.width, 3)
+
+
+def count(image, bgr):
+    return int(np.count_nonzero(np.all(image == np.array(bgr, np.uint8), axis=2)))
 
 
 class DebugTopicsTest(unittest.TestCase):
@@ -87,8 +101,9 @@ class DebugTopicsTest(unittest.TestCase):
                 self.assertEqual(m.encoding, encoding, topic)
                 self.assertGreater(m.width * m.height, 0, topic)
                 self.assertEqual(len(m.data), m.step * m.height, topic)
-                if topic != "/sht_tracker/debug/superpixels":
-                    self.assertEqual((m.width, m.height), (720, 400), topic)
+                self.assertEqual((m.width, m.height), (720, 400), topic)
+        self.check_saliency(received["/sht_tracker/debug/saliency"], by_stamp)
+        self.check_superpixels(received["/sht_tracker/debug/superpixels"], by_stamp, frames)
 
         for s in subs:
             s.unregister()
@@ -98,6 +113,36 @@ class DebugTopicsTest(unittest.TestCase):
         for a in answers:
             self.assertEqual(a.debug_published, 0, "debug image made after unsubscribing")
             self.assertEqual(a.error, "")
+
+
+    def check_saliency(self, images, answers):
+        chosen_seen = 0
+        for m in images:
+            a = answers[m.header.stamp]
+            img = pixels(m)
+            self.assertGreater(count(img, GREEN), 50, "the estimate is drawn")
+            self.assertEqual(count(img, YELLOW) + count(img, MAGENTA) > 0, len(a.candidates) > 0)
+            to_candidate = a.search_case in (TrackedObject.SEARCH_ACCEPT_CANDIDATE,
+                                              TrackedObject.SEARCH_LOCAL_AT_CANDIDATE)
+            # The chosen candidate (magenta) only when the search went to one.
+            self.assertEqual(count(img, MAGENTA) > 0, to_candidate and len(a.candidates) > 0)
+            chosen_seen += count(img, MAGENTA) > 0
+        print("saliency images: %d, with a chosen candidate: %d" % (len(images), chosen_seen))
+
+    def check_superpixels(self, images, answers, frames):
+        originals = dict((f.header.stamp, bag_player.decode(f)) for f in frames)
+        for m in images:
+            a = answers[m.header.stamp]
+            img = pixels(m).astype(np.int32)
+            frame = originals[m.header.stamp].astype(np.int32)
+            # Far from the target (bottom-right corner): the frame dimmed to 40 %.
+            corner = np.abs(img[380:400, 690:720] - np.round(frame[380:400, 690:720] * 0.4))
+            self.assertLessEqual(int(corner.max()), 1)
+            # At the target: superpixel colours over it, not the dimmed frame.
+            cx, cy = int(round(a.state.cx)), int(round(a.state.cy))
+            inner = img[cy - 5:cy + 5, cx - 5:cx + 5]
+            dimmed = np.round(frame[cy - 5:cy + 5, cx - 5:cx + 5] * 0.4)
+            self.assertGreater(float(np.abs(inner - dimmed).mean()), 10.0)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 // The nodelet's standard outputs and start-up init without a ROS master: ~track_box's
 // convention (opencv_apps/RotatedRect as cv::RotatedRect), ~init_box decoding, the frame
-// buffer's byte bound, and the /diagnostics status task.
+// buffer's byte bound, the /diagnostics status task, and the debug images' content.
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -12,6 +12,8 @@
 #include "sht_tracker/ros/conversions.hpp"
 #include "sht_tracker/ros/diagnostics.hpp"
 #include "sht_tracker/ros/frame_buffer.hpp"
+#include "sht_tracker/ros/overlay.hpp"
+#include "sht_tracker/superpixel_matching.hpp"
 #include "sht_tracker/warp.hpp"
 
 namespace {
@@ -246,6 +248,78 @@ TEST(Diagnostics, BadThresholdsAreNamed) {
   r.max_rate = 10.0;
   ASSERT_EQ(r.validate().size(), 1u);
   EXPECT_EQ(r.validate()[0], "~diagnostics_max_rate = 10 is below ~diagnostics_min_rate = 30");
+}
+
+// ---- debug images ----------------------------------------------------------------------------
+
+TEST(DebugImages, SuperpixelsInTheTemplateColourScoreHigh) {
+  // Left half the target's colour, right half another: the template is the left half's.
+  cv::Mat img(40, 80, CV_8UC3, cv::Scalar(30, 40, 200));
+  img(cv::Rect(40, 0, 40, 40)).setTo(cv::Scalar(200, 120, 20));
+  cv::Mat labels(40, 80, CV_32S, cv::Scalar(0));
+  labels(cv::Rect(40, 0, 40, 40)).setTo(1);
+  const sht::Params params;
+  const Eigen::VectorXf templ = sht::softHsvHistogram(
+      sht::SuperpixelMatcher::superpixelColours(img(cv::Rect(0, 0, 40, 40)).clone(), params),
+      params.histogram_sharpness);
+  const std::vector<double> sim = sht_tracker::superpixelSimilarities(img, labels, templ, params);
+  ASSERT_EQ(sim.size(), 2u);
+  EXPECT_GT(sim[0], 0.99);
+  // L_h compares the H, S and V histograms together: a hue far off still shares S and V bins.
+  EXPECT_LT(sim[1], 0.9);
+}
+
+TEST(DebugImages, SuperpixelImageIsTheFrameWithTheRegionColoured) {
+  cv::Mat frame(120, 200, CV_8UC3, cv::Scalar(90, 90, 90));
+  frame(cv::Rect(80, 40, 40, 40)).setTo(cv::Scalar(30, 40, 200));
+  sht::Params params;
+  sht::AffineState s = sht::boxToState(cv::Rect2d(80, 40, 40, 40), params.template_size);
+  const sht::TrackResult r = resultAt(s, params.template_size);
+  sht::SuperpixelMatcher matcher;
+  matcher.init(frame, s, params);
+  ASSERT_TRUE(matcher.initialised());
+  const cv::Mat out = sht_tracker::drawSuperpixels(frame, r, matcher.histogramTemplate(), params);
+  ASSERT_EQ(out.size(), frame.size());
+  ASSERT_EQ(out.type(), CV_8UC3);
+  const cv::Rect region = sht_tracker::searchRegion(r, frame.size(), params);
+  // The box (corners at pixel edges, 79.5 .. 119.5) widened by 3 sigma (8 px) a side.
+  EXPECT_EQ(region, cv::Rect(55, 15, 89, 89));
+  // Outside the region: the frame dimmed; the target's middle: red (similar), the grey
+  // background inside the region: a cooler colour.
+  EXPECT_EQ(out.at<cv::Vec3b>(110, 10), cv::Vec3b(36, 36, 36));
+  const cv::Vec3b target = out.at<cv::Vec3b>(58, 98), background = out.at<cv::Vec3b>(25, 65);
+  EXPECT_GT(int(target[2]), int(target[0]));
+  EXPECT_LT(int(background[2]) - int(background[0]), int(target[2]) - int(target[0]));
+  // No template, no image.
+  EXPECT_TRUE(sht_tracker::drawSuperpixels(frame, r, Eigen::VectorXf(), params).empty());
+}
+
+TEST(DebugImages, SaliencyImageMarksTheCandidatesAndTheCase) {
+  cv::Mat map(50, 50, CV_32F, cv::Scalar(0.1f));
+  cv::Mat binary(50, 50, CV_8U, cv::Scalar(0));
+  binary(cv::Rect(10, 10, 10, 10)).setTo(255);
+  sht::AffineState s = sht::boxToState(cv::Rect2d(40, 40, 32, 32), 32);
+  sht::TrackResult r = resultAt(s, 32);
+  sht::AffineState far = s, near = s;
+  far.cx = 150.0;
+  near.cx = s.cx + 20.0;
+  r.candidates = {far, near};
+  r.search_case = sht::SearchCase::kLocalAtCandidate;
+  const cv::Mat out = sht_tracker::drawSaliency(map, binary, cv::Size(200, 100), r, 32, 0.2, 0.5);
+  ASSERT_EQ(out.size(), cv::Size(200, 100));
+  ASSERT_EQ(out.type(), CV_8UC3);
+  // The near candidate is the chosen one (magenta), the far one yellow.
+  const cv::Vec3b chosen = out.at<cv::Vec3b>(int(std::lround(near.cy)), int(std::lround(near.cx - 16)));
+  const cv::Vec3b other = out.at<cv::Vec3b>(int(std::lround(far.cy)), int(std::lround(far.cx + 16)));
+  EXPECT_EQ(chosen, cv::Vec3b(255, 0, 255));
+  EXPECT_EQ(other, cv::Vec3b(0, 255, 255));
+  // In case 3 no candidate is the chosen one.
+  r.search_case = sht::SearchCase::kLocalAtLast;
+  const cv::Mat three = sht_tracker::drawSaliency(map, binary, cv::Size(200, 100), r, 32, 0.2, 0.5);
+  EXPECT_EQ(three.at<cv::Vec3b>(int(std::lround(near.cy)), int(std::lround(near.cx - 16))),
+            cv::Vec3b(0, 255, 255));
+  EXPECT_TRUE(sht_tracker::drawSaliency(cv::Mat(), binary, cv::Size(200, 100), r, 32, 0.2, 0.5)
+                  .empty());
 }
 
 }  // namespace
