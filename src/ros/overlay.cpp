@@ -112,10 +112,12 @@ cv::Mat drawSaliency(const cv::Mat& saliency, const cv::Mat& binary, cv::Size fr
   if (finiteState(result.state)) {
     cv::polylines(canvas, quadPoints(result.corners), true, cv::Scalar(0, 255, 0), 2);
   }
+  // No thresholds in the case names: the dual local search and the translation filter's veto
+  // can also end in case 3 (global_search.cpp, tracker.cpp).
   const char* names[] = {"case 0: local search only (global search off)",
-                         "case 1: candidate accepted, theta* > tau_high",
-                         "case 2: local search at the candidate, tau_low < theta* <= tau_high",
-                         "case 3: local search at the last estimate, theta* <= tau_low"};
+                         "case 1: candidate accepted (theta* > tau_high)",
+                         "case 2: local search at the candidate",
+                         "case 3: local search at the last estimate"};
   const int k = int(result.search_case);
   char text[200];
   std::snprintf(text, sizeof(text), "%zu candidates, theta* %.3f (tau_low %.3f, tau_high %.3f)",
