@@ -38,10 +38,15 @@ constexpr float kOutsideGrey = -0.5f;
 
 /// Bilinear samples of a single-channel CV_32F image at the T×T grid of each state, one column
 /// per state (column-major T·T vector, row by row of the patch). Out-of-image samples take
-/// kOutsideGrey. Uses one cv::remap call for the whole batch, written straight into `patches`;
-/// `map_buffer` (optional) keeps the sampling grid's memory from frame to frame.
+/// kOutsideGrey, exactly as cv::remap (INTER_LINEAR) gives them (remapLinear32f), written straight
+/// into `patches`; `map_buffer` (optional) keeps the sampling grid's memory from frame to frame.
 void samplePatches(const cv::Mat& grey, const std::vector<AffineState>& states, int template_size,
                    Eigen::MatrixXf* patches, cv::Mat* map_buffer = nullptr);
+
+/// cv::remap(src, dst, map, noArray(), INTER_LINEAR, BORDER_CONSTANT, border) for a CV_32FC1
+/// `src` and a CV_32FC2 `map`, with the same values bit for bit (samplePatches' sampler; a
+/// unit test holds it to cv::remap). `dst` becomes CV_32FC1 of the map's size.
+void remapLinear32f(const cv::Mat& src, const cv::Mat& map, float border, cv::Mat* dst);
 
 /// Flips one patch of samplePatches (a T·T column, row by row) left-right in place: column x of
 /// every row goes to T − 1 − x. The view of the target mirrored about its vertical axis, as when

@@ -8,6 +8,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 namespace sht {
 namespace {
@@ -63,7 +66,137 @@ void remapBatched(const cv::Mat& src, const std::vector<AffineState>& states, in
   }
 }
 
+// cv::remap's bilinear weights for its 1/32-pixel grid (imgwarp.cpp, BilinearTab_f): entry
+// 32·fy + fx holds (1−fy/32)(1−fx/32), (1−fy/32)·fx/32, fy/32·(1−fx/32), fy/32·fx/32, each exact
+// in float.
+struct RemapWeights {
+  alignas(64) float w[32 * 32][4];
+  RemapWeights() {
+    const float scale = 1.0f / 32.0f;
+    for (int fy = 0; fy < 32; ++fy) {
+      for (int fx = 0; fx < 32; ++fx) {
+        const float vy[2] = {1.0f - fy * scale, fy * scale};
+        const float vx[2] = {1.0f - fx * scale, fx * scale};
+        for (int a = 0; a < 2; ++a) {
+          for (int b = 0; b < 2; ++b) w[fy * 32 + fx][a * 2 + b] = vy[a] * vx[b];
+        }
+      }
+    }
+  }
+};
+const RemapWeights& remapWeights() {
+  static const RemapWeights table;
+  return table;
+}
+
+int saturateShort(int v) { return std::min(std::max(v, SHRT_MIN), SHRT_MAX); }
+
+// The sampling below repeats cv::remap's float arithmetic operation for operation (four
+// products summed left to right): fused multiply-adds would round differently.
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=off")
+#endif
+
+// Samples n points (x, y interleaved in xy) of a CV_32FC1 image as cv::remap(INTER_LINEAR,
+// BORDER_CONSTANT) does in OpenCV 4 (imgwarp.cpp: RemapInvoker, remapBilinear): coordinates
+// rounded (to nearest even) to 1/32 pixel, the top-left pixel saturated to short, pixels
+// outside the image taking `border`.
+void remapLinearScalar(const cv::Mat& src, const float* xy, int n, float border, float* out) {
+  const float* s0 = src.ptr<float>();
+  const size_t step = src.step / sizeof(float);
+  const int cols = src.cols, rows = src.rows;
+  const unsigned width1 = static_cast<unsigned>(std::max(cols - 1, 0));
+  const unsigned height1 = static_cast<unsigned>(std::max(rows - 1, 0));
+  const RemapWeights& tab = remapWeights();
+  for (int i = 0; i < n; ++i) {
+    const int x = cvRound(xy[2 * i] * 32.0f), y = cvRound(xy[2 * i + 1] * 32.0f);
+    const int sx = saturateShort(x >> 5), sy = saturateShort(y >> 5);
+    const float* w = tab.w[(y & 31) * 32 + (x & 31)];
+    if (static_cast<unsigned>(sx) < width1 && static_cast<unsigned>(sy) < height1) {
+      const float* p = s0 + sy * step + sx;
+      out[i] = p[0] * w[0] + p[1] * w[1] + p[step] * w[2] + p[step + 1] * w[3];
+    } else if (sx >= cols || sx + 1 < 0 || sy >= rows || sy + 1 < 0) {
+      out[i] = border;
+    } else {
+      const bool x0 = sx >= 0, x1 = sx + 1 < cols, y0 = sy >= 0, y1 = sy + 1 < rows;
+      const float v0 = x0 && y0 ? s0[sy * step + sx] : border;
+      const float v1 = x1 && y0 ? s0[sy * step + sx + 1] : border;
+      const float v2 = x0 && y1 ? s0[(sy + 1) * step + sx] : border;
+      const float v3 = x1 && y1 ? s0[(sy + 1) * step + sx + 1] : border;
+      out[i] = v0 * w[0] + v1 * w[1] + v2 * w[2] + v3 * w[3];
+    }
+  }
+}
+
+// The same, 16 points at a time where all four pixels of every point are inside the image (the
+// others go to the scalar loop): each point's two horizontal neighbours come in one 64-bit
+// gather per row, halving the gathered elements.
+void remapLinear(const cv::Mat& src, const float* xy, int n, float border, float* out) {
+  int i = 0;
+#if defined(__AVX512F__)
+  if (src.step / sizeof(float) <= static_cast<size_t>(INT_MAX / 4) && src.rows < (1 << 26)) {
+    const float* s0 = src.ptr<float>();
+    const int step = static_cast<int>(src.step / sizeof(float));
+    const __m512 k32 = _mm512_set1_ps(32.0f), inv32 = _mm512_set1_ps(1.0f / 32.0f);
+    const __m512 one = _mm512_set1_ps(1.0f);
+    const __m512i m31 = _mm512_set1_epi32(31), vstep = _mm512_set1_epi32(step);
+    const __m512i width1 = _mm512_set1_epi32(std::max(src.cols - 1, 0));
+    const __m512i height1 = _mm512_set1_epi32(std::max(src.rows - 1, 0));
+    const __m512i even = _mm512_set_epi32(30, 28, 26, 24, 22, 20, 18, 16, 14, 12, 10, 8, 6, 4, 2, 0);
+    const __m512i odd = _mm512_set_epi32(31, 29, 27, 25, 23, 21, 19, 17, 15, 13, 11, 9, 7, 5, 3, 1);
+    for (; i + 16 <= n; i += 16) {
+      const __m512 a = _mm512_loadu_ps(xy + 2 * i), b = _mm512_loadu_ps(xy + 2 * i + 16);
+      const __m512i x = _mm512_cvtps_epi32(_mm512_mul_ps(_mm512_permutex2var_ps(a, even, b), k32));
+      const __m512i y = _mm512_cvtps_epi32(_mm512_mul_ps(_mm512_permutex2var_ps(a, odd, b), k32));
+      const __m512i sx = _mm512_srai_epi32(x, 5), sy = _mm512_srai_epi32(y, 5);
+      const __mmask16 inside =
+          _mm512_cmplt_epu32_mask(sx, width1) & _mm512_cmplt_epu32_mask(sy, height1);
+      if (inside != 0xFFFF) {
+        remapLinearScalar(src, xy + 2 * i, 16, border, out + i);
+        continue;
+      }
+      // The weights of remapWeights(), computed: every product is exact.
+      const __m512 fx = _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_and_si512(x, m31)), inv32);
+      const __m512 fy = _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_and_si512(y, m31)), inv32);
+      const __m512 gx = _mm512_sub_ps(one, fx), gy = _mm512_sub_ps(one, fy);
+      const __m512i idx = _mm512_add_epi32(_mm512_mullo_epi32(sy, vstep), sx);
+      const __m256i lo = _mm512_castsi512_si256(idx), hi = _mm512_extracti64x4_epi64(idx, 1);
+      const __m512 r0lo = _mm512_castpd_ps(_mm512_i32gather_pd(lo, s0, 4));
+      const __m512 r0hi = _mm512_castpd_ps(_mm512_i32gather_pd(hi, s0, 4));
+      const __m512 r1lo = _mm512_castpd_ps(_mm512_i32gather_pd(lo, s0 + step, 4));
+      const __m512 r1hi = _mm512_castpd_ps(_mm512_i32gather_pd(hi, s0 + step, 4));
+      __m512 acc = _mm512_mul_ps(_mm512_permutex2var_ps(r0lo, even, r0hi), _mm512_mul_ps(gy, gx));
+      acc = _mm512_add_ps(
+          acc, _mm512_mul_ps(_mm512_permutex2var_ps(r0lo, odd, r0hi), _mm512_mul_ps(gy, fx)));
+      acc = _mm512_add_ps(
+          acc, _mm512_mul_ps(_mm512_permutex2var_ps(r1lo, even, r1hi), _mm512_mul_ps(fy, gx)));
+      acc = _mm512_add_ps(
+          acc, _mm512_mul_ps(_mm512_permutex2var_ps(r1lo, odd, r1hi), _mm512_mul_ps(fy, fx)));
+      _mm512_storeu_ps(out + i, acc);
+    }
+  }
+#endif
+  if (i < n) remapLinearScalar(src, xy + 2 * i, n - i, border, out + i);
+}
+
+#if defined(__clang__)
+#pragma clang fp contract(on)
+#elif defined(__GNUC__)
+#pragma GCC pop_options
+#endif
+
 }  // namespace
+
+void remapLinear32f(const cv::Mat& src, const cv::Mat& map, float border, cv::Mat* dst) {
+  CV_Assert(src.type() == CV_32FC1 && !src.empty() && map.type() == CV_32FC2);
+  dst->create(map.size(), CV_32FC1);
+  for (int r = 0; r < map.rows; ++r) {
+    remapLinear(src, map.ptr<float>(r), map.cols, border, dst->ptr<float>(r));
+  }
+}
 
 const char* toString(TrackStatus status) {
   switch (status) {
@@ -167,10 +300,16 @@ void samplePatches(const cv::Mat& grey, const std::vector<AffineState>& states, 
   if (n == 0) return;
   cv::Mat local_map;
   cv::Mat& map = map_buffer ? *map_buffer : local_map;
-  // The remap output, (side·n) × side, is laid over the Eigen matrix: patch k occupies rows
-  // [k·side, (k+1)·side), contiguous, which is exactly column k of the column-major matrix.
-  cv::Mat out(side * n, side, CV_32FC1, patches->data());
-  remapBatched(grey, states, side, cv::BORDER_CONSTANT, cv::Scalar(kOutsideGrey), &map, &out);
+  // Patch k is column k of the column-major matrix: its rows, side values each, one after the
+  // other. One state's grid at a time (8 kB at T = 32, in cache), sampled by remapLinear: the
+  // values of cv::remap over the whole batch's grid, without its per-block conversion of the
+  // grid to fixed point.
+  for (int k = 0; k < n; ++k) {
+    buildMap(states.data() + k, 1, side, &map);
+    CV_Assert(map.isContinuous());
+    remapLinear(grey, map.ptr<float>(), side * side, kOutsideGrey,
+                patches->data() + static_cast<Eigen::Index>(k) * side * side);
+  }
 }
 
 void mirrorPatch(Eigen::Ref<Eigen::VectorXf> patch, int side) {

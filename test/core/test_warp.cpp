@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -131,4 +132,104 @@ TEST(Warp, OutsideSamplesTakeTheOutsideValue) {
   for (int i = 0; i < patches.rows(); ++i) outside += patches(i, 0) < 0.0f;
   EXPECT_GE(outside, 15 * 32);  // columns x ≤ -1 (the column at x = -0.5 blends)
   EXPECT_LE(outside, 17 * 32);
+}
+
+namespace {
+// cv::remap's output for the same inputs, the reference of remapLinear32f.
+cv::Mat remapReference(const cv::Mat& src, const cv::Mat& map, float border) {
+  cv::Mat out;
+  cv::remap(src, out, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+            cv::Scalar(border));
+  return out;
+}
+bool sameBits(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  for (int r = 0; r < a.rows; ++r) {
+    if (std::memcmp(a.ptr(r), b.ptr(r), a.cols * a.elemSize()) != 0) return false;
+  }
+  return true;
+}
+}  // namespace
+
+TEST(Warp, RemapLinearEqualsCvRemapBitForBit) {
+  // Random images (a view with a row step wider than its width among them) and random grids
+  // over and beyond them (samples inside, on the last row and column, straddling the border,
+  // far outside, beyond the short range of cv::remap's fixed-point grid, NaN).
+  cv::RNG rng(20);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = rng.uniform(2, 90), h = rng.uniform(2, 70);
+    cv::Mat whole(h + 3, w + 5, CV_32F);
+    rng.fill(whole, cv::RNG::UNIFORM, -2.0, 2.0);
+    const cv::Mat src = trial % 2 ? whole(cv::Rect(2, 1, w, h)) : whole.clone();
+    cv::Mat map(rng.uniform(1, 40), rng.uniform(1, 70), CV_32FC2);
+    for (int r = 0; r < map.rows; ++r) {
+      for (int c = 0; c < map.cols; ++c) {
+        cv::Vec2f& p = map.at<cv::Vec2f>(r, c);
+        // Every fourth trial samples inside the image only: whole vectors of 16 take the
+        // SIMD path (the others mostly the scalar one).
+        const int kind = trial % 4 == 0 ? -1 : rng.uniform(0, 20);
+        if (kind < 0) {
+          p = cv::Vec2f(rng.uniform(0.0f, w - 1.01f), rng.uniform(0.0f, h - 1.01f));
+        } else if (kind < 14) {
+          p = cv::Vec2f(rng.uniform(-1.5f, w + 0.5f), rng.uniform(-1.5f, h + 0.5f));
+        } else if (kind < 16) {  // on the 1/64 grid: rounding ties to even
+          p = cv::Vec2f(rng.uniform(-128, 64 * w + 128) / 64.0f,
+                        rng.uniform(-128, 64 * h + 128) / 64.0f);
+        } else if (kind < 18) {
+          p = cv::Vec2f(rng.uniform(-5e4f, 5e4f), rng.uniform(-5e4f, 5e4f));
+        } else if (kind < 19) {
+          p = cv::Vec2f(w - 1.0f, h - 1.0f);
+        } else {
+          p = cv::Vec2f(std::nanf(""), rng.uniform(0.0f, h - 1.0f));
+        }
+      }
+    }
+    const float border = trial % 3 ? sht::kOutsideGrey : 0.75f;
+    cv::Mat out;
+    sht::remapLinear32f(src, map, border, &out);
+    ASSERT_TRUE(sameBits(out, remapReference(src, map, border))) << "trial " << trial;
+  }
+}
+
+TEST(Warp, SamplePatchesEqualsCvRemapOfTheirGrid) {
+  // 300 affine patches around a 320x240 frame, some partly or wholly outside: every value is
+  // cv::remap's on the grid of stateToMatrix.
+  cv::RNG rng(7);
+  cv::Mat img(240, 320, CV_32F);
+  rng.fill(img, cv::RNG::UNIFORM, 0.0, 1.0);
+  std::vector<AffineState> states(300);
+  for (AffineState& s : states) {
+    s.cx = rng.uniform(-20.0, 340.0);
+    s.cy = rng.uniform(-20.0, 260.0);
+    s.scale = rng.uniform(0.3, 3.0);
+    s.aspect = rng.uniform(0.5, 2.0);
+    s.rotation = rng.uniform(-0.5, 0.5);
+    s.skew = rng.uniform(-0.2, 0.2);
+  }
+  const int side = 32;
+  Eigen::MatrixXf patches;
+  sht::samplePatches(img, states, side, &patches);
+  const double half = (side - 1) / 2.0;
+  for (size_t k = 0; k < states.size(); ++k) {
+    const cv::Matx23d m = sht::stateToMatrix(states[k]);
+    cv::Mat map(side, side, CV_32FC2);
+    for (int i = 0; i < side; ++i) {
+      for (int j = 0; j < side; ++j) {
+        map.at<cv::Vec2f>(i, j) =
+            cv::Vec2f(static_cast<float>(m(0, 0) * (j - half) + (m(0, 1) * (i - half) + m(0, 2))),
+                      static_cast<float>(m(1, 0) * (j - half) + (m(1, 1) * (i - half) + m(1, 2))));
+      }
+    }
+    const cv::Mat expected = remapReference(img, map, sht::kOutsideGrey);
+    const cv::Mat got(side, side, CV_32F, patches.col(static_cast<Eigen::Index>(k)).data());
+    // The grid is recomputed here, so its last bit may differ from samplePatches' (fused
+    // multiply-adds): compared to within a 1/32-pixel step of the remap grid.
+    double worst = 0.0;
+    for (int i = 0; i < side; ++i) {
+      for (int j = 0; j < side; ++j) {
+        worst = std::max(worst, std::abs(double(got.at<float>(i, j)) - expected.at<float>(i, j)));
+      }
+    }
+    EXPECT_LT(worst, 0.1) << "state " << k;
+  }
 }
