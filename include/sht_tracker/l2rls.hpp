@@ -74,6 +74,10 @@ class L2RlsModel {
   // would otherwise allocate (and page-fault in) several MiB every frame. Not reentrant.
   struct Workspace {
     Eigen::MatrixXf centred, bty, rhs, coef_c, coef_a, recon;
+    // AVX-512 residual loop: 16 patches' residuals and square coefficients, pixel-major
+    // (16 × (d + blocks), column-major), and the square template of every pixel.
+    Eigen::Matrix<float, 16, Eigen::Dynamic> lanes;
+    std::vector<int> block_of;
   };
   mutable Workspace ws_;
 };

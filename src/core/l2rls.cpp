@@ -5,8 +5,67 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 namespace sht {
+namespace {
+
+#if defined(__AVX512F__)
+// The residual scores of 16 patches at once, lane q for patch q, each lane summing its pixels in
+// the order of the scalar loop of evaluate() (per row in float, rows in double): the same
+// values. Hand-written because the compiler keeps an ordered float sum scalar; 16 independent
+// sums run side by side here. dt: (y − μ − U c) of pixel p of patch q at dt[16 p + q]; at: the
+// square coefficients of block b at at[16 b + q]; blk: the block of each pixel. (Gathering
+// the 16 values straight from the patch columns measured slower than these copies.)
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=off")
+#endif
+void residualSums16(const float* dt, const float* at, const int* blk, int side, float tau,
+                    double* r2_out, double* e1_out, int* occluded_out) {
+  const __m512 vtau = _mm512_set1_ps(tau), zero = _mm512_setzero_ps();
+  const __m512i sign = _mm512_set1_epi32(0x7fffffff);
+  __m512d r2_lo = _mm512_setzero_pd(), r2_hi = _mm512_setzero_pd();
+  __m512d e1_lo = _mm512_setzero_pd(), e1_hi = _mm512_setzero_pd();
+  __m512i occluded = _mm512_setzero_si512();
+  const __m512i one = _mm512_set1_epi32(1);
+  for (int i = 0; i < side; ++i) {
+    __m512 r2_row = zero, e1_row = zero;
+    for (int j = 0; j < side; ++j) {
+      const int p = i * side + j;
+      const __m512 e = _mm512_loadu_ps(at + 16 * blk[p]);
+      const __m512 r = _mm512_sub_ps(_mm512_loadu_ps(dt + 16 * p), e);
+      const __m512 ae = _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(e), sign));
+      const __mmask16 occ = _mm512_cmp_ps_mask(ae, vtau, _CMP_GE_OQ);
+      occluded = _mm512_mask_add_epi32(occluded, occ, occluded, one);
+      r2_row = _mm512_add_ps(r2_row, _mm512_mask_blend_ps(occ, _mm512_mul_ps(r, r), zero));
+      e1_row = _mm512_add_ps(e1_row, ae);
+    }
+    r2_lo = _mm512_add_pd(r2_lo, _mm512_cvtps_pd(_mm512_castps512_ps256(r2_row)));
+    r2_hi = _mm512_add_pd(r2_hi, _mm512_cvtps_pd(_mm256_castpd_ps(
+                                     _mm512_extractf64x4_pd(_mm512_castps_pd(r2_row), 1))));
+    e1_lo = _mm512_add_pd(e1_lo, _mm512_cvtps_pd(_mm512_castps512_ps256(e1_row)));
+    e1_hi = _mm512_add_pd(e1_hi, _mm512_cvtps_pd(_mm256_castpd_ps(
+                                     _mm512_extractf64x4_pd(_mm512_castps_pd(e1_row), 1))));
+  }
+  _mm512_storeu_pd(r2_out, r2_lo);
+  _mm512_storeu_pd(r2_out + 8, r2_hi);
+  _mm512_storeu_pd(e1_out, e1_lo);
+  _mm512_storeu_pd(e1_out + 8, e1_hi);
+  _mm512_storeu_si512(occluded_out, occluded);
+}
+#if defined(__clang__)
+#pragma clang fp contract(on)
+#elif defined(__GNUC__)
+#pragma GCC pop_options
+#endif
+#endif
+
+}  // namespace
 
 void L2RlsModel::init(const Eigen::VectorXf& first_patch, int template_size,
                       const Params& params) {
@@ -117,7 +176,39 @@ void L2RlsModel::evaluate(const Eigen::MatrixXf& patches, const Params& params,
       recon.setZero();
     }
 
-    for (int q = 0; q < m; ++q) {
+    // The scores of patch p from its sums (one expression for both loops below).
+    auto finish = [&](int p, double r2, double e1, int occluded) {
+      const double err = (r2 + params.occlusion_penalty * e1) * inv_d;
+      scores->error(p) = static_cast<float>(err);
+      scores->reconstruction(p) = static_cast<float>(r2 * inv_d);
+      scores->occlusion_ratio(p) = static_cast<float>(occluded * inv_d);
+      scores->confidence(p) = static_cast<float>(std::exp(-err / params.likelihood_scale));
+    };
+    int q0 = 0;
+#if defined(__AVX512F__)
+    if (!occlusion && m >= 16) {
+      if (static_cast<int>(w.block_of.size()) != dim_) {
+        w.block_of.resize(static_cast<size_t>(dim_));
+        for (int i = 0; i < side_; ++i) {
+          for (int j = 0; j < side_; ++j) w.block_of[static_cast<size_t>(i * side_ + j)] = (i / 2) * half + j / 2;
+        }
+      }
+      w.lanes.resize(16, dim_ + blocks_);
+      for (; q0 + 16 <= m; q0 += 16) {
+        // Patch-major copies (16 values of a pixel side by side) of the residual before the
+        // square templates and of their coefficients.
+        w.lanes.leftCols(dim_).noalias() =
+            (centred.middleCols(q0, 16) - recon.middleCols(q0, 16)).transpose();
+        w.lanes.rightCols(blocks_).noalias() = coef_a.middleCols(q0, 16).transpose();
+        double r2[16], e1[16];
+        int occluded[16];
+        residualSums16(w.lanes.data(), w.lanes.data() + 16 * dim_, w.block_of.data(), side_,
+                       tau, r2, e1, occluded);
+        for (int q = 0; q < 16; ++q) finish(start + q0 + q, r2[q], e1[q], occluded[q]);
+      }
+    }
+#endif
+    for (int q = q0; q < m; ++q) {
       const int p = start + q;
       const float* y = centred.col(q).data();
       const float* u = recon.col(q).data();
@@ -144,11 +235,7 @@ void L2RlsModel::evaluate(const Eigen::MatrixXf& patches, const Params& params,
         r2 += r2_row;
         e1 += e1_row;
       }
-      const double err = (r2 + params.occlusion_penalty * e1) * inv_d;
-      scores->error(p) = static_cast<float>(err);
-      scores->reconstruction(p) = static_cast<float>(r2 * inv_d);
-      scores->occlusion_ratio(p) = static_cast<float>(occluded * inv_d);
-      scores->confidence(p) = static_cast<float>(std::exp(-err / params.likelihood_scale));
+      finish(p, r2, e1, occluded);
     }
   }
 }

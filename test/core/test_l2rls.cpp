@@ -121,6 +121,37 @@ TEST_F(L2RlsTest, HeavilyOccludedPatchSkipsUpdate) {
   EXPECT_EQ(model.pendingPatches(), before);
 }
 
+TEST_F(L2RlsTest, BatchScoresEqualThoseOfTheOnePatchLoop) {
+  // 150 patches, a third with an occluder: evaluate() scores 16 patches at a time where it can
+  // (AVX-512 builds); with the occlusion output it takes the one-patch loop for every patch.
+  // Both give every score bit for bit.
+  std::mt19937 rng(21);
+  std::normal_distribution<float> g(0.f, 0.1f);
+  std::uniform_int_distribution<int> corner(0, 24);
+  Eigen::MatrixXf batch(1024, 150);
+  for (int c = 0; c < batch.cols(); ++c) {
+    for (int i = 0; i < 1024; ++i) batch(i, c) = target(i) + g(rng);
+    if (c % 3 == 0) {  // an occluder of 8x8 pixels
+      const int y0 = corner(rng), x0 = corner(rng);
+      for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j) batch((y0 + i) * 32 + x0 + j, c) = 1.4f;
+    }
+  }
+  sht::L2RlsScores all, one_by_one;
+  Eigen::MatrixXf occlusion;
+  model.evaluate(batch, params, &all);
+  model.evaluate(batch, params, &one_by_one, &occlusion);
+  int occluded_patches = 0;
+  for (int c = 0; c < batch.cols(); ++c) {
+    EXPECT_EQ(all.error(c), one_by_one.error(c)) << c;
+    EXPECT_EQ(all.reconstruction(c), one_by_one.reconstruction(c)) << c;
+    EXPECT_EQ(all.occlusion_ratio(c), one_by_one.occlusion_ratio(c)) << c;
+    EXPECT_EQ(all.confidence(c), one_by_one.confidence(c)) << c;
+    occluded_patches += all.occlusion_ratio(c) > 0.03f;
+  }
+  EXPECT_GE(occluded_patches, 30);  // the occluders were seen
+}
+
 TEST(ParticleFilter, SameSeedSameParticles) {
   sht::Params p;
   sht::AffineState c;
