@@ -55,10 +55,17 @@ class ScaleFilter {
   double step() const { return step_; }
 
  private:
+  // One scale sample's rectangle (getRectSubPix's size and centre) and its HOG.
+  struct Sample {
+    int width = 0, height = 0;
+    cv::Point2f centre;
+    std::vector<float> hog;
+  };
   // DFT over scales (row by row) of the HOG of every scale sample, one column per scale,
-  // weighted by a Hann window over scale.
+  // weighted by a Hann window over scale. Samples found in `reuse` (same rectangle, same frame)
+  // are taken from it; `keep` receives every sample.
   bool spectrum(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
-                cv::Mat* out);
+                cv::Mat* out, const std::vector<Sample>* reuse, std::vector<Sample>* keep);
   // Blends the filter of the spectrum `fh` into the model (rate 1: replaces it).
   void train(const cv::Mat& fh, double rate);
 
@@ -78,6 +85,7 @@ class ScaleFilter {
   cv::Point2d last_centre_;
   cv::Size2d last_size_;
   bool has_last_ = false;
+  std::vector<Sample> last_samples_;  // the samples of the last detect(), for update()
 };
 
 }  // namespace sht

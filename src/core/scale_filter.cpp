@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 
@@ -47,23 +48,26 @@ void ScaleFilter::init(const cv::Mat& grey8, const cv::Point2d& centre, const cv
   denominator_.release();
   if (!usable(grey8, centre, size)) return;
   cv::Mat fh;
-  if (spectrum(grey8, centre, size, &fh)) train(fh, 1.0);
+  if (spectrum(grey8, centre, size, &fh, nullptr, nullptr)) train(fh, 1.0);
   initialised_ = !numerator_.empty();
 }
 
 void ScaleFilter::reset() {
   initialised_ = false;
   has_last_ = false;
+  last_samples_.clear();
   numerator_.release();
   denominator_.release();
   response_.clear();
 }
 
 bool ScaleFilter::spectrum(const cv::Mat& grey8, const cv::Point2d& centre,
-                           const cv::Size2d& size, cv::Mat* out) {
+                           const cv::Size2d& size, cv::Mat* out,
+                           const std::vector<Sample>* reuse, std::vector<Sample>* keep) {
   out->release();
+  if (keep) keep->clear();
   cv::Mat f;
-  std::vector<float> d;
+  std::vector<float> computed;
   cv::Mat patch, small;
   for (int k = 0; k < scales_; ++k) {
     const double a = std::pow(step_, k - scales_ / 2);
@@ -72,16 +76,36 @@ bool ScaleFilter::spectrum(const cv::Mat& grey8, const cv::Point2d& centre,
     const double ah = axis_ == Axis::kScale ? a : std::sqrt(a);
     const int w = std::max(4, static_cast<int>(std::lround(size.width * aw)));
     const int h = std::max(4, static_cast<int>(std::lround(size.height * ah)));
-    // Outside the image getRectSubPix replicates the border.
-    cv::getRectSubPix(grey8, cv::Size(w, h),
-                      cv::Point2f(static_cast<float>(centre.x), static_cast<float>(centre.y)),
-                      patch);
-    cv::resize(patch, small, cv::Size(kModelSide, kModelSide), 0, 0, cv::INTER_AREA);
-    hog_.compute(small, d);
-    if (d.empty()) return false;
-    if (f.empty()) f.create(static_cast<int>(d.size()), scales_, CV_32F);
+    const cv::Point2f c(static_cast<float>(centre.x), static_cast<float>(centre.y));
+    // A sample of the same frame with the same rectangle has the same HOG: update() after a
+    // detect() that changed the scale finds most of its samples among detect()'s.
+    const std::vector<float>* d = nullptr;
+    if (reuse) {
+      for (const Sample& sample : *reuse) {
+        if (sample.width == w && sample.height == h && sample.centre == c) {
+          d = &sample.hog;
+          break;
+        }
+      }
+    }
+    if (!d) {
+      // Outside the image getRectSubPix replicates the border.
+      cv::getRectSubPix(grey8, cv::Size(w, h), c, patch);
+      cv::resize(patch, small, cv::Size(kModelSide, kModelSide), 0, 0, cv::INTER_AREA);
+      hog_.compute(small, computed);
+      d = &computed;
+      if (keep) {
+        keep->push_back(Sample{w, h, c, std::move(computed)});
+        d = &keep->back().hog;
+      }
+    } else if (keep) {
+      keep->push_back(Sample{w, h, c, *d});
+    }
+    if (d->empty()) return false;
+    if (f.empty()) f.create(static_cast<int>(d->size()), scales_, CV_32F);
+    if (static_cast<int>(d->size()) != f.rows) return false;
     const float wk = window_[static_cast<size_t>(k)];
-    for (int i = 0; i < f.rows; ++i) f.at<float>(i, k) = d[static_cast<size_t>(i)] * wk;
+    for (int i = 0; i < f.rows; ++i) f.at<float>(i, k) = (*d)[static_cast<size_t>(i)] * wk;
   }
   cv::dft(f, *out, cv::DFT_ROWS | cv::DFT_COMPLEX_OUTPUT);
   return true;
@@ -114,7 +138,12 @@ double ScaleFilter::detect(const cv::Mat& grey8, const cv::Point2d& centre,
   has_last_ = false;
   if (!initialised_ || !usable(grey8, centre, size)) return 1.0;
   cv::Mat& zh = last_spectrum_;
-  if (!spectrum(grey8, centre, size, &zh) || zh.rows != numerator_.rows) return 1.0;
+  last_samples_.clear();
+  if (!spectrum(grey8, centre, size, &zh, nullptr, &last_samples_) ||
+      zh.rows != numerator_.rows) {
+    last_samples_.clear();
+    return 1.0;
+  }
   has_last_ = true;
   last_centre_ = centre;
   last_size_ = size;
@@ -146,13 +175,15 @@ void ScaleFilter::update(const cv::Mat& grey8, const cv::Point2d& centre, const 
   if (!initialised_ || !usable(grey8, centre, size)) return;
   // The box detect() just sampled (the scale filter kept the scale): its spectrum is reused.
   const bool same = has_last_ && centre == last_centre_ && size == last_size_;
-  has_last_ = false;
   cv::Mat fresh;
   if (same) {
     train(last_spectrum_, params.scale_filter_rate);
-  } else if (spectrum(grey8, centre, size, &fresh)) {
+  } else if (spectrum(grey8, centre, size, &fresh, has_last_ ? &last_samples_ : nullptr,
+                      nullptr)) {
     train(fresh, params.scale_filter_rate);
   }
+  has_last_ = false;
+  last_samples_.clear();
 }
 
 }  // namespace sht

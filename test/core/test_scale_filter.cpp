@@ -122,6 +122,29 @@ TEST(ScaleFilter, UpdateKeepsTheAnswerOnTheTrainedFrame) {
   EXPECT_GT(f.detect(bigger, kCentre, kSize, p), 1.05);
 }
 
+TEST(ScaleFilter, UpdateAtTheRescaledBoxLearnsAsFromFreshSamples) {
+  // detect() on a grown target, then update() at the box it rescaled: the update takes most of
+  // its samples from detect()'s. A twin filter whose detect() looked at another box (nothing
+  // to reuse) computes every sample again. Both must have learnt the same filter: their next
+  // responses are equal bit for bit.
+  sht::Params p;
+  p.scale_filter_rate = 0.3;  // a large step, so that a wrong sample would show
+  const cv::Mat frame = texturedFrame();
+  const cv::Mat bigger = scaledAboutCentre(frame, 1.1);
+  sht::ScaleFilter reused, fresh;
+  reused.init(frame, kCentre, kSize, p);
+  fresh.init(frame, kCentre, kSize, p);
+  const double factor = reused.detect(bigger, kCentre, kSize, p);
+  ASSERT_GT(factor, 1.05);
+  const cv::Size2d grown(kSize.width * factor, kSize.height * factor);
+  fresh.detect(bigger, cv::Point2d(kCentre.x + 3.0, kCentre.y), kSize, p);
+  reused.update(bigger, kCentre, grown, p);
+  fresh.update(bigger, kCentre, grown, p);
+  const cv::Mat shrunk = scaledAboutCentre(frame, 0.95);
+  EXPECT_EQ(reused.detect(shrunk, kCentre, grown, p), fresh.detect(shrunk, kCentre, grown, p));
+  EXPECT_EQ(reused.lastResponse(), fresh.lastResponse());
+}
+
 TEST(ScaleFilter, ParametersAreValidated) {
   sht::Params p;
   EXPECT_TRUE(p.valid());
