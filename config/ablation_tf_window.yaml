@@ -1,4 +1,3 @@
-# With the translation filter on (config/translation.yaml): the translation filter over its whole window (translation_filter_support 0, as DSST) instead of
+# The translation filter over its whole window (translation_filter_support 0, as DSST) instead of
 # cut to 1.2 target sizes.
 translation_filter_support: 0.0
-use_translation_filter: true

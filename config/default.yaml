@@ -76,11 +76,12 @@ scale_filter_rate: 0.01
 scale_filter_lambda: 0.01
 scale_filter_sigma_scale: 0.005
 use_aspect_filter: false
-use_translation_filter: false
+use_translation_filter: true
 translation_filter_weight: 3.0
 translation_filter_centre: true
 translation_filter_check_candidates: true
 translation_filter_min_psr: 0.0
+translation_filter_update_psr: 0.0
 translation_filter_padding: 1.5
 translation_filter_cell: 4
 translation_filter_sigma: 0.1

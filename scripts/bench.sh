@@ -4,8 +4,9 @@
 # val, every folder of the shared validation set (Biker, Bird1, DTB-MountainBike6,
 # DTB-Surfing06, Singer2, Subway, Suv, Toy, UAV-building5). Entries: SHT, its seeds 2-5
 # (config/seeds; summarised as "SHT over seeds 1-5" per group with the ratio to CSRT's AUC),
-# SHT with the translation filter (SHT-TF, config/translation.yaml, seeds 1-5) and with each
-# of its uses switched off (SHT-TF-window, -noweight, -nocentre, -nocheck), SHT-paper (config/paper.yaml: the paper's
+# SHT without the translation filter (SHT-noTF, config/ablation_notf.yaml, seeds 1-3), the filter
+# over its whole window and each of its uses switched off (SHT-TF-window, -noweight, -nocentre,
+# -nocheck), SHT-paper (config/paper.yaml: the paper's
 # stages and updates alone), SHT-noscale, L2-RLS alone and OpenCV's CSRT, KCF and MOSSE. ALL_ENTRIES=1 adds the NSGS/NSM/NLRS ablations, L2-RLS +
 # global search, the seeds 2 and 3 of L2-RLS and of L2-RLS + global search, and OpenCV's
 # KCF-noloss, MIL and MedianFlow. Writes everything to ${OUT:-out/bench} and copies the report,
@@ -54,12 +55,10 @@ entries=(
   --params "SHT-noscale=config/ablation_noscale.yaml"
   --params "L2-RLS=config/l2rls_only.yaml"
   --seed-group "SHT=SHT,SHT-seed2,SHT-seed3,SHT-seed4,SHT-seed5"
-  --params "SHT-TF=config/translation.yaml"
-  --params "SHT-TF-seed2=config/seeds/translation_seed2.yaml"
-  --params "SHT-TF-seed3=config/seeds/translation_seed3.yaml"
-  --params "SHT-TF-seed4=config/seeds/translation_seed4.yaml"
-  --params "SHT-TF-seed5=config/seeds/translation_seed5.yaml"
-  --seed-group "SHT-TF=SHT-TF,SHT-TF-seed2,SHT-TF-seed3,SHT-TF-seed4,SHT-TF-seed5"
+  --params "SHT-noTF=config/ablation_notf.yaml"
+  --params "SHT-noTF-seed2=config/seeds/notf_seed2.yaml"
+  --params "SHT-noTF-seed3=config/seeds/notf_seed3.yaml"
+  --seed-group "SHT-noTF=SHT-noTF,SHT-noTF-seed2,SHT-noTF-seed3"
   --params "SHT-TF-window=config/ablation_tf_window.yaml"
   --params "SHT-TF-noweight=config/ablation_tf_noweight.yaml"
   --params "SHT-TF-nocentre=config/ablation_tf_nocentre.yaml"

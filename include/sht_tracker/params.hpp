@@ -265,10 +265,9 @@ struct Params {
   /// A correlation filter trained on the target against its surroundings (gradient-orientation
   /// and Lab cells) scores the particles: each pays translation_filter_weight · (1 − r), r the
   /// filter's response at its centre relative to the peak. Gap: the paper's model is generative
-  /// only. Measured on dev + val: docs/ACCURACY.md, "Dev + val: a model of the background"; off
-  /// by default while it loses the re-acquisition of a target that leaves and re-enters
-  /// (test_occlusion); config/translation.yaml switches it on.
-  bool use_translation_filter = false;
+  /// only. Measured on dev + val: docs/ACCURACY.md, "Dev + val: a model of the background";
+  /// config/ablation_notf.yaml switches it off.
+  bool use_translation_filter = true;
   double translation_filter_weight = 3.0;   ///< weight of 1 − r in the particles' MAP cost
   /// Centre the local search on the filter's peak instead of the last estimate.
   bool translation_filter_centre = true;
@@ -277,6 +276,9 @@ struct Params {
   bool translation_filter_check_candidates = true;
   /// The filter scores, centres and vetoes only on frames where its PSR reaches this (0: all).
   double translation_filter_min_psr = 0.0;
+  /// The filter learns a frame only while its PSR reaches this (0: whenever the model learns):
+  /// a weak peak means the window no longer shows the target (MOSSE's occlusion test).
+  double translation_filter_update_psr = 0.0;
   double translation_filter_padding = 1.5;  ///< window = box × (1 + padding)
   int translation_filter_cell = 4;          ///< cell side, pixels of the resampled window
   double translation_filter_sigma = 0.1;    ///< σ of the desired response / target side

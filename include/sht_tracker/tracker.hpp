@@ -122,6 +122,7 @@ class Tracker {
   ScaleFilter scale_filter_;  // use_scale_filter (scale_filter.hpp)
   ScaleFilter aspect_filter_{ScaleFilter::Axis::kAspect};  // use_aspect_filter
   TranslationFilter translation_filter_;  // use_translation_filter
+  TranslationResponse candidate_response_;  // the filter at a candidate it preferred, this frame
   bool translation_sure_ = false;  // this frame's filter peak steers the search (min_psr)
   bool initialised_ = false;
   AffineState state_;

@@ -19,6 +19,21 @@
 
 namespace sht {
 
+/// One detect()'s response over its window, with the geometry to read it at frame positions.
+struct TranslationResponse {
+  cv::Mat map;              // CV_32F, cell (w/2, h/2) is zero displacement
+  cv::Point2d centre;       // frame position of the window centre
+  double cell_px_x = 0.0;   // frame pixels per cell
+  double cell_px_y = 0.0;
+  cv::Point2d peak;         // sub-cell frame position of the maximum
+  double peak_value = 0.0;
+  double min_value = 0.0;
+  double psr = 0.0;
+  bool empty() const { return map.empty(); }
+  /// The response at a frame position, bilinear between cells; min_value outside the window.
+  double at(const cv::Point2d& p) const;
+};
+
 class TranslationFilter {
  public:
   /// Trains the filter from scratch on the box of size `size` centred at `centre` of `bgr`
@@ -36,10 +51,11 @@ class TranslationFilter {
   /// Of the last detect(): the peak's frame position (sub-cell), its value, and the
   /// peak-to-sidelobe ratio (peak minus the mean outside the peak's neighbourhood, over their
   /// standard deviation).
-  bool hasResponse() const { return !response_.empty(); }
-  cv::Point2d peak() const { return peak_; }
-  double peakValue() const { return peak_value_; }
-  double psr() const { return psr_; }
+  bool hasResponse() const { return !last_.empty(); }
+  cv::Point2d peak() const { return last_.peak; }
+  double peakValue() const { return last_.peak_value; }
+  double psr() const { return last_.psr; }
+  const TranslationResponse& lastResponse() const { return last_; }
   /// The last response at a frame position, bilinear between cells, divided by the peak value;
   /// the response's minimum divided by the peak outside the window. 0 without a response.
   double relativeResponseAt(const cv::Point2d& p) const;
@@ -49,7 +65,7 @@ class TranslationFilter {
               const Params& params);
   /// The model grid (cells) and the response of the last detect() (for tests and display).
   cv::Size grid() const { return grid_; }
-  const cv::Mat& response() const { return response_; }
+  const cv::Mat& response() const { return last_.map; }
 
  private:
   // Feature cells of the window of a box of `size` at `centre`, cosine-windowed, one DFT per
@@ -80,15 +96,7 @@ class TranslationFilter {
   float masked_lambda_ = 0.0f;
   double masked_support_ = 0.0;
   float masked_floor_ = 0.0f;
-  // The last response (peak-centred: cell (grid/2) is zero displacement) and its geometry.
-  cv::Mat response_;
-  cv::Point2d centre_;     // the window centre of the last detect()
-  double cell_px_x_ = 0.0; // frame pixels per cell in the last detect()
-  double cell_px_y_ = 0.0;
-  cv::Point2d peak_;
-  double peak_value_ = 0.0;
-  double min_value_ = 0.0;
-  double psr_ = 0.0;
+  TranslationResponse last_;  // of the last detect()
   std::vector<float> fg_hist_, bg_hist_;  // colour densities (sum 1), 32 bins per channel
   // Scratch buffers reused every frame.
   cv::Mat patch_, resized_, grey_, lab_, gx_, gy_, mag_, ang_, bins_, pooled_;

@@ -202,6 +202,8 @@ std::vector<ParamInfo> buildTable() {
           "a saliency candidate moves the search only if the translation filter prefers it"),
       row("translation_filter_min_psr", &P::translation_filter_min_psr, 0.0, 1000.0,
           "refinement", false, "PSR below which the translation filter does not steer the search"),
+      row("translation_filter_update_psr", &P::translation_filter_update_psr, 0.0, 1000.0,
+          "refinement", false, "PSR below which the translation filter does not learn the frame"),
       row("translation_filter_padding", &P::translation_filter_padding, 0.2, 4.0, "refinement",
           true, "translation filter window: the box times 1 + padding"),
       row("translation_filter_cell", &P::translation_filter_cell, 1, 8, "refinement", true,

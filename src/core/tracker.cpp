@@ -339,7 +339,15 @@ bool Tracker::detectTranslation(TrackResult* result) {
 
 double Tracker::translationCost(const AffineState& s) const {
   if (!translation_sure_ || !translation_filter_.hasResponse()) return 0.0;
-  const double r = translation_filter_.relativeResponseAt(cv::Point2d(s.cx, s.cy));
+  const cv::Point2d c(s.cx, s.cy);
+  double r = translation_filter_.relativeResponseAt(c);
+  // A candidate the filter preferred was searched too: the response over both windows, relative
+  // to the higher peak, so that the candidate's particles are read in its own window.
+  if (!candidate_response_.empty()) {
+    const TranslationResponse& last = translation_filter_.lastResponse();
+    const double peak = std::max(last.peak_value, candidate_response_.peak_value);
+    r = peak > 0.0 ? std::max(last.at(c), candidate_response_.at(c)) / peak : 0.0;
+  }
   return active_.translation_filter_weight * (1.0 - std::min(1.0, std::max(-1.0, r)));
 }
 
@@ -578,6 +586,7 @@ TrackResult Tracker::update(const cv::Mat& image) {
   // A saliency candidate that would move the search (cases (i) and (ii)) must also answer the
   // filter better than the window around the last estimate does; otherwise case (iii).
   double candidate_peak = 0.0;
+  candidate_response_ = TranslationResponse();
   const bool moved = result.search_case == SearchCase::kAcceptCandidate ||
                      result.search_case == SearchCase::kLocalAtCandidate;
   if (moved && p.use_translation_filter && p.translation_filter_check_candidates &&
@@ -586,6 +595,7 @@ TrackResult Tracker::update(const cv::Mat& image) {
     const CentreSize c = centreSize(best_candidate, p.template_size);
     if (translation_filter_.detect(frame_.bgr, c.centre, c.size, p)) {
       candidate_peak = translation_filter_.peakValue();
+      candidate_response_ = translation_filter_.lastResponse();
     }
     tc.addTo(&result, "translation");
   }
@@ -595,6 +605,7 @@ TrackResult Tracker::update(const cv::Mat& image) {
   translation_sure_ = have_translation && translation_filter_.psr() >= p.translation_filter_min_psr;
   if (moved && translation_sure_ && p.translation_filter_check_candidates &&
       candidate_peak < translation_filter_.peakValue()) {
+    candidate_response_ = TranslationResponse();  // vetoed: its window is not searched
     result.search_case = SearchCase::kLocalAtLast;
     centre = state_;
     skip_local = false;
@@ -721,7 +732,7 @@ TrackResult Tracker::update(const cv::Mat& image) {
     if (aspect_filter_.initialised()) aspect_filter_.update(frame_.grey8, b.centre, b.size, p);
     t0.addTo(&result, "scale");
   }
-  if (have_translation && learn) {
+  if (have_translation && learn && result.translation_psr >= p.translation_filter_update_psr) {
     t0.restart();
     const CentreSize b = centreSize(estimate, p.template_size);
     translation_filter_.update(frame_.bgr, b.centre, b.size, p);

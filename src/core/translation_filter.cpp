@@ -39,7 +39,7 @@ void TranslationFilter::reset() {
   numerator_.clear();
   denominator_.release();
   masked_.clear();
-  response_.release();
+  last_ = TranslationResponse();
 }
 
 void TranslationFilter::init(const cv::Mat& bgr, const cv::Point2d& centre,
@@ -260,7 +260,7 @@ void TranslationFilter::buildMaskedFilter(float lambda, double support, float fl
 
 bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
                                const cv::Size2d& size, const Params& params) {
-  response_.release();
+  last_.map.release();
   if (!initialised_ || !usable(bgr, centre, size)) return false;
   std::vector<cv::Mat> z;
   if (!spectra(bgr, centre, size, &z) || z.size() != numerator_.size()) return false;
@@ -298,10 +298,10 @@ bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
   cv::dft(y_hat, wrapped, cv::DFT_INVERSE | cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
   // Shift so that cell (w/2, h/2) is no displacement.
   const int hx = grid_.width / 2, hy = grid_.height / 2;
-  response_.create(grid_, CV_32F);
+  last_.map.create(grid_, CV_32F);
   for (int y = 0; y < grid_.height; ++y) {
     const float* src = wrapped.ptr<float>(y);
-    float* dst = response_.ptr<float>((y + hy) % grid_.height);
+    float* dst = last_.map.ptr<float>((y + hy) % grid_.height);
     for (int x = 0; x < grid_.width; ++x) dst[(x + hx) % grid_.width] = src[x];
   }
   // Staple's merge: the filter's response and the colour model's, linearly.
@@ -309,16 +309,16 @@ bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
   if (alpha > 0.0 && !fg_hist_.empty()) {
     cv::Mat colour;
     colourResponse(&colour);
-    cv::addWeighted(response_, 1.0 - alpha, colour, alpha, 0.0, response_);
+    cv::addWeighted(last_.map, 1.0 - alpha, colour, alpha, 0.0, last_.map);
   }
-  centre_ = centre;
+  last_.centre = centre;
   // The window spectra() cut (at least a quarter of the model's side): its cells in pixels.
-  cell_px_x_ = static_cast<double>(window_px_.width) / grid_.width;
-  cell_px_y_ = static_cast<double>(window_px_.height) / grid_.height;
+  last_.cell_px_x = static_cast<double>(window_px_.width) / grid_.width;
+  last_.cell_px_y = static_cast<double>(window_px_.height) / grid_.height;
 
   double vmin = 0.0, vmax = 0.0;
   cv::Point best;
-  cv::minMaxLoc(response_, &vmin, &vmax, nullptr, &best);
+  cv::minMaxLoc(last_.map, &vmin, &vmax, nullptr, &best);
   // Sub-cell peak: a parabola through the peak and its two neighbours on each axis.
   auto offset = [](double l, double c, double r) {
     const double d = l - 2.0 * c + r;
@@ -326,23 +326,23 @@ bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
   };
   double px = best.x, py = best.y;
   if (best.x > 0 && best.x + 1 < grid_.width) {
-    px += offset(response_.at<float>(best.y, best.x - 1), vmax,
-                 response_.at<float>(best.y, best.x + 1));
+    px += offset(last_.map.at<float>(best.y, best.x - 1), vmax,
+                 last_.map.at<float>(best.y, best.x + 1));
   }
   if (best.y > 0 && best.y + 1 < grid_.height) {
-    py += offset(response_.at<float>(best.y - 1, best.x), vmax,
-                 response_.at<float>(best.y + 1, best.x));
+    py += offset(last_.map.at<float>(best.y - 1, best.x), vmax,
+                 last_.map.at<float>(best.y + 1, best.x));
   }
-  peak_ = cv::Point2d(centre.x + (px - hx) * cell_px_x_, centre.y + (py - hy) * cell_px_y_);
-  peak_value_ = vmax;
-  min_value_ = vmin;
+  last_.peak = cv::Point2d(centre.x + (px - hx) * last_.cell_px_x, centre.y + (py - hy) * last_.cell_px_y);
+  last_.peak_value = vmax;
+  last_.min_value = vmin;
   // Peak-to-sidelobe ratio, the sidelobe outside a radius of a fifth of the target's cells.
   const int r = std::max(1, static_cast<int>(std::lround(0.2 * std::min(grid_.width, grid_.height) /
                                                           (1.0 + padding_) + 1.0)));
   double sum = 0.0, sum2 = 0.0;
   int n = 0;
   for (int y = 0; y < grid_.height; ++y) {
-    const float* row = response_.ptr<float>(y);
+    const float* row = last_.map.ptr<float>(y);
     for (int x = 0; x < grid_.width; ++x) {
       if (std::abs(x - best.x) <= r && std::abs(y - best.y) <= r) continue;
       sum += row[x];
@@ -352,24 +352,26 @@ bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
   }
   const double mean = n > 0 ? sum / n : 0.0;
   const double sd = n > 0 ? std::sqrt(std::max(0.0, sum2 / n - mean * mean)) : 0.0;
-  psr_ = sd > 1e-12 ? (vmax - mean) / sd : 0.0;
+  last_.psr = sd > 1e-12 ? (vmax - mean) / sd : 0.0;
   return true;
 }
 
-double TranslationFilter::relativeResponseAt(const cv::Point2d& p) const {
-  if (response_.empty() || !(peak_value_ > 0.0)) return 0.0;
-  const double u = (p.x - centre_.x) / cell_px_x_ + grid_.width / 2;
-  const double v = (p.y - centre_.y) / cell_px_y_ + grid_.height / 2;
-  if (!(u >= 0.0 && v >= 0.0 && u <= grid_.width - 1 && v <= grid_.height - 1)) {
-    return min_value_ / peak_value_;
-  }
-  const int x0 = std::min(static_cast<int>(u), grid_.width - 2);
-  const int y0 = std::min(static_cast<int>(v), grid_.height - 2);
+double TranslationResponse::at(const cv::Point2d& p) const {
+  if (map.empty()) return 0.0;
+  const double u = (p.x - centre.x) / cell_px_x + map.cols / 2;
+  const double v = (p.y - centre.y) / cell_px_y + map.rows / 2;
+  if (!(u >= 0.0 && v >= 0.0 && u <= map.cols - 1 && v <= map.rows - 1)) return min_value;
+  const int x0 = std::min(static_cast<int>(u), map.cols - 2);
+  const int y0 = std::min(static_cast<int>(v), map.rows - 2);
   const double fx = u - x0, fy = v - y0;
-  const double top = (1.0 - fx) * response_.at<float>(y0, x0) + fx * response_.at<float>(y0, x0 + 1);
-  const double bottom =
-      (1.0 - fx) * response_.at<float>(y0 + 1, x0) + fx * response_.at<float>(y0 + 1, x0 + 1);
-  return ((1.0 - fy) * top + fy * bottom) / peak_value_;
+  const double top = (1.0 - fx) * map.at<float>(y0, x0) + fx * map.at<float>(y0, x0 + 1);
+  const double bottom = (1.0 - fx) * map.at<float>(y0 + 1, x0) + fx * map.at<float>(y0 + 1, x0 + 1);
+  return (1.0 - fy) * top + fy * bottom;
+}
+
+double TranslationFilter::relativeResponseAt(const cv::Point2d& p) const {
+  if (last_.empty() || !(last_.peak_value > 0.0)) return 0.0;
+  return last_.at(p) / last_.peak_value;
 }
 
 void TranslationFilter::update(const cv::Mat& bgr, const cv::Point2d& centre,

@@ -152,17 +152,25 @@ JumpRun runLookalike(const sht::Params& params, double target_look, double other
   return run;
 }
 
+// The jump penalty decides the two cases below alone only without the translation filter; with
+// it (the default) the filter's check of the candidates decides first (the last test here).
+sht::Params withoutFilter() {
+  sht::Params p;
+  p.use_translation_filter = false;
+  return p;
+}
+
 TEST(Integration, JumpPenaltyKeepsTheEstimateOnTheTargetAgainstAFarLookalike) {
   const double target_look = 0.76, other_look = 0.8;
-  sht::Params off;
+  sht::Params off = withoutFilter();
   off.jump_penalty = 0.0;  // the paper: the look-alike's better fit moves the estimate
   const JumpRun jumped = runLookalike(off, target_look, other_look);
   ASSERT_TRUE(jumped.result.ok) << jumped.result.error;
   EXPECT_EQ(jumped.result.search_case, sht::SearchCase::kLocalAtCandidate);
   EXPECT_GT(jumped.iou_other, 0.6);
 
-  const sht::Params defaults;  // jump_penalty 0.5 beyond 0.3 box widths: 0.6 here
-  const JumpRun kept = runLookalike(defaults, target_look, other_look);
+  const sht::Params penalty = withoutFilter();  // jump_penalty 0.5 beyond 0.3 box widths: 0.6 here
+  const JumpRun kept = runLookalike(penalty, target_look, other_look);
   ASSERT_TRUE(kept.result.ok) << kept.result.error;
   EXPECT_EQ(kept.result.search_case, sht::SearchCase::kLocalAtCandidate);
   EXPECT_GT(kept.iou_target, 0.6);
@@ -190,15 +198,35 @@ sht::TrackResult farJumpWithChangedLook(const sht::Params& params, cv::Rect2d* t
 
 TEST(Integration, JumpPenaltyRefusesAFarJumpWithItsLookChangedUnlessCapped) {
   cv::Rect2d truth;
-  const sht::Params defaults;  // no cap: 0.5·(3.4 − 0.3) = 1.55, more than the better fit
-  const sht::TrackResult refused = farJumpWithChangedLook(defaults, &truth);
+  const sht::Params penalty = withoutFilter();  // no cap: 0.5·(3.4 − 0.3) = 1.55, more than the better fit
+  const sht::TrackResult refused = farJumpWithChangedLook(penalty, &truth);
   ASSERT_TRUE(refused.ok) << refused.error;
   EXPECT_EQ(refused.search_case, sht::SearchCase::kLocalAtCandidate);
   EXPECT_LT(sht::iou(refused.box, truth), 0.1);
 
-  sht::Params capped;
+  sht::Params capped = withoutFilter();
   capped.jump_max_distance = 1.0;  // at most 0.5·(1 − 0.3) = 0.35: the jump is followed
   const sht::TrackResult followed = farJumpWithChangedLook(capped, &truth);
+  ASSERT_TRUE(followed.ok) << followed.error;
+  EXPECT_EQ(followed.search_case, sht::SearchCase::kLocalAtCandidate);
+  EXPECT_GT(sht::iou(followed.box, truth), 0.6);
+}
+
+// With the translation filter (the defaults) the candidate is checked against the window around
+// the last estimate: the look-alike beside a target that is still there is refused whatever its
+// fit, while a target that jumped away with its look changed, leaving nothing behind, is followed.
+TEST(Integration, TranslationFilterRefusesALookalikeAndFollowsALoneJump) {
+  const sht::Params defaults;
+  ASSERT_TRUE(defaults.use_translation_filter);
+  sht::Params no_penalty = defaults;
+  no_penalty.jump_penalty = 0.0;  // the filter alone decides
+  const JumpRun kept = runLookalike(no_penalty, 0.76, 0.8);
+  ASSERT_TRUE(kept.result.ok) << kept.result.error;
+  EXPECT_EQ(kept.result.search_case, sht::SearchCase::kLocalAtLast);
+  EXPECT_GT(kept.iou_target, 0.6);
+
+  cv::Rect2d truth;
+  const sht::TrackResult followed = farJumpWithChangedLook(defaults, &truth);
   ASSERT_TRUE(followed.ok) << followed.error;
   EXPECT_EQ(followed.search_case, sht::SearchCase::kLocalAtCandidate);
   EXPECT_GT(sht::iou(followed.box, truth), 0.6);

@@ -88,12 +88,9 @@ TEST(SequenceTracking, L2RlsAloneMeanIouFloor) {
 TEST(SequenceTracking, FullShtMeanIouFloor) {
   const TrackRun run = track(sht::Params());
   ASSERT_EQ(run.boxes.size(), 99u);
-  // Measured 0.538 with jump_penalty 0.5 (0.506 without it), 0.506 with template_anchor 0.6
-  // (0.531 before it) and tau_low 0.165, update_min_confidence 0.21, motion_prior_weight 0.195
-  // (seed 1); 0.435 at 0.30, 0.3, 0.15 with the scale filter (floor then 0.35), 0.489 without
-  // the filter (floor then 0.40).
+  // Measured 0.605 with the translation filter (the default; 0.538 without it).
   std::printf("full SHT, Bird2: mean IoU %.4f\n", run.scores.mean_iou);
-  EXPECT_GE(run.scores.mean_iou, 0.44) << "measured 0.531 when the floor was set, 0.538 now";
+  EXPECT_GE(run.scores.mean_iou, 0.50) << "measured 0.605 when the floor was set";
 }
 
 TEST(SequenceTracking, ConfidenceIsInUnitInterval) {

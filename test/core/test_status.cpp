@@ -49,7 +49,7 @@ StatusRun track(const sht::Params& p, int n, int blank_from = -1) {
 // lost_threshold), and changing it leaves every box as it was.
 TEST(Status, FollowsThePsrAndNeverMovesTheBox) {
   sht::Params p;
-  p.use_translation_filter = true;  // config/translation.yaml
+  p.use_translation_filter = true;  // the default; said here because the test is about it
   const int n = 20;
   const StatusRun base = track(p, n);
   sht::Params strict = p;

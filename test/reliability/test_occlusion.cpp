@@ -22,25 +22,14 @@
 
 namespace {
 
-// Floors: measured value minus a margin (values and margins next to them).
-// Measured with the default Params at 5a44ce4 and again at efc996c, same figures (fixed seed):
-//   occlusion: frames 21-25 not 'tracking' 5/5 (low_confidence, confidence 0.230-0.247; 16-27 all
-//   low_confidence); mean IoU frames 31-60 0.717 (2-18: 0.800);
-//   exit: frames 11-18 (outside) not 'tracking' 8/8 (confidence 0.205-0.294); mean IoU 25-31
-//   0.671.
-constexpr double kOcclusionAfterFloor = 0.60;  // 0.717 - 0.117
-constexpr double kExitBackFloor = 0.55;        // 0.629 - 0.079 (tau_low 0.165, below)
-// With the recovery particles (recovery_share 0.5, recovery_frames 30, the defaults; 2026-12-12)
-// the figures above are 5/5, 0.783 and 8/8, 0.666; with the scale filter as well
-// (use_scale_filter, the default since 2026-12-12) 5/5, 0.812 and 8/8, 0.580 (floor 0.50 then);
-// with tau_low (τc) 0.165, update_min_confidence 0.21 and motion_prior_weight 0.195 instead of
-// 0.30, 0.3 and 0.15 as well (the defaults since 2026-12-12, later) 5/5, 0.765 and 8/8, 0.629;
-// with template_anchor 0.6 as well (the HSV template keeps part of the first frame's) 5/5,
-// 0.752 (2-18: 0.658) and 8/8, 0.695; with jump_penalty 0.5 as well (a far candidate must fit
-// better by the penalty; the default since 2026-12-13) 5/5, 0.792 (2-18: 0.785) and 8/8, 0.614
-// (0.317 with the penalty capped at one box width, which is why it is not capped).
+// Floors: measured value minus a margin. Measured with the default Params (seed 1; the history
+// of these figures is in docs/RELIABILITY.md):
+//   occlusion: frames 21-25 not 'tracking' 5/5; mean IoU frames 31-60 0.798 (2-18: 0.758);
+//   exit: frames 11-18 (outside) not 'tracking' 8/8; mean IoU 25-31 0.642.
 // L2-RLS alone (no global search, superpixels or refinement): mean IoU frames 31-60 0.810 with
 // the recovery particles, 0.000 without (recovery_share 0: the track stays on the pole's sign).
+constexpr double kOcclusionAfterFloor = 0.60;  // 0.798 - 0.198
+constexpr double kExitBackFloor = 0.55;        // 0.642 - 0.092
 constexpr double kL2RlsAfterFloor = 0.65;  // 0.810 - 0.160
 
 const std::string kJogging = std::string(SHT_TEST_DATA) + "/sequences/Jogging_occlusion";
