@@ -18,7 +18,7 @@ namespace {
 // values. Hand-written because the compiler keeps an ordered float sum scalar; 16 independent
 // sums run side by side here. dt: (y − μ − U c) of pixel p of patch q at dt[16 p + q]; at: the
 // square coefficients of block b at at[16 b + q]; blk: the block of each pixel. (Gathering
-// the 16 values straight from the patch columns measured slower than these copies.)
+// the 16 values straight from the patch columns measured slower than such copies.)
 #if defined(__clang__)
 #pragma clang fp contract(off)
 #elif defined(__GNUC__)
@@ -63,6 +63,50 @@ void residualSums16(const float* dt, const float* at, const int* blk, int side, 
 #elif defined(__GNUC__)
 #pragma GCC pop_options
 #endif
+
+// out[16 p + q] = a[q·stride + p] − b[q·stride + p] (b null: a alone) for p < count, q < 16: the
+// pixel-major copy residualSums16 reads, 16×16 blocks transposed in registers.
+void transposeLanes16(const float* a, const float* b, int stride, int count, float* out) {
+  int p0 = 0;
+  for (; p0 + 16 <= count; p0 += 16) {
+    __m512 r[16], t[16];
+    for (int q = 0; q < 16; ++q) {
+      const __m512 v = _mm512_loadu_ps(a + static_cast<size_t>(q) * stride + p0);
+      r[q] = b ? _mm512_sub_ps(v, _mm512_loadu_ps(b + static_cast<size_t>(q) * stride + p0)) : v;
+    }
+    // 4×4 transposes inside each 128-bit lane, then the lanes regrouped.
+    for (int i = 0; i < 8; ++i) {
+      t[2 * i] = _mm512_unpacklo_ps(r[2 * i], r[2 * i + 1]);
+      t[2 * i + 1] = _mm512_unpackhi_ps(r[2 * i], r[2 * i + 1]);
+    }
+    for (int i = 0; i < 4; ++i) {
+      const __m512d t0 = _mm512_castps_pd(t[4 * i]), t1 = _mm512_castps_pd(t[4 * i + 1]);
+      const __m512d t2 = _mm512_castps_pd(t[4 * i + 2]), t3 = _mm512_castps_pd(t[4 * i + 3]);
+      r[4 * i] = _mm512_castpd_ps(_mm512_unpacklo_pd(t0, t2));
+      r[4 * i + 1] = _mm512_castpd_ps(_mm512_unpackhi_pd(t0, t2));
+      r[4 * i + 2] = _mm512_castpd_ps(_mm512_unpacklo_pd(t1, t3));
+      r[4 * i + 3] = _mm512_castpd_ps(_mm512_unpackhi_pd(t1, t3));
+    }
+    for (int j = 0; j < 4; ++j) {
+      t[j] = _mm512_shuffle_f32x4(r[j], r[4 + j], 0x88);
+      t[4 + j] = _mm512_shuffle_f32x4(r[j], r[4 + j], 0xdd);
+      t[8 + j] = _mm512_shuffle_f32x4(r[8 + j], r[12 + j], 0x88);
+      t[12 + j] = _mm512_shuffle_f32x4(r[8 + j], r[12 + j], 0xdd);
+    }
+    for (int j = 0; j < 4; ++j) {
+      _mm512_storeu_ps(out + 16 * (p0 + j), _mm512_shuffle_f32x4(t[j], t[8 + j], 0x88));
+      _mm512_storeu_ps(out + 16 * (p0 + 8 + j), _mm512_shuffle_f32x4(t[j], t[8 + j], 0xdd));
+      _mm512_storeu_ps(out + 16 * (p0 + 4 + j), _mm512_shuffle_f32x4(t[4 + j], t[12 + j], 0x88));
+      _mm512_storeu_ps(out + 16 * (p0 + 12 + j), _mm512_shuffle_f32x4(t[4 + j], t[12 + j], 0xdd));
+    }
+  }
+  for (; p0 < count; ++p0) {
+    for (int q = 0; q < 16; ++q) {
+      const size_t i = static_cast<size_t>(q) * stride + p0;
+      out[16 * p0 + q] = b ? a[i] - b[i] : a[i];
+    }
+  }
+}
 #endif
 
 }  // namespace
@@ -197,9 +241,10 @@ void L2RlsModel::evaluate(const Eigen::MatrixXf& patches, const Params& params,
       for (; q0 + 16 <= m; q0 += 16) {
         // Patch-major copies (16 values of a pixel side by side) of the residual before the
         // square templates and of their coefficients.
-        w.lanes.leftCols(dim_).noalias() =
-            (centred.middleCols(q0, 16) - recon.middleCols(q0, 16)).transpose();
-        w.lanes.rightCols(blocks_).noalias() = coef_a.middleCols(q0, 16).transpose();
+        transposeLanes16(centred.col(q0).data(), recon.col(q0).data(),
+                         static_cast<int>(centred.outerStride()), dim_, w.lanes.data());
+        transposeLanes16(coef_a.col(q0).data(), nullptr, static_cast<int>(coef_a.outerStride()),
+                         blocks_, w.lanes.data() + 16 * static_cast<size_t>(dim_));
         double r2[16], e1[16];
         int occluded[16];
         residualSums16(w.lanes.data(), w.lanes.data() + 16 * dim_, w.block_of.data(), side_,
