@@ -33,6 +33,10 @@
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rospy</exec_depend>
+  <!-- the nodelet plugin export; rosgraph for the scripts; image_view for view:=true -->
+  <exec_depend>pluginlib</exec_depend>
+  <exec_depend>rosgraph</exec_depend>
+  <exec_depend>image_view</exec_depend>
   <exec_depend>python3-opencv</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
 
@@ -40,6 +44,9 @@
   <test_depend>roslaunch</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
+  <!-- test_select_target drives the selection window on a virtual X display -->
+  <test_depend>xvfb</test_depend>
+  <test_depend>xdotool</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

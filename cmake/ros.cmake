@@ -50,7 +50,7 @@ install(TARGETS sht_tracker_node sht_param_table sht_score
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY test/data/bags DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test/data)
-catkin_install_python(PROGRAMS scripts/make_bag.py scripts/bag_player.py
+catkin_install_python(PROGRAMS scripts/make_bag.py scripts/bag_player.py scripts/select_target.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests ----------------------------------------------------------------------------------
@@ -108,6 +108,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/fast_playback.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
   add_rostest(test/ros/nodelet_reload.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
   add_rostest(test/ros/reconfigure_stress.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
+  # The selection window under Xvfb, driven by xdotool; rosbag play --clock at 1x.
+  add_rostest(test/ros/select_target.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
   # scripts/test.sh runs the rostest target only: let it run the launch checks first.
   add_dependencies(run_tests_sht_tracker_rostest run_tests_sht_tracker_roslaunch-check)
 endif()

@@ -12,6 +12,10 @@
   <arg name="debug" default="true"
        doc="advertise ~debug/overlay, ~debug/saliency, ~debug/superpixels (computed only while subscribed)"/>
   <arg name="frame_buffer_size" default="10" doc="frames kept for inits stamped in the past"/>
+  <arg name="init_box" default=""
+       doc="start-up init [x, y, w, h] (0-based top-left, pixels) for the first frame; '' = none"/>
+  <arg name="image_transport" default="raw"
+       doc="image_transport's transport hint for IMAGE (raw; others need their plugin installed: Debian packages none)"/>
 
   <node pkg="nodelet" type="nodelet" name="$(arg name)" output="screen"
         args="load sht_tracker/TrackerNodelet $(arg manager)">
@@ -20,5 +24,7 @@
     <param name="compressed" value="$(arg compressed)"/>
     <param name="debug_images" value="$(arg debug)"/>
     <param name="frame_buffer_size" value="$(arg frame_buffer_size)"/>
+    <param name="image_transport" value="$(arg image_transport)"/>
+    <rosparam if="$(eval init_box != '')" param="init_box" subst_value="true">$(arg init_box)</rosparam>
   </node>
 </launch>
