@@ -81,7 +81,7 @@ translation_filter_weight: 3.0
 translation_filter_centre: true
 translation_filter_check_candidates: true
 translation_filter_min_psr: 0.0
-translation_filter_update_psr: 0.0
+translation_filter_update_psr: 7.0
 translation_filter_padding: 1.5
 translation_filter_cell: 4
 translation_filter_sigma: 0.1

@@ -277,8 +277,9 @@ struct Params {
   /// The filter scores, centres and vetoes only on frames where its PSR reaches this (0: all).
   double translation_filter_min_psr = 0.0;
   /// The filter learns a frame only while its PSR reaches this (0: whenever the model learns):
-  /// a weak peak means the window no longer shows the target (MOSSE's occlusion test).
-  double translation_filter_update_psr = 0.0;
+  /// a weak peak means the window no longer shows the target (MOSSE's occlusion test, at the
+  /// value Bolme et al. give for it).
+  double translation_filter_update_psr = 7.0;
   double translation_filter_padding = 1.5;  ///< window = box × (1 + padding)
   int translation_filter_cell = 4;          ///< cell side, pixels of the resampled window
   double translation_filter_sigma = 0.1;    ///< σ of the desired response / target side
