@@ -88,9 +88,9 @@ TEST(SequenceTracking, L2RlsAloneMeanIouFloor) {
 TEST(SequenceTracking, FullShtMeanIouFloor) {
   const TrackRun run = track(sht::Params());
   ASSERT_EQ(run.boxes.size(), 99u);
-  // Measured 0.605 with the translation filter (the default; 0.538 without it).
+  // Measured 0.526 with the translation filter (the default; 0.538 without it).
   std::printf("full SHT, Bird2: mean IoU %.4f\n", run.scores.mean_iou);
-  EXPECT_GE(run.scores.mean_iou, 0.50) << "measured 0.605 when the floor was set";
+  EXPECT_GE(run.scores.mean_iou, 0.50) << "measured 0.526 (0.605 before translation_filter_update_psr 7)";
 }
 
 TEST(SequenceTracking, ConfidenceIsInUnitInterval) {
