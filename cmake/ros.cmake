@@ -93,6 +93,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch/tracker.launch)
   roslaunch_add_file_check(launch/tracker_nodelet.launch manager:=camera_manager)
   roslaunch_add_file_check(launch/demo.launch)
+  roslaunch_add_file_check(launch/play_bag.launch)
 
   set(SHT_ROSTEST_DEPENDS sht_tracker_nodelet sht_tracker_node sht_track)
   add_rostest(test/ros/tracking.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
@@ -110,6 +111,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/reconfigure_stress.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
   # The selection window under Xvfb, driven by xdotool; rosbag play --clock at 1x.
   add_rostest(test/ros/select_target.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
+  add_rostest(test/ros/rosbag_play.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
+  add_rostest(test/ros/rosbag_play_init_box.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
   # scripts/test.sh runs the rostest target only: let it run the launch checks first.
   add_dependencies(run_tests_sht_tracker_rostest run_tests_sht_tracker_roslaunch-check)
 endif()
