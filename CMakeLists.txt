@@ -7,16 +7,16 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-# The core's hot loops (batched coding, remap) gain ~2x from AVX2/FMA. ON for builds made on the
-# machine that runs them (the set-up script); switch OFF for binaries that move to other CPUs.
-option(SHT_NATIVE "Compile with -march=native" ON)
+# The core's hot loops (batched coding, remap) gain ~2x from AVX2/FMA. SHT_NATIVE compiles what
+# is not exported (the tools, the benchmark, the core tests: they link a second, static copy of
+# the core, sht_tracker_core_native) with -march=native; the installed, exported core library and
+# everything built against it (the nodelet) never are, since its headers' fixed-size Eigen
+# members change layout with -march.
+option(SHT_NATIVE "Compile the tools, benchmark and core tests (not the exported core) with -march=native" ON)
 option(SHT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SHT_BUILD_ROS "Build the ROS nodelet, node, messages and rostests" ON)
 
 add_compile_options(-Wall -Wextra -Wno-maybe-uninitialized)
-if(SHT_NATIVE)
-  add_compile_options(-march=native)
-endif()
 if(SHT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -37,7 +37,7 @@ if(SHT_BUILD_ROS)
     CATKIN_DEPENDS roscpp nodelet cv_bridge image_transport dynamic_reconfigure sensor_msgs
                    geometry_msgs std_msgs std_srvs diagnostic_msgs diagnostic_updater opencv_apps
                    message_runtime
-    DEPENDS OpenCV)
+    DEPENDS OpenCV EIGEN3)
   set(SHT_BIN_DIR ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 else()
   set(SHT_BIN_DIR ${CMAKE_BINARY_DIR}/bin)
@@ -45,7 +45,7 @@ else()
 endif()
 
 # ---- ROS-free core: OpenCV + Eigen only --------------------------------------------------
-add_library(sht_tracker_core
+set(SHT_CORE_SOURCES
   src/core/params.cpp
   src/core/warp.cpp
   src/core/particle_filter.cpp
@@ -59,10 +59,24 @@ add_library(sht_tracker_core
   src/core/translation_filter.cpp
   src/core/global_search.cpp
   src/core/tracker.cpp)
+# The exported core (installed, linked by the nodelet): compiled for any CPU of the architecture.
+add_library(sht_tracker_core ${SHT_CORE_SOURCES})
 target_include_directories(sht_tracker_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(sht_tracker_core PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)
 set_target_properties(sht_tracker_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The copy the tools, benchmark and core tests link (not installed); -march=native is PUBLIC so
+# that every target built against it shares the headers' layout.
+if(SHT_NATIVE)
+  add_library(sht_tracker_core_native STATIC ${SHT_CORE_SOURCES})
+  target_include_directories(sht_tracker_core_native PUBLIC
+    ${CMAKE_CURRENT_SOURCE_DIR}/include ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(sht_tracker_core_native PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)
+  target_compile_options(sht_tracker_core_native PUBLIC -march=native)
+  set_target_properties(sht_tracker_core_native PROPERTIES POSITION_INDEPENDENT_CODE ON)
+else()
+  add_library(sht_tracker_core_native ALIAS sht_tracker_core)
+endif()
 
 # ---- command-line tools --------------------------------------------------------------------
 include(cmake/tools.cmake)

@@ -26,6 +26,8 @@
   <depend>diagnostic_updater</depend>
   <depend>opencv_apps</depend>
   <depend>libopencv-dev</depend>
+  <!-- ximgproc (SLIC) and tracking (the benchmark's CSRT, KCF, ...) -->
+  <depend>libopencv-contrib-dev</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
 

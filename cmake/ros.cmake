@@ -26,6 +26,18 @@ target_link_libraries(sht_tracker_node ${catkin_LIBRARIES})
 set_target_properties(sht_tracker_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
 add_dependencies(sht_tracker_node sht_tracker_nodelet)
 
+# The ROS layer is built on the exported (portable) core: the tool helpers and a sequence runner
+# built on it too serve its tests, and the nodelet-vs-runner checks (tracking.test, demo.sh)
+# compare like with like (SHT_NATIVE changes the boxes: README, "Install space").
+if(SHT_NATIVE)
+  sht_tools_library(sht_tools_common_portable sht_tracker_core)
+else()
+  add_library(sht_tools_common_portable ALIAS sht_tools_common)
+endif()
+add_executable(sht_track_portable src/tools/sht_track.cpp)
+target_link_libraries(sht_track_portable sht_tools_common_portable)
+set_target_properties(sht_track_portable PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
+
 # Prints the parameter table for scripts/gen_tracker_cfg.py (cfg/Tracker.cfg, default.yaml).
 add_executable(sht_param_table src/ros/param_table_main.cpp)
 target_link_libraries(sht_param_table sht_tracker_core)
@@ -45,7 +57,8 @@ install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(TARGETS sht_tracker_nodelet
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-install(TARGETS sht_tracker_node sht_param_table sht_score
+# Executables are not exported: the tools and the benchmark keep SHT_NATIVE's -march=native.
+install(TARGETS sht_tracker_node sht_param_table sht_score sht_track sht_bench
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -61,7 +74,7 @@ if(CATKIN_ENABLE_TESTING)
   endif()
   function(sht_ros_test name)
     add_executable(${name} ${ARGN})
-    target_link_libraries(${name} sht_tracker_ros sht_tools_common GTest::gtest GTest::gtest_main)
+    target_link_libraries(${name} sht_tracker_ros sht_tools_common_portable GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE SHT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
     add_test(NAME ${name} COMMAND ${name}
@@ -76,6 +89,12 @@ if(CATKIN_ENABLE_TESTING)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_demo.py
                    ${CMAKE_BINARY_DIR} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/ros/test_demo.xml)
   set_tests_properties(test_demo PROPERTIES TIMEOUT 1500)
+  # The install space: cmake --install into a temporary folder, then the bag through the
+  # nodelet from there alone.
+  add_test(NAME test_install
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_install.py
+                   ${CMAKE_BINARY_DIR} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/ros/test_install.xml)
+  set_tests_properties(test_install PROPERTIES TIMEOUT 900)
   # The bag recorder, on a few frames of the bundled sequence and on a small video it writes.
   add_test(NAME test_make_bag
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_make_bag.py
@@ -95,7 +114,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch/demo.launch)
   roslaunch_add_file_check(launch/play_bag.launch)
 
-  set(SHT_ROSTEST_DEPENDS sht_tracker_nodelet sht_tracker_node sht_track)
+  set(SHT_ROSTEST_DEPENDS sht_tracker_nodelet sht_tracker_node sht_track sht_track_portable)
   add_rostest(test/ros/tracking.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
   add_rostest(test/ros/debug_topics.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
   add_rostest(test/ros/reconfigure_reinit.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})

@@ -54,7 +54,8 @@ fi
 # Scores by the same code as sht_track, then the nodelet's timing and counters.
 scores="$("$build_dir/devel/lib/sht_tracker/sht_score" --track "$out_dir/track.txt" --groundtruth "$truth")"
 timing="$(sed 's/^frames=[0-9]* //' "$out_dir/timing.txt")"
-"$build_dir/devel/lib/sht_tracker/sht_track" --sequence "$here/test/data/sequences/Bird2" \
+# The runner built on the core the nodelet links (SHT_NATIVE's native tools give other boxes).
+"$build_dir/devel/lib/sht_tracker/sht_track_portable" --sequence "$here/test/data/sequences/Bird2" \
   --output "$out_dir/runner_track.txt" --quiet >"$out_dir/runner.txt"
 echo "demo: sequence runner on the same frames: $(cut -d' ' -f1-5 "$out_dir/runner.txt")"
 echo "demo: boxes in $out_dir/track.txt, annotated video in $out_dir/track.avi, topics in $out_dir/tracks.bag"

@@ -52,8 +52,10 @@ class TrackingTest(unittest.TestCase):
         self.assertGreaterEqual(miou, floor)
 
         # The sequence runner on the same frames (the bag holds the sequence's JPEG bytes).
-        runner = roslib.packages.find_node("sht_tracker", "sht_track")
-        self.assertTrue(runner, "sht_track not found")
+        # ~runner: sht_track built on the core the nodelet links (tracking.test).
+        name = rospy.get_param("~runner", "sht_track")
+        runner = roslib.packages.find_node("sht_tracker", name)
+        self.assertTrue(runner, name + " not found")
         out = subprocess.run([runner[0], "--sequence", rospy.get_param("~sequence"), "--output",
                               "/dev/null", "--quiet"], check=True, stdout=subprocess.PIPE,
                              universal_newlines=True).stdout

@@ -1,0 +1,139 @@
+#!/usr/bin/python3
+"""The package from an install space: `cmake --install` into a temporary folder (DESTDIR, so
+nothing lands in the configured prefix), then, in an environment holding nothing of the build
+or source tree, source its setup.bash and play the installed bundled bag through the installed
+nodelet (the installed demo.launch, tracker.launch and bag_player.py), scored by the installed
+sht_score.
+
+Checks: the tools, the nodelet, launch files, scripts, headers and the bag are installed; the
+package resolves to the install space; the exported core library holds no AVX (ymm/zmm)
+instruction while the installed native tool does (when SHT_NATIVE is on and the CPU has AVX),
+i.e. -march=native stays out of what is exported; the exported CMake config names Eigen's include
+folder; the track has every frame and a mean IoU above the floor.
+
+    test_install.py BUILD_DIR [--gtest_output=xml:FILE]
+"""
+import os
+import re
+import shutil
+import socket
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import rosunit
+
+BUILD_DIR = None
+# Mean IoU of the installed nodelet on the bundled bag (the exported, portable core): measured
+# 0.4936 at core 4fc454b and 0.5475 at f81612c, the same as from the devel space (tracking.test);
+# the same floor as there, for retuning of the core (the run itself is deterministic).
+MIOU_FLOOR = 0.43
+
+
+def cache_value(name):
+    with open(os.path.join(BUILD_DIR, "CMakeCache.txt")) as f:
+        for line in f:
+            if line.startswith(name + ":"):
+                return line.split("=", 1)[1].strip()
+    return None
+
+
+def has_avx(path):
+    """True when the binary's code uses a ymm or zmm register."""
+    dump = subprocess.run(["objdump", "-d", "--no-show-raw-insn", path], check=True,
+                          stdout=subprocess.PIPE, universal_newlines=True).stdout
+    return re.search(r"%[yz]mm\d", dump) is not None
+
+
+class InstallTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="sht_install_test_")
+        cls.install = subprocess.run(
+            ["cmake", "--install", BUILD_DIR], env=dict(os.environ, DESTDIR=cls.tmp),
+            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
+        cls.prefix = cls.tmp + cache_value("CMAKE_INSTALL_PREFIX")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def path(self, *parts):
+        return os.path.join(self.prefix, *parts)
+
+    def test_1_files_are_installed(self):
+        self.assertEqual(self.install.returncode, 0, self.install.stdout[-3000:])
+        for rel in ["setup.bash", "lib/libsht_tracker_core.so", "lib/libsht_tracker_nodelet.so",
+                    "lib/sht_tracker/sht_track", "lib/sht_tracker/sht_bench",
+                    "lib/sht_tracker/sht_tracker_node", "lib/sht_tracker/sht_score",
+                    "lib/sht_tracker/bag_player.py", "lib/sht_tracker/select_target.py",
+                    "include/sht_tracker/tracker.hpp", "share/sht_tracker/package.xml",
+                    "share/sht_tracker/nodelet_plugins.xml",
+                    "share/sht_tracker/launch/tracker.launch",
+                    "share/sht_tracker/launch/play_bag.launch",
+                    "share/sht_tracker/config/default.yaml",
+                    "share/sht_tracker/test/data/bags/bird2.bag",
+                    "share/sht_tracker/cmake/sht_trackerConfig.cmake"]:
+            self.assertTrue(os.path.exists(self.path(rel)), rel + " not installed")
+        for rel in ["lib/sht_tracker/sht_track", "lib/sht_tracker/sht_bench",
+                    "lib/sht_tracker/select_target.py"]:
+            self.assertTrue(os.access(self.path(rel), os.X_OK), rel + " not executable")
+
+    def test_2_exported_core_is_not_native(self):
+        core = self.path("lib", "libsht_tracker_core.so")
+        self.assertFalse(has_avx(core), "the exported core uses AVX: built with -march=native")
+        with open("/proc/cpuinfo") as f:
+            cpu_avx = " avx " in f.read().replace("\n", " ")
+        if cache_value("SHT_NATIVE") in ("ON", "1", "TRUE") and cpu_avx:
+            # The check itself can see AVX: the native tools have it.
+            self.assertTrue(has_avx(self.path("lib", "sht_tracker", "sht_track")),
+                            "sht_track has no AVX although SHT_NATIVE is on")
+        config = open(self.path("share", "sht_tracker", "cmake", "sht_trackerConfig.cmake")).read()
+        self.assertIn("eigen3", config, "the exported config does not carry Eigen's include folder")
+
+    def test_3_nodelet_tracks_the_bag_from_the_install_space(self):
+        out = os.path.join(self.tmp, "out")
+        os.makedirs(out)
+        probe = socket.socket()
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+        probe.close()
+        share = self.path("share", "sht_tracker")
+        script = """
+set -e
+source "{prefix}/setup.bash"
+echo "package=$(rospack find sht_tracker)"
+echo "player=$(catkin_find --first-only sht_tracker bag_player.py)"
+echo "plugin=$(rospack plugins --attrib=plugin nodelet | grep '^sht_tracker ')"
+roslaunch -p {port} sht_tracker demo.launch bag:={share}/test/data/bags/bird2.bag out_dir:={out} \
+    > {out}/roslaunch.log 2>&1
+"{prefix}/lib/sht_tracker/sht_score" --track {out}/track.txt \
+    --groundtruth {share}/test/data/bags/bird2_groundtruth.txt
+""".format(prefix=self.prefix, port=port, share=share, out=out)
+        # Nothing of the build or the source tree: Debian's ROS under /usr and the install space.
+        env = {"PATH": "/usr/bin:/bin", "HOME": self.tmp, "LANG": "C.UTF-8",
+               "ROS_HOME": os.path.join(self.tmp, "ros_home"),
+               "ROS_MASTER_URI": "http://localhost:%d" % port}
+        run = subprocess.run(["bash", "-c", script], env=env, cwd=self.tmp,
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                             universal_newlines=True, timeout=600)
+        log = ""
+        if os.path.exists(os.path.join(out, "roslaunch.log")):
+            log = open(os.path.join(out, "roslaunch.log")).read()[-4000:]
+        print(run.stdout)
+        self.assertEqual(run.returncode, 0, run.stdout + log)
+        self.assertIn("package=" + share, run.stdout)
+        self.assertIn("player=" + self.path("lib", "sht_tracker", "bag_player.py"), run.stdout)
+        self.assertIn("plugin=sht_tracker " + share + "/nodelet_plugins.xml", run.stdout)
+        scores = dict(kv.split("=", 1) for kv in run.stdout.split() if "=" in kv)
+        self.assertEqual(int(scores["frames"]), 99, run.stdout)
+        miou = float(scores["miou"])
+        print("install space: nodelet mean IoU %.4f on the bundled bag (floor %.2f)" %
+              (miou, MIOU_FLOOR))
+        self.assertGreaterEqual(miou, MIOU_FLOOR)
+
+
+if __name__ == "__main__":
+    BUILD_DIR = os.path.abspath(sys.argv[1])
+    rosunit.unitrun("sht_tracker", "install", InstallTest, sys.argv[1:])
