@@ -100,16 +100,24 @@ class SuperpixelMatcher {
  private:
   void scorePerPatch(const cv::Mat& bgr, const std::vector<AffineState>& states,
                      const Params& params, Eigen::MatrixXf* histograms);
+  /// SLIC (OpenCV's algorithm and arithmetic) of a CV_8UC3 Lab image into `labels` (CV_32S, the
+  /// given size); returns the number of superpixels. Only where slicMatchesOpenCv() holds.
+  int slicLabels(const cv::Mat& lab, int region, float ruler, int iterations, cv::Mat* labels);
   void scoreUnion(const cv::Mat& bgr, const std::vector<AffineState>& states, const Params& params,
                   Eigen::MatrixXf* histograms);
 
   Eigen::VectorXf template_;
   Eigen::VectorXf initial_;  // H_1
   cv::Mat last_segmentation_;
-  // Per-call buffers kept to avoid reallocation (the SLIC objects themselves cannot be reused:
-  // OpenCV binds each one to its image at construction).
+  // Per-call buffers kept to avoid reallocation (OpenCV's SLIC objects cannot be reused: each is
+  // bound to its image at construction, so kPerPatch runs slicLabels on these buffers instead).
   cv::Mat stack_, lab_, labels_;
-  std::vector<cv::Ptr<cv::ximgproc::SuperpixelSLIC>> slic_;  // one per candidate (per-patch)
+  struct SlicScratch {
+    std::vector<int> edge;
+    std::vector<float> seeds, dist;
+    std::vector<double> sums;
+  } slic_scratch_;
+  std::vector<cv::Ptr<cv::ximgproc::SuperpixelSLIC>> slic_;  // kUnion's one SLIC object
   std::vector<cv::Rect> union_rects_;                        // candidate boxes, union coords
 };
 

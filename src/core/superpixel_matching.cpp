@@ -1,6 +1,7 @@
 // Superpixel HSV histogram matching (paper §V-A) and the joint likelihood (eq. condce).
 //
-// Segmentation is OpenCV's SLIC (cv::ximgproc); this file only gathers colours per label.
+// Segmentation is OpenCV's SLIC (cv::ximgproc; kPerPatch repeats its steps by hand, slicLabels);
+// this file otherwise only gathers colours per label.
 // Speed (the paper's slowest step, 0.40 s a frame in MATLAB). Thread CPU time of score() per
 // frame for Ns = 70 candidates, 7 OTB sequences, OpenCV 4.6 on one thread (cv::setNumThreads(0)),
 // on a loaded 2-core machine:
@@ -9,13 +10,15 @@
 //   kUnion (box ≈ 24 px): 0.4 / 0.5 / 0.6 ms for 3 / 5 / 10 iterations;  32 px: 0.5 / 0.7 / 1.0
 // SLIC's iterations dominate (≈ 26 µs each for a 32×32 patch, 18 µs of set-up). The plain SLIC
 // variant is the fastest of the three (SLICO +20 %, MSLIC 2-6× slower and it adds superpixels),
-// so it is the one used. A SLIC object is bound to its image at construction, so only the
-// buffers around it are reused. enforceLabelConnectivity is not called: it cost 1.2-1.6 ms a
-// frame and did not change the cue's accuracy (the histogram sums colours per label, connected
-// or not).
+// so it is the one used. A SLIC object is bound to its image at construction, and constructing
+// one per candidate cost ~3/4 of SLIC's time on a 16×16 patch (6 Sobel filters, ~15 allocations),
+// so kPerPatch runs the same SLIC steps by hand on reused buffers (slicLabels, same labels).
+// enforceLabelConnectivity is not called: it cost 1.2-1.6 ms a frame and did not change the
+// cue's accuracy (the histogram sums colours per label, connected or not).
 #include "sht_tracker/superpixel_matching.hpp"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <limits>
 
@@ -101,6 +104,154 @@ void drawSegmentation(const cv::Mat& bgr_crop, const cv::ximgproc::SuperpixelSLI
 }
 
 }  // namespace
+
+// The steps below are those of OpenCV 4.6's SuperpixelSLICImpl (ximgproc/src/slic.cpp, algorithm
+// SLIC, 8-bit input) in its order of float operations; fused multiply-adds would round differently.
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=off")
+#endif
+
+static bool slicMatchesOpenCv(int rows, int cols, int region) {
+  // Seeds' colour and position sums stay below 2^24 (exact in float, so their order in OpenCV's
+  // parallel_reduce does not matter), and every side has at least one seed strip.
+  const double area = static_cast<double>(rows) * cols;
+  return region >= 1 && 2 * cols >= region && 2 * rows >= region &&
+         area * 255.0 < 16777216.0 && area * std::max(rows, cols) < 16777216.0;
+}
+
+// By hand since OpenCV has no SLIC object reusable on a new image (set-up ~16 of 26 µs a patch).
+int SuperpixelMatcher::slicLabels(const cv::Mat& lab, int region, float ruler, int iterations,
+                                  cv::Mat* labels) {
+  const int h = lab.rows, w = lab.cols;
+  labels->create(h, w, CV_32S);
+  labels->setTo(0);
+  // Squared gradient over the three channels (Sobel, ksize 1, reflect-101 border), exact in int.
+  std::vector<int>& edge = slic_scratch_.edge;
+  edge.assign(static_cast<size_t>(h) * w, 0);
+  auto reflect = [](int i, int n) {
+    return n == 1 ? 0 : (i < 0 ? -i : (i >= n ? 2 * n - 2 - i : i));
+  };
+  for (int y = 0; y < h; ++y) {
+    const uchar* up = lab.ptr<uchar>(reflect(y - 1, h));
+    const uchar* row = lab.ptr<uchar>(y);
+    const uchar* down = lab.ptr<uchar>(reflect(y + 1, h));
+    for (int x = 0; x < w; ++x) {
+      const int l = 3 * reflect(x - 1, w), r = 3 * reflect(x + 1, w);
+      int sum = 0;
+      for (int c = 0; c < 3; ++c) {
+        const int dx = row[r + c] - row[l + c], dy = down[3 * x + c] - up[3 * x + c];
+        sum += dx * dx + dy * dy;
+      }
+      edge[static_cast<size_t>(y) * w + x] = sum;
+    }
+  }
+  // Seeds on a regular grid (GetChSeedsS); seeds past the image stay at (0, 0) with colour 0.
+  const int xstrips = static_cast<int>(0.5f + float(w) / float(region));
+  const int ystrips = static_cast<int>(0.5f + float(h) / float(region));
+  const float xerrperstrip = float(w - region * xstrips) / float(xstrips);
+  const float yerrperstrip = float(h - region * ystrips) / float(ystrips);
+  const int num = xstrips * ystrips;
+  std::vector<float>& seeds = slic_scratch_.seeds;  // per seed: L, a, b, x, y
+  seeds.assign(static_cast<size_t>(num) * 5, 0.0f);
+  int n = 0;
+  for (int sy = 0; sy < ystrips; ++sy) {
+    const int yy = sy * region + region / 2 + sy * static_cast<int>(yerrperstrip);
+    if (yy > h - 1) continue;
+    for (int sx = 0; sx < xstrips; ++sx) {
+      const int xx = sx * region + region / 2 + sx * static_cast<int>(xerrperstrip);
+      if (xx > w - 1) continue;
+      float* s = &seeds[static_cast<size_t>(n) * 5];
+      for (int c = 0; c < 3; ++c) s[c] = lab.ptr<uchar>(yy)[3 * xx + c];
+      s[3] = static_cast<float>(xx);
+      s[4] = static_cast<float>(yy);
+      ++n;
+    }
+  }
+  // PerturbSeeds: move to the lowest-gradient 8-neighbour (OpenCV moves only diagonally).
+  const int dx8[8] = {-1, -1, 0, 1, 1, 1, 0, -1};
+  const int dy8[8] = {0, -1, -1, -1, 0, 1, 1, 1};
+  for (int k = 0; k < num; ++k) {
+    float* s = &seeds[static_cast<size_t>(k) * 5];
+    const int ox = static_cast<int>(s[3]), oy = static_cast<int>(s[4]);
+    int bx = ox, by = oy;
+    for (int i = 0; i < 8; ++i) {
+      const int nx = ox + dx8[i], ny = oy + dy8[i];
+      if (nx >= 0 && nx < w && ny >= 0 && ny < h &&
+          edge[static_cast<size_t>(ny) * w + nx] < edge[static_cast<size_t>(by) * w + bx]) {
+        bx = nx;
+        by = ny;
+      }
+    }
+    if (bx != ox && by != oy) {
+      s[3] = static_cast<float>(bx);
+      s[4] = static_cast<float>(by);
+      for (int c = 0; c < 3; ++c) s[c] = lab.ptr<uchar>(by)[3 * bx + c];
+    }
+  }
+  // PerformSLIC: each seed claims the pixels of its 2·region window that are closest to it.
+  const float xywt = (region / ruler) * (region / ruler);
+  std::vector<float>& dist = slic_scratch_.dist;
+  std::vector<double>& sums = slic_scratch_.sums;  // integer sums, exact in double as in float
+  for (int it = 0; it < iterations; ++it) {
+    dist.assign(static_cast<size_t>(h) * w, FLT_MAX);
+    for (int k = 0; k < num; ++k) {
+      const float* s = &seeds[static_cast<size_t>(k) * 5];
+      const int y1 = std::max(0, static_cast<int>(s[4]) - region);
+      const int y2 = std::min(h, static_cast<int>(s[4]) + region);
+      const int x1 = std::max(0, static_cast<int>(s[3]) - region);
+      const int x2 = std::min(w, static_cast<int>(s[3]) + region);
+      for (int y = y1; y < y2; ++y) {
+        const uchar* p = lab.ptr<uchar>(y);
+        int* l = labels->ptr<int>(y);
+        float* d = &dist[static_cast<size_t>(y) * w];
+        for (int x = x1; x < x2; ++x) {
+          float e = 0;
+          for (int c = 0; c < 3; ++c) {
+            const float diff = p[3 * x + c] - s[c];
+            e += diff * diff;
+          }
+          const float difx = x - s[3], dify = y - s[4];
+          const float distxy = difx * difx + dify * dify;
+          e += distxy / xywt;
+          if (e < d[x]) {
+            d[x] = e;
+            l[x] = k;
+          }
+        }
+      }
+    }
+    // Seeds move to their pixels' mean colour and position (SeedsCenters, SeedNormInvoker).
+    sums.assign(static_cast<size_t>(num) * 6, 0.0);
+    for (int y = 0; y < h; ++y) {
+      const uchar* p = lab.ptr<uchar>(y);
+      const int* l = labels->ptr<int>(y);
+      for (int x = 0; x < w; ++x) {
+        double* t = &sums[static_cast<size_t>(l[x]) * 6];
+        for (int c = 0; c < 3; ++c) t[c] += p[3 * x + c];
+        t[3] += x;
+        t[4] += y;
+        t[5] += 1;
+      }
+    }
+    for (int k = 0; k < num; ++k) {
+      const double* t = &sums[static_cast<size_t>(k) * 6];
+      const float count = static_cast<float>(std::max(1, static_cast<int>(t[5])));
+      for (int c = 0; c < 5; ++c) {
+        seeds[static_cast<size_t>(k) * 5 + c] = static_cast<float>(t[c]) / count;
+      }
+    }
+  }
+  return num;
+}
+
+#if defined(__clang__)
+#pragma clang fp contract(on)
+#elif defined(__GNUC__)
+#pragma GCC pop_options
+#endif
 
 Eigen::VectorXf softHsvHistogram(const std::vector<cv::Vec3f>& superpixel_hsv, double k_o,
                                  bool circular_hue, const std::vector<float>* weights) {
@@ -208,11 +359,16 @@ void SuperpixelMatcher::score(const cv::Mat& bgr, const std::vector<AffineState>
       const cv::Rect r = union_rects_[static_cast<size_t>(best)];
       drawSegmentation(stack_(r), *slic_[0], r, &last_segmentation_);
     }
-  } else if (static_cast<size_t>(best) < slic_.size() && slic_[static_cast<size_t>(best)]) {
+  } else if (best * stack_.cols < lab_.rows) {
+    // Only the displayed patch needs OpenCV's SLIC object (same labels as slicLabels).
     const int side = stack_.cols;
-    const cv::Rect r(0, 0, side, side);
-    drawSegmentation(stack_.rowRange(best * side, (best + 1) * side),
-                     *slic_[static_cast<size_t>(best)], r, &last_segmentation_);
+    const cv::Range rows(best * side, (best + 1) * side);
+    cv::Ptr<cv::ximgproc::SuperpixelSLIC> slic = cv::ximgproc::createSuperpixelSLIC(
+        lab_.rowRange(rows), cv::ximgproc::SLIC,
+        slicRegionSize(side, params.num_superpixels), kSlicRuler);
+    slic->iterate(std::max(1, params.slic_iterations));
+    drawSegmentation(stack_.rowRange(rows), *slic, cv::Rect(0, 0, side, side),
+                     &last_segmentation_);
   }
 }
 
@@ -230,9 +386,10 @@ void SuperpixelMatcher::scorePerPatch(const cv::Mat& bgr, const std::vector<Affi
   sampleColourPatches(bgr, sampled, side, &stack_);  // (side·n) × side, CV_8UC3
   cv::cvtColor(stack_, lab_, cv::COLOR_BGR2Lab);     // SLIC segments in CIELAB
   labels_.create(side * n, side, CV_32S);
-  slic_.assign(static_cast<size_t>(n), nullptr);
+  slic_.clear();
   const int region = slicRegionSize(side, params.num_superpixels);
   const int iterations = std::max(1, params.slic_iterations);
+  const bool by_hand = slicMatchesOpenCv(side, side, region);
 
   std::vector<cv::Vec3f> colours;  // every patch's superpixel colours, patch after patch
   std::vector<int> first(static_cast<size_t>(n) + 1, 0);
@@ -242,14 +399,19 @@ void SuperpixelMatcher::scorePerPatch(const cv::Mat& bgr, const std::vector<Affi
     first[static_cast<size_t>(k)] = static_cast<int>(colours.size());
     if (!valid[static_cast<size_t>(k)]) continue;
     const cv::Range rows(k * side, (k + 1) * side);
-    cv::Ptr<cv::ximgproc::SuperpixelSLIC> slic = cv::ximgproc::createSuperpixelSLIC(
-        lab_.rowRange(rows), cv::ximgproc::SLIC, region, kSlicRuler);
-    slic->iterate(iterations);
-    cv::Mat patch_labels = labels_.rowRange(rows);
-    slic->getLabels(patch_labels);  // fills this patch's rows of labels_ (no reallocation)
-    appendLabelMeans(stack_.rowRange(rows), patch_labels, cv::Rect(0, 0, side, side),
-                     slic->getNumberOfSuperpixels(), 1, 1.0, &sums, &counts, &colours, nullptr);
-    slic_[static_cast<size_t>(k)] = slic;
+    cv::Mat patch_labels = labels_.rowRange(rows);  // this patch's rows of labels_
+    int num_labels = 0;
+    if (by_hand) {
+      num_labels = slicLabels(lab_.rowRange(rows), region, kSlicRuler, iterations, &patch_labels);
+    } else {
+      cv::Ptr<cv::ximgproc::SuperpixelSLIC> slic = cv::ximgproc::createSuperpixelSLIC(
+          lab_.rowRange(rows), cv::ximgproc::SLIC, region, kSlicRuler);
+      slic->iterate(iterations);
+      slic->getLabels(patch_labels);  // copies into the rows (no reallocation)
+      num_labels = slic->getNumberOfSuperpixels();
+    }
+    appendLabelMeans(stack_.rowRange(rows), patch_labels, cv::Rect(0, 0, side, side), num_labels,
+                     1, 1.0, &sums, &counts, &colours, nullptr);
   }
   first[static_cast<size_t>(n)] = static_cast<int>(colours.size());
   bgrToHsvUnit(&colours);  // one conversion for all patches
