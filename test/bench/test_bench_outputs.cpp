@@ -456,9 +456,14 @@ TEST_F(BenchGroups, SeedGroupAveragesTheEntriesPerGroupAgainstCsrt) {
     const std::vector<std::string> cells =
         split(report.substr(at + 1, report.find('\n', at + 1) - at - 1), '|');
     ASSERT_GE(cells.size(), 9u) << g;
-    char mean[32];
-    std::snprintf(mean, sizeof(mean), " **%.3f** ", std::stod(row.at("auc_mean")));
-    EXPECT_EQ(cells[3], mean) << g;
+    // The report prints the exact mean to 3 decimals, seeds.csv to 4: compare the numbers (a
+    // string compare fails on double rounding, e.g. 0.80949 -> 0.8095 -> "0.810" against "0.809").
+    const std::string cell = cells[3];
+    ASSERT_EQ(cell.substr(0, 3), " **") << g;
+    ASSERT_EQ(cell.substr(cell.size() - 3), "** ") << g;
+    EXPECT_EQ(cell.find('.'), 4u) << cell;  // " **0.xxx** ": three decimals
+    EXPECT_EQ(cell.size(), 11u) << cell;
+    EXPECT_NEAR(std::stod(cell.substr(3)), std::stod(row.at("auc_mean")), 5.01e-4) << g;
   }
 }
 
