@@ -25,6 +25,7 @@ endif()
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio ximgproc tracking video objdetect)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)  # the core's WorkPool
 
 set(SHT_ROS_COMPONENTS roscpp nodelet cv_bridge image_transport dynamic_reconfigure sensor_msgs
     geometry_msgs std_msgs std_srvs diagnostic_msgs diagnostic_updater opencv_apps message_generation)
@@ -58,12 +59,13 @@ set(SHT_CORE_SOURCES
   src/core/scale_filter.cpp
   src/core/translation_filter.cpp
   src/core/global_search.cpp
-  src/core/tracker.cpp)
+  src/core/tracker.cpp
+  src/core/work_pool.cpp)
 # The exported core (installed, linked by the nodelet): compiled for any CPU of the architecture.
 add_library(sht_tracker_core ${SHT_CORE_SOURCES})
 target_include_directories(sht_tracker_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(sht_tracker_core PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)
+target_link_libraries(sht_tracker_core PUBLIC ${OpenCV_LIBS} Eigen3::Eigen Threads::Threads)
 set_target_properties(sht_tracker_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The copy the tools, benchmark and core tests link (not installed); -march=native is PUBLIC so
 # that every target built against it shares the headers' layout.
@@ -71,7 +73,7 @@ if(SHT_NATIVE)
   add_library(sht_tracker_core_native STATIC ${SHT_CORE_SOURCES})
   target_include_directories(sht_tracker_core_native PUBLIC
     ${CMAKE_CURRENT_SOURCE_DIR}/include ${OpenCV_INCLUDE_DIRS})
-  target_link_libraries(sht_tracker_core_native PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)
+  target_link_libraries(sht_tracker_core_native PUBLIC ${OpenCV_LIBS} Eigen3::Eigen Threads::Threads)
   target_compile_options(sht_tracker_core_native PUBLIC -march=native)
   set_target_properties(sht_tracker_core_native PROPERTIES POSITION_INDEPENDENT_CODE ON)
 else()

@@ -5,13 +5,16 @@ set(SHT_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/test/data)
 function(sht_core_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} sht_tools_common GTest::gtest GTest::gtest_main)
+  # src/ for the core's private headers (core/work_pool.hpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE SHT_TEST_DATA="${SHT_TEST_DATA}"
                                             SHT_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   add_test(NAME ${name} COMMAND ${name} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/core/${name}.xml)
 endfunction()
 
-sht_core_test(test_core test/core/test_warp.cpp test/core/test_params.cpp test/core/test_l2rls.cpp)
+sht_core_test(test_core test/core/test_warp.cpp test/core/test_params.cpp test/core/test_l2rls.cpp
+              test/core/test_work_pool.cpp)
 sht_core_test(test_saliency test/core/test_saliency.cpp)
 sht_core_test(test_superpixel test/core/test_superpixel.cpp)
 sht_core_test(test_refinement test/core/test_refinement.cpp)
