@@ -10,6 +10,9 @@
 #include "sht_tracker/types.hpp"
 
 namespace sht {
+namespace detail {
+class WorkPool;  // src/core/work_pool.hpp
+}
 
 /// 2x3 matrix mapping template coordinates (u, v), centred at 0, to image coordinates.
 cv::Matx23d stateToMatrix(const AffineState& state);
@@ -40,8 +43,10 @@ constexpr float kOutsideGrey = -0.5f;
 /// per state (column-major T·T vector, row by row of the patch). Out-of-image samples take
 /// kOutsideGrey, exactly as cv::remap (INTER_LINEAR) gives them (remapLinear32f), written straight
 /// into `patches`; `map_buffer` (optional) keeps the sampling grid's memory from frame to frame.
+/// `pool` (optional) samples chunks of states on its threads: the same values for any size.
 void samplePatches(const cv::Mat& grey, const std::vector<AffineState>& states, int template_size,
-                   Eigen::MatrixXf* patches, cv::Mat* map_buffer = nullptr);
+                   Eigen::MatrixXf* patches, cv::Mat* map_buffer = nullptr,
+                   detail::WorkPool* pool = nullptr);
 
 /// cv::remap(src, dst, map, noArray(), INTER_LINEAR, BORDER_CONSTANT, border) for a CV_32FC1
 /// `src` and a CV_32FC2 `map`, with the same values bit for bit (samplePatches' sampler; a

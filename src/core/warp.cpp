@@ -12,6 +12,8 @@
 #include <immintrin.h>
 #endif
 
+#include "work_pool.hpp"
+
 namespace sht {
 namespace {
 
@@ -293,23 +295,34 @@ cv::Rect2d stateBox(const AffineState& st, int template_size) {
 }
 
 void samplePatches(const cv::Mat& grey, const std::vector<AffineState>& states, int side,
-                   Eigen::MatrixXf* patches, cv::Mat* map_buffer) {
+                   Eigen::MatrixXf* patches, cv::Mat* map_buffer, detail::WorkPool* pool) {
   CV_Assert(grey.type() == CV_32FC1);
   const int n = static_cast<int>(states.size());
   patches->resize(side * side, n);
   if (n == 0) return;
-  cv::Mat local_map;
-  cv::Mat& map = map_buffer ? *map_buffer : local_map;
   // Patch k is column k of the column-major matrix: its rows, side values each, one after the
   // other. One state's grid at a time (8 kB at T = 32, in cache), sampled by remapLinear: the
   // values of cv::remap over the whole batch's grid, without its per-block conversion of the
-  // grid to fixed point.
-  for (int k = 0; k < n; ++k) {
-    buildMap(states.data() + k, 1, side, &map);
-    CV_Assert(map.isContinuous());
-    remapLinear(grey, map.ptr<float>(), side * side, kOutsideGrey,
-                patches->data() + static_cast<Eigen::Index>(k) * side * side);
+  // grid to fixed point. Each patch depends on its state alone, so chunks of states can run on
+  // different threads (each with a grid buffer of its own) with the same values.
+  auto sample = [&](int begin, int end, cv::Mat& map) {
+    for (int k = begin; k < end; ++k) {
+      buildMap(states.data() + k, 1, side, &map);
+      CV_Assert(map.isContinuous());
+      remapLinear(grey, map.ptr<float>(), side * side, kOutsideGrey,
+                  patches->data() + static_cast<Eigen::Index>(k) * side * side);
+    }
+  };
+  cv::Mat local_map;
+  cv::Mat& map = map_buffer ? *map_buffer : local_map;
+  if (!pool || pool->size() == 1) {
+    sample(0, n, map);
+    return;
   }
+  pool->runParts(n, [&](int part, int begin, int end) {
+    cv::Mat part_map;  // 8 kB, allocated once per part and call
+    sample(begin, end, part == 0 ? map : part_map);
+  });
 }
 
 void mirrorPatch(Eigen::Ref<Eigen::VectorXf> patch, int side) {

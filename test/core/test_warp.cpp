@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sht_tracker/warp.hpp"
+#include "core/work_pool.hpp"
 
 using sht::AffineState;
 
@@ -231,5 +232,39 @@ TEST(Warp, SamplePatchesEqualsCvRemapOfTheirGrid) {
       }
     }
     EXPECT_LT(worst, 0.1) << "state " << k;
+  }
+}
+
+TEST(Warp, SamplePatchesWithAPoolEqualTheSerialCallBitForBit) {
+  // Chunks of states on 1-3 threads, state counts not a multiple of the thread count, patches
+  // inside, across and outside the frame: every value equals the serial call's (memcmp).
+  cv::RNG rng(17);
+  cv::Mat img(240, 320, CV_32F);
+  rng.fill(img, cv::RNG::UNIFORM, 0.0, 1.0);
+  sht::detail::WorkPool pools[] = {sht::detail::WorkPool(1), sht::detail::WorkPool(2),
+                                   sht::detail::WorkPool(3)};
+  for (int n : {1, 2, 5, 64, 301, 600}) {
+    std::vector<AffineState> states(static_cast<size_t>(n));
+    for (AffineState& s : states) {
+      s.cx = rng.uniform(-40.0, 360.0);
+      s.cy = rng.uniform(-40.0, 280.0);
+      s.scale = rng.uniform(0.3, 3.0);
+      s.aspect = rng.uniform(0.5, 2.0);
+      s.rotation = rng.uniform(-0.5, 0.5);
+      s.skew = rng.uniform(-0.2, 0.2);
+    }
+    for (int side : {32, 13}) {
+      Eigen::MatrixXf serial;
+      sht::samplePatches(img, states, side, &serial);
+      for (auto& pool : pools) {
+        Eigen::MatrixXf split;
+        cv::Mat buffer;
+        sht::samplePatches(img, states, side, &split, &buffer, &pool);
+        ASSERT_EQ(split.rows(), serial.rows());
+        ASSERT_EQ(split.cols(), serial.cols());
+        EXPECT_EQ(std::memcmp(split.data(), serial.data(), sizeof(float) * serial.size()), 0)
+            << "n " << n << " side " << side << " threads " << pool.size();
+      }
+    }
   }
 }
