@@ -10,6 +10,9 @@
 #include "sht_tracker/params.hpp"
 
 namespace sht {
+namespace detail {
+class WorkPool;  // src/core/work_pool.hpp
+}
 
 /// Per-particle outputs of L2RlsModel::evaluate, one entry per patch column.
 struct L2RlsScores {
@@ -28,9 +31,11 @@ class L2RlsModel {
   bool initialised() const { return dim_ > 0; }
 
   /// Codes every column of `patches` (d×N) and scores it. `occlusion`, when given, receives
-  /// e = B·a for every pixel (d×N).
+  /// e = B·a for every pixel (d×N). `pool` (optional) codes the fixed chunks of 64 columns on
+  /// its threads (each with a workspace of its own): the same chunks, so the same values, for
+  /// any pool size.
   void evaluate(const Eigen::MatrixXf& patches, const Params& params, L2RlsScores* scores,
-                Eigen::MatrixXf* occlusion = nullptr) const;
+                Eigen::MatrixXf* occlusion = nullptr, detail::WorkPool* pool = nullptr) const;
 
   /// Adds the patch of the frame's estimate to the pending batch (occlusion-aware: unchanged
   /// below occlusion_ratio_add, occluded pixels replaced by the mean up to occlusion_ratio_skip,
@@ -80,6 +85,7 @@ class L2RlsModel {
     std::vector<int> block_of;
   };
   mutable Workspace ws_;
+  mutable std::vector<Workspace> part_ws_;  // evaluate() with a pool: parts 1, 2, ...
 };
 
 }  // namespace sht

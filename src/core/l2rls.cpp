@@ -9,6 +9,8 @@
 #include <immintrin.h>
 #endif
 
+#include "work_pool.hpp"
+
 namespace sht {
 namespace {
 
@@ -168,7 +170,8 @@ Eigen::MatrixXf L2RlsModel::squareTemplates() const {
 }
 
 void L2RlsModel::evaluate(const Eigen::MatrixXf& patches, const Params& params,
-                          L2RlsScores* scores, Eigen::MatrixXf* occlusion) const {
+                          L2RlsScores* scores, Eigen::MatrixXf* occlusion,
+                          detail::WorkPool* pool) const {
   const int n = static_cast<int>(patches.cols());
   const int k = static_cast<int>(basis_.cols());
   const int half = side_ / 2;
@@ -187,13 +190,15 @@ void L2RlsModel::evaluate(const Eigen::MatrixXf& patches, const Params& params,
 
   // Patches are coded in chunks of kChunk columns: the scratch matrices stay a fixed size (no
   // per-frame allocation) and small enough for the cache.
+  // With a pool, whole chunks go to its threads, each with a workspace of its own: chunk c is
+  // columns [64c, 64c + 64) whatever the pool size, so every product has the same shape and
+  // every score the same value (Eigen's GEMM blocking depends on the shape).
   constexpr int kChunk = 64;
-  Workspace& w = ws_;
-  if (w.centred.rows() != dim_ || w.centred.cols() != kChunk) {
-    w.centred.resize(dim_, kChunk);
-    w.recon.resize(dim_, kChunk);
-  }
-  for (int start = 0; start < n; start += kChunk) {
+  auto codeChunk = [&](Workspace& w, int start) {
+    if (w.centred.rows() != dim_ || w.centred.cols() != kChunk) {
+      w.centred.resize(dim_, kChunk);
+      w.recon.resize(dim_, kChunk);
+    }
     const int m = std::min(kChunk, n - start);
     auto centred = w.centred.leftCols(m);
     centred.noalias() = patches.middleCols(start, m).colwise() - mean_;  // y − μ
@@ -282,7 +287,18 @@ void L2RlsModel::evaluate(const Eigen::MatrixXf& patches, const Params& params,
       }
       finish(p, r2, e1, occluded);
     }
+  };
+  const int chunks = (n + kChunk - 1) / kChunk;
+  const int parts = pool ? pool->parts(chunks) : 1;
+  if (parts <= 1) {
+    for (int c = 0; c < chunks; ++c) codeChunk(ws_, c * kChunk);
+    return;
   }
+  if (static_cast<int>(part_ws_.size()) < parts - 1) part_ws_.resize(static_cast<size_t>(parts - 1));
+  pool->runParts(chunks, [&](int part, int begin, int end) {
+    Workspace& w = part == 0 ? ws_ : part_ws_[static_cast<size_t>(part - 1)];
+    for (int c = begin; c < end; ++c) codeChunk(w, c * kChunk);
+  });
 }
 
 double L2RlsModel::addTrackedPatch(const Eigen::VectorXf& patch, const Params& params) {

@@ -9,6 +9,7 @@
 #include "sht_tracker/l2rls.hpp"
 #include "sht_tracker/particle_filter.hpp"
 #include "sht_tracker/warp.hpp"
+#include "core/work_pool.hpp"
 
 namespace {
 
@@ -150,6 +151,47 @@ TEST_F(L2RlsTest, BatchScoresEqualThoseOfTheOnePatchLoop) {
     occluded_patches += all.occlusion_ratio(c) > 0.03f;
   }
   EXPECT_GE(occluded_patches, 30);  // the occluders were seen
+}
+
+TEST_F(L2RlsTest, ScoresWithAPoolEqualTheSerialCallBitForBit) {
+  // evaluate() hands whole chunks of 64 patches to the pool's threads: for 1-3 threads and
+  // patch counts not a multiple of 64 (nor of 16, the AVX-512 batch), every score and the
+  // occlusion map equal the serial call's bit for bit.
+  std::mt19937 rng(23);
+  std::normal_distribution<float> g(0.f, 0.1f);
+  std::uniform_int_distribution<int> corner(0, 24);
+  sht::detail::WorkPool pools[] = {sht::detail::WorkPool(1), sht::detail::WorkPool(2),
+                                   sht::detail::WorkPool(3)};
+  for (int n : {1, 17, 63, 64, 65, 150, 600, 601}) {
+    Eigen::MatrixXf batch(1024, n);
+    for (int c = 0; c < n; ++c) {
+      for (int i = 0; i < 1024; ++i) batch(i, c) = target(i) + g(rng);
+      if (c % 3 == 0) {
+        const int y0 = corner(rng), x0 = corner(rng);
+        for (int i = 0; i < 8; ++i)
+          for (int j = 0; j < 8; ++j) batch((y0 + i) * 32 + x0 + j, c) = 1.4f;
+      }
+    }
+    for (bool with_occlusion : {false, true}) {
+      sht::L2RlsScores serial;
+      Eigen::MatrixXf serial_occ;
+      model.evaluate(batch, params, &serial, with_occlusion ? &serial_occ : nullptr);
+      for (auto& pool : pools) {
+        sht::L2RlsScores split;
+        Eigen::MatrixXf split_occ;
+        model.evaluate(batch, params, &split, with_occlusion ? &split_occ : nullptr, &pool);
+        for (int c = 0; c < n; ++c) {
+          ASSERT_EQ(split.error(c), serial.error(c)) << n << " " << c << " " << pool.size();
+          ASSERT_EQ(split.reconstruction(c), serial.reconstruction(c)) << c;
+          ASSERT_EQ(split.occlusion_ratio(c), serial.occlusion_ratio(c)) << c;
+          ASSERT_EQ(split.confidence(c), serial.confidence(c)) << c;
+        }
+        if (with_occlusion) {
+          ASSERT_TRUE(split_occ == serial_occ) << n << " " << pool.size();
+        }
+      }
+    }
+  }
 }
 
 TEST(ParticleFilter, SameSeedSameParticles) {
