@@ -61,7 +61,8 @@ void mirrorPatch(Eigen::Ref<Eigen::VectorXf> patch, int template_size);
 void mirrorPatches(Eigen::Ref<Eigen::MatrixXf> patches, int template_size);
 
 /// Colour patches (CV_8UC3, T×T each, stacked vertically into one image) for the states.
+/// `pool` (optional) samples chunks of states on its threads: the same values for any size.
 void sampleColourPatches(const cv::Mat& bgr, const std::vector<AffineState>& states,
-                         int patch_size, cv::Mat* stacked);
+                         int patch_size, cv::Mat* stacked, detail::WorkPool* pool = nullptr);
 
 }  // namespace sht

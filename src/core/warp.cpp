@@ -54,13 +54,12 @@ void buildMap(const AffineState* states, int count, int side, cv::Mat* map) {
 // Remaps every state's side × side patch of `src` into rows [k·side, (k+1)·side) of `out`, which
 // the caller has allocated (side·n rows, side columns, the output type): its data never moves.
 // cv::remap takes images of fewer than SHRT_MAX rows, so the states go in batches below that.
-void remapBatched(const cv::Mat& src, const std::vector<AffineState>& states, int side,
+void remapBatched(const cv::Mat& src, const AffineState* states, int n, int side,
                   int border, const cv::Scalar& border_value, cv::Mat* map, cv::Mat* out) {
-  const int n = static_cast<int>(states.size());
   const int per_batch = std::max(1, (SHRT_MAX - 1) / side);
   for (int start = 0; start < n; start += per_batch) {
     const int count = std::min(per_batch, n - start);
-    buildMap(states.data() + start, count, side, map);
+    buildMap(states + start, count, side, map);
     cv::Mat rows = out->rowRange(start * side, (start + count) * side);
     const uchar* data = rows.data;
     cv::remap(src, rows, *map, cv::noArray(), cv::INTER_LINEAR, border, border_value);
@@ -341,15 +340,26 @@ void mirrorPatches(Eigen::Ref<Eigen::MatrixXf> patches, int side) {
 }
 
 void sampleColourPatches(const cv::Mat& bgr, const std::vector<AffineState>& states,
-                         int patch_size, cv::Mat* stacked) {
+                         int patch_size, cv::Mat* stacked, detail::WorkPool* pool) {
   if (states.empty()) {
     stacked->release();
     return;
   }
   const int n = static_cast<int>(states.size());
   stacked->create(patch_size * n, patch_size, bgr.type());
-  cv::Mat map;
-  remapBatched(bgr, states, patch_size, cv::BORDER_REPLICATE, cv::Scalar(), &map, stacked);
+  // Every output pixel of cv::remap depends on its own grid entry only, so chunks of states
+  // remapped into their own rows give the same patches.
+  auto sample = [&](int begin, int end) {
+    cv::Mat map;
+    cv::Mat rows = stacked->rowRange(begin * patch_size, end * patch_size);
+    remapBatched(bgr, states.data() + begin, end - begin, patch_size, cv::BORDER_REPLICATE,
+                 cv::Scalar(), &map, &rows);
+  };
+  if (!pool || pool->size() == 1) {
+    sample(0, n);
+  } else {
+    pool->run(n, sample);
+  }
 }
 
 }  // namespace sht

@@ -268,3 +268,34 @@ TEST(Warp, SamplePatchesWithAPoolEqualTheSerialCallBitForBit) {
     }
   }
 }
+
+TEST(Warp, SampleColourPatchesWithAPoolEqualTheSerialCallBitForBit) {
+  cv::RNG rng(19);
+  cv::Mat img(240, 320, CV_8UC3);
+  rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+  sht::detail::WorkPool pools[] = {sht::detail::WorkPool(1), sht::detail::WorkPool(2),
+                                   sht::detail::WorkPool(3)};
+  for (int n : {1, 2, 5, 70, 301}) {
+    std::vector<AffineState> states(static_cast<size_t>(n));
+    for (AffineState& s : states) {
+      s.cx = rng.uniform(-40.0, 360.0);
+      s.cy = rng.uniform(-40.0, 280.0);
+      s.scale = rng.uniform(0.3, 3.0);
+      s.aspect = rng.uniform(0.5, 2.0);
+      s.rotation = rng.uniform(-0.5, 0.5);
+      s.skew = rng.uniform(-0.2, 0.2);
+    }
+    for (int side : {16, 11}) {
+      cv::Mat serial;
+      sht::sampleColourPatches(img, states, side, &serial);
+      for (auto& pool : pools) {
+        cv::Mat split;
+        sht::sampleColourPatches(img, states, side, &split, &pool);
+        ASSERT_EQ(split.size(), serial.size());
+        ASSERT_EQ(split.type(), serial.type());
+        EXPECT_EQ(cv::norm(split, serial, cv::NORM_INF), 0.0)
+            << "n " << n << " side " << side << " threads " << pool.size();
+      }
+    }
+  }
+}
