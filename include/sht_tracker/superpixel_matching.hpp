@@ -13,6 +13,9 @@
 #include "sht_tracker/types.hpp"
 
 namespace sht {
+namespace detail {
+class WorkPool;  // src/core/work_pool.hpp
+}
 
 constexpr int kHistogramBins = 5;                     ///< bins per channel, centres 0.1..0.9
 constexpr int kHistogramLength = 3 * kHistogramBins;  ///< H, S, V concatenated
@@ -74,8 +77,11 @@ class SuperpixelMatcher {
   /// Histograms (kHistogramLength × N) and errors e_h (N) of the candidate states. Before init,
   /// or on a bad image (empty / not CV_8UC3), every histogram is zero and every error is
   /// 1/k_h, so the histogram cue is neutral.
+  /// `pool` (optional; kPerPatch only) segments chunks of candidates on its threads: the same
+  /// values for any pool size.
   void score(const cv::Mat& bgr, const std::vector<AffineState>& states, const Params& params,
-             Eigen::MatrixXf* histograms, Eigen::VectorXf* errors);
+             Eigen::MatrixXf* histograms, Eigen::VectorXf* errors,
+             detail::WorkPool* pool = nullptr);
 
   /// H_t ← γ H_t + (1 − γ) ((1 − ρ) H* + ρ H_1) (eq. htupdate, γ = template_rate, with the
   /// first histogram H_1 mixed in at ρ = template_anchor; ρ = 0 is the paper's update). Ignores
@@ -98,11 +104,14 @@ class SuperpixelMatcher {
                                                   cv::Mat* labels = nullptr);
 
  private:
+  struct SlicScratch;
   void scorePerPatch(const cv::Mat& bgr, const std::vector<AffineState>& states,
-                     const Params& params, Eigen::MatrixXf* histograms);
+                     const Params& params, Eigen::MatrixXf* histograms, detail::WorkPool* pool);
   /// SLIC (OpenCV's algorithm and arithmetic) of a CV_8UC3 Lab image into `labels` (CV_32S, the
-  /// given size); returns the number of superpixels. Only where slicMatchesOpenCv() holds.
-  int slicLabels(const cv::Mat& lab, int region, float ruler, int iterations, cv::Mat* labels);
+  /// given size) with the buffers of `scratch`; returns the number of superpixels. Only where
+  /// slicMatchesOpenCv() holds.
+  static int slicLabels(const cv::Mat& lab, int region, float ruler, int iterations,
+                        cv::Mat* labels, SlicScratch* scratch);
   void scoreUnion(const cv::Mat& bgr, const std::vector<AffineState>& states, const Params& params,
                   Eigen::MatrixXf* histograms);
 
@@ -117,6 +126,7 @@ class SuperpixelMatcher {
     std::vector<float> seeds, dist;
     std::vector<double> sums;
   } slic_scratch_;
+  std::vector<SlicScratch> part_scratch_;  // score() with a pool: parts 1, 2, ...
   std::vector<cv::Ptr<cv::ximgproc::SuperpixelSLIC>> slic_;  // kUnion's one SLIC object
   std::vector<cv::Rect> union_rects_;                        // candidate boxes, union coords
 };

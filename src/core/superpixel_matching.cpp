@@ -26,6 +26,8 @@
 
 #include "sht_tracker/warp.hpp"
 
+#include "work_pool.hpp"
+
 namespace sht {
 namespace {
 
@@ -124,12 +126,12 @@ static bool slicMatchesOpenCv(int rows, int cols, int region) {
 
 // By hand since OpenCV has no SLIC object reusable on a new image (set-up ~16 of 26 µs a patch).
 int SuperpixelMatcher::slicLabels(const cv::Mat& lab, int region, float ruler, int iterations,
-                                  cv::Mat* labels) {
+                                  cv::Mat* labels, SlicScratch* scratch) {
   const int h = lab.rows, w = lab.cols;
   labels->create(h, w, CV_32S);
   labels->setTo(0);
   // Squared gradient over the three channels (Sobel, ksize 1, reflect-101 border), exact in int.
-  std::vector<int>& edge = slic_scratch_.edge;
+  std::vector<int>& edge = scratch->edge;
   edge.assign(static_cast<size_t>(h) * w, 0);
   auto reflect = [](int i, int n) {
     return n == 1 ? 0 : (i < 0 ? -i : (i >= n ? 2 * n - 2 - i : i));
@@ -154,7 +156,7 @@ int SuperpixelMatcher::slicLabels(const cv::Mat& lab, int region, float ruler, i
   const float xerrperstrip = float(w - region * xstrips) / float(xstrips);
   const float yerrperstrip = float(h - region * ystrips) / float(ystrips);
   const int num = xstrips * ystrips;
-  std::vector<float>& seeds = slic_scratch_.seeds;  // per seed: L, a, b, x, y
+  std::vector<float>& seeds = scratch->seeds;  // per seed: L, a, b, x, y
   seeds.assign(static_cast<size_t>(num) * 5, 0.0f);
   int n = 0;
   for (int sy = 0; sy < ystrips; ++sy) {
@@ -193,8 +195,8 @@ int SuperpixelMatcher::slicLabels(const cv::Mat& lab, int region, float ruler, i
   }
   // PerformSLIC: each seed claims the pixels of its 2·region window that are closest to it.
   const float xywt = (region / ruler) * (region / ruler);
-  std::vector<float>& dist = slic_scratch_.dist;
-  std::vector<double>& sums = slic_scratch_.sums;  // integer sums, exact in double as in float
+  std::vector<float>& dist = scratch->dist;
+  std::vector<double>& sums = scratch->sums;  // integer sums, exact in double as in float
   for (int it = 0; it < iterations; ++it) {
     dist.assign(static_cast<size_t>(h) * w, FLT_MAX);
     for (int k = 0; k < num; ++k) {
@@ -329,14 +331,14 @@ void SuperpixelMatcher::init(const cv::Mat& bgr, const AffineState& target, cons
 
 void SuperpixelMatcher::score(const cv::Mat& bgr, const std::vector<AffineState>& states,
                               const Params& params, Eigen::MatrixXf* histograms,
-                              Eigen::VectorXf* errors) {
+                              Eigen::VectorXf* errors, detail::WorkPool* pool) {
   const int n = static_cast<int>(states.size());
   histograms->setZero(kHistogramLength, n);
   if (n > 0 && !bgr.empty() && bgr.type() == CV_8UC3) {
     if (params.superpixel_mode == static_cast<int>(SuperpixelMode::kUnion)) {
-      scoreUnion(bgr, states, params, histograms);
+      scoreUnion(bgr, states, params, histograms);  // one SLIC over the union: not split
     } else {
-      scorePerPatch(bgr, states, params, histograms);
+      scorePerPatch(bgr, states, params, histograms, pool);
     }
   }
   errors->resize(n);
@@ -373,7 +375,8 @@ void SuperpixelMatcher::score(const cv::Mat& bgr, const std::vector<AffineState>
 }
 
 void SuperpixelMatcher::scorePerPatch(const cv::Mat& bgr, const std::vector<AffineState>& states,
-                                      const Params& params, Eigen::MatrixXf* histograms) {
+                                      const Params& params, Eigen::MatrixXf* histograms,
+                                      detail::WorkPool* pool) {
   const int n = static_cast<int>(states.size());
   const int side = std::max(8, params.superpixel_patch_size);
   // Non-finite states are not sampled; their histogram stays zero (L_h = 0, worst e_h).
@@ -383,43 +386,85 @@ void SuperpixelMatcher::scorePerPatch(const cv::Mat& bgr, const std::vector<Affi
     valid[static_cast<size_t>(k)] = finiteState(states[static_cast<size_t>(k)]);
     if (!valid[static_cast<size_t>(k)]) sampled[static_cast<size_t>(k)] = AffineState();
   }
-  sampleColourPatches(bgr, sampled, side, &stack_);  // (side·n) × side, CV_8UC3
-  cv::cvtColor(stack_, lab_, cv::COLOR_BGR2Lab);     // SLIC segments in CIELAB
+  sampleColourPatches(bgr, sampled, side, &stack_, pool);  // (side·n) × side, CV_8UC3
+  const int parts = pool ? pool->parts(n) : 1;
+  if (parts <= 1) {
+    cv::cvtColor(stack_, lab_, cv::COLOR_BGR2Lab);  // SLIC segments in CIELAB
+  } else {
+    lab_.create(stack_.size(), CV_8UC3);  // converted by each part below, its own rows
+  }
   labels_.create(side * n, side, CV_32S);
   slic_.clear();
   const int region = slicRegionSize(side, params.num_superpixels);
   const int iterations = std::max(1, params.slic_iterations);
   const bool by_hand = slicMatchesOpenCv(side, side, region);
 
-  std::vector<cv::Vec3f> colours;  // every patch's superpixel colours, patch after patch
-  std::vector<int> first(static_cast<size_t>(n) + 1, 0);
-  std::vector<cv::Vec3d> sums;
-  std::vector<int> counts;
-  for (int k = 0; k < n; ++k) {
-    first[static_cast<size_t>(k)] = static_cast<int>(colours.size());
-    if (!valid[static_cast<size_t>(k)]) continue;
-    const cv::Range rows(k * side, (k + 1) * side);
-    cv::Mat patch_labels = labels_.rowRange(rows);  // this patch's rows of labels_
-    int num_labels = 0;
-    if (by_hand) {
-      num_labels = slicLabels(lab_.rowRange(rows), region, kSlicRuler, iterations, &patch_labels);
-    } else {
-      cv::Ptr<cv::ximgproc::SuperpixelSLIC> slic = cv::ximgproc::createSuperpixelSLIC(
-          lab_.rowRange(rows), cv::ximgproc::SLIC, region, kSlicRuler);
-      slic->iterate(iterations);
-      slic->getLabels(patch_labels);  // copies into the rows (no reallocation)
-      num_labels = slic->getNumberOfSuperpixels();
-    }
-    appendLabelMeans(stack_.rowRange(rows), patch_labels, cv::Rect(0, 0, side, side), num_labels,
-                     1, 1.0, &sums, &counts, &colours, nullptr);
+  // Each candidate is segmented on its own rows of lab_ / labels_, so chunks of candidates can
+  // go to a pool's threads (each with SLIC buffers and colour list of its own); the lists are
+  // joined in candidate order, as the serial loop builds them.
+  if (static_cast<int>(part_scratch_.size()) < parts - 1) {
+    part_scratch_.resize(static_cast<size_t>(parts - 1));
   }
-  first[static_cast<size_t>(n)] = static_cast<int>(colours.size());
-  bgrToHsvUnit(&colours);  // one conversion for all patches
-  std::vector<cv::Vec3f> one;
+  std::vector<std::vector<cv::Vec3f>> part_colours(static_cast<size_t>(std::max(parts, 1)));
+  std::vector<int> appended(static_cast<size_t>(n), 0);
+  auto segment = [&](int part, int begin, int end) {
+    SlicScratch& scratch = part == 0 ? slic_scratch_ : part_scratch_[static_cast<size_t>(part - 1)];
+    std::vector<cv::Vec3f>& colours = part_colours[static_cast<size_t>(part)];
+    std::vector<cv::Vec3d> sums;
+    std::vector<int> counts;
+    if (parts > 1) {  // the 8-bit Lab conversion is per pixel: its rows alone give the same
+      cv::Mat lab_rows = lab_.rowRange(begin * side, end * side);
+      cv::cvtColor(stack_.rowRange(begin * side, end * side), lab_rows, cv::COLOR_BGR2Lab);
+    }
+    for (int k = begin; k < end; ++k) {
+      if (!valid[static_cast<size_t>(k)]) continue;
+      const cv::Range rows(k * side, (k + 1) * side);
+      cv::Mat patch_labels = labels_.rowRange(rows);  // this patch's rows of labels_
+      int num_labels = 0;
+      if (by_hand) {
+        num_labels = slicLabels(lab_.rowRange(rows), region, kSlicRuler, iterations,
+                                &patch_labels, &scratch);
+      } else {
+        cv::Ptr<cv::ximgproc::SuperpixelSLIC> slic = cv::ximgproc::createSuperpixelSLIC(
+            lab_.rowRange(rows), cv::ximgproc::SLIC, region, kSlicRuler);
+        slic->iterate(iterations);
+        slic->getLabels(patch_labels);  // copies into the rows (no reallocation)
+        num_labels = slic->getNumberOfSuperpixels();
+      }
+      appended[static_cast<size_t>(k)] =
+          appendLabelMeans(stack_.rowRange(rows), patch_labels, cv::Rect(0, 0, side, side),
+                           num_labels, 1, 1.0, &sums, &counts, &colours, nullptr);
+    }
+  };
+  if (parts <= 1) {
+    segment(0, 0, n);
+  } else {
+    pool->runParts(n, segment);
+  }
+  std::vector<cv::Vec3f> colours;  // every patch's superpixel colours, patch after patch
+  colours.swap(part_colours[0]);
+  for (size_t p = 1; p < part_colours.size(); ++p) {
+    colours.insert(colours.end(), part_colours[p].begin(), part_colours[p].end());
+  }
+  std::vector<int> first(static_cast<size_t>(n) + 1, 0);
   for (int k = 0; k < n; ++k) {
-    one.assign(colours.begin() + first[static_cast<size_t>(k)],
-               colours.begin() + first[static_cast<size_t>(k) + 1]);
-    histograms->col(k) = softHsvHistogram(one, params.histogram_sharpness);
+    first[static_cast<size_t>(k) + 1] = first[static_cast<size_t>(k)] + appended[static_cast<size_t>(k)];
+  }
+  // One conversion for all patches, on this thread (cvtColor's SIMD body and scalar tail are
+  // not known to round alike, so the list is not cut differently from the serial call).
+  bgrToHsvUnit(&colours);
+  auto histogram = [&](int begin, int end) {
+    std::vector<cv::Vec3f> one;
+    for (int k = begin; k < end; ++k) {
+      one.assign(colours.begin() + first[static_cast<size_t>(k)],
+                 colours.begin() + first[static_cast<size_t>(k) + 1]);
+      histograms->col(k) = softHsvHistogram(one, params.histogram_sharpness);
+    }
+  };
+  if (parts <= 1) {
+    histogram(0, n);
+  } else {
+    pool->run(n, histogram);
   }
 }
 

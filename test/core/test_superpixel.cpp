@@ -9,6 +9,7 @@
 
 #include "sht_tracker/superpixel_matching.hpp"
 #include "sht_tracker/warp.hpp"
+#include "core/work_pool.hpp"
 
 namespace {
 
@@ -346,6 +347,56 @@ TEST(Superpixels, PerPatchAndUnionAgreeRoughly) {
               8.0);
   }
   EXPECT_FALSE(b.lastSegmentation().empty());
+}
+
+TEST(Superpixels, ScoresWithAPoolEqualTheSerialCallBitForBit) {
+  // kPerPatch hands chunks of candidates to the pool's threads: for 1-3 threads, candidate
+  // counts not a multiple of the thread count, some candidates invalid or outside the image,
+  // three patch sizes, every histogram and error equals the serial call's.
+  const cv::Mat img = syntheticScene();
+  const sht::AffineState target = sht::boxToState(cv::Rect2d(140, 90, 40, 60), 32);
+  sht::detail::WorkPool pools[] = {sht::detail::WorkPool(1), sht::detail::WorkPool(2),
+                                   sht::detail::WorkPool(3)};
+  std::mt19937 rng(9);
+  std::normal_distribution<double> shift(0.0, 20.0);
+  for (int patch : {16, 9, 32}) {
+    sht::Params p;
+    p.superpixel_mode = static_cast<int>(sht::SuperpixelMode::kPerPatch);
+    p.superpixel_patch_size = patch;
+    for (int n : {1, 2, 7, 70}) {
+      std::vector<sht::AffineState> candidates;
+      for (int i = 0; i < n; ++i) {
+        sht::AffineState s = target;
+        s.cx += shift(rng);
+        s.cy += shift(rng);
+        if (i % 11 == 5) s.scale = std::nan("");  // invalid: zero histogram
+        if (i % 13 == 6) s.cx = -500.0;           // outside the image
+        candidates.push_back(s);
+      }
+      sht::SuperpixelMatcher serial_matcher;
+      serial_matcher.init(img, target, p);
+      Eigen::MatrixXf serial_h;
+      Eigen::VectorXf serial_e;
+      serial_matcher.score(img, candidates, p, &serial_h, &serial_e);
+      for (auto& pool : pools) {
+        sht::SuperpixelMatcher m;
+        m.init(img, target, p);
+        Eigen::MatrixXf h;
+        Eigen::VectorXf e;
+        for (int repeat = 0; repeat < 2; ++repeat) {  // the second call reuses the buffers
+          m.score(img, candidates, p, &h, &e, &pool);
+          ASSERT_TRUE(h == serial_h) << "patch " << patch << " n " << n << " threads " << pool.size();
+          ASSERT_TRUE(e == serial_e) << "patch " << patch << " n " << n << " threads " << pool.size();
+        }
+        const cv::Mat& a = m.lastSegmentation();
+        const cv::Mat& b = serial_matcher.lastSegmentation();
+        ASSERT_EQ(a.size(), b.size());
+        if (!b.empty()) {
+          EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+        }
+      }
+    }
+  }
 }
 
 TEST(Superpixels, BadInputDoesNotCrash) {
