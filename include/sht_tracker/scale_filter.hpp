@@ -24,6 +24,9 @@
 #include "sht_tracker/params.hpp"
 
 namespace sht {
+namespace detail {
+class WorkPool;  // src/core/work_pool.hpp
+}
 
 class ScaleFilter {
  public:
@@ -42,13 +45,15 @@ class ScaleFilter {
   /// The scale factor (one of step^k, |k| ≤ scales/2) whose samples best match the filter, for
   /// the box of size w × h at (cx, cy); with Axis::kAspect, the factor of the height/width ratio
   /// (width / √factor, height · √factor). 1 when not initialised or the input is unusable.
+  /// `pool` (optional) computes the samples' HOG and the DFT rows in chunks on its threads: the
+  /// same values for any pool size (also in update()).
   double detect(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
-                const Params& params);
+                const Params& params, detail::WorkPool* pool = nullptr);
   /// Blends the filter learnt at this box into the model with rate scale_filter_rate. Call it
   /// on the frame of the last detect(): when the box is the one detect() sampled, its samples
   /// are reused instead of computed again.
   void update(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
-              const Params& params);
+              const Params& params, detail::WorkPool* pool = nullptr);
   /// The response over scales of the last detect() (for tests and display).
   const std::vector<float>& lastResponse() const { return response_; }
   int numScales() const { return scales_; }
@@ -65,7 +70,8 @@ class ScaleFilter {
   // weighted by a Hann window over scale. Samples found in `reuse` (same rectangle, same frame)
   // are taken from it; `keep` receives every sample.
   bool spectrum(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
-                cv::Mat* out, const std::vector<Sample>* reuse, std::vector<Sample>* keep);
+                cv::Mat* out, const std::vector<Sample>* reuse, std::vector<Sample>* keep,
+                detail::WorkPool* pool);
   // Blends the filter of the spectrum `fh` into the model (rate 1: replaces it).
   void train(const cv::Mat& fh, double rate);
 

@@ -6,6 +6,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "work_pool.hpp"
+
 namespace sht {
 namespace {
 
@@ -48,7 +50,7 @@ void ScaleFilter::init(const cv::Mat& grey8, const cv::Point2d& centre, const cv
   denominator_.release();
   if (!usable(grey8, centre, size)) return;
   cv::Mat fh;
-  if (spectrum(grey8, centre, size, &fh, nullptr, nullptr)) train(fh, 1.0);
+  if (spectrum(grey8, centre, size, &fh, nullptr, nullptr, nullptr)) train(fh, 1.0);
   initialised_ = !numerator_.empty();
 }
 
@@ -63,51 +65,80 @@ void ScaleFilter::reset() {
 
 bool ScaleFilter::spectrum(const cv::Mat& grey8, const cv::Point2d& centre,
                            const cv::Size2d& size, cv::Mat* out,
-                           const std::vector<Sample>* reuse, std::vector<Sample>* keep) {
+                           const std::vector<Sample>* reuse, std::vector<Sample>* keep,
+                           detail::WorkPool* pool) {
   out->release();
   if (keep) keep->clear();
-  cv::Mat f;
-  std::vector<float> computed;
-  cv::Mat patch, small;
-  for (int k = 0; k < scales_; ++k) {
-    const double a = std::pow(step_, k - scales_ / 2);
-    // kScale: both sides × a. kAspect: height/width × a at the same area.
-    const double aw = axis_ == Axis::kScale ? a : 1.0 / std::sqrt(a);
-    const double ah = axis_ == Axis::kScale ? a : std::sqrt(a);
-    const int w = std::max(4, static_cast<int>(std::lround(size.width * aw)));
-    const int h = std::max(4, static_cast<int>(std::lround(size.height * ah)));
-    const cv::Point2f c(static_cast<float>(centre.x), static_cast<float>(centre.y));
-    // A sample of the same frame with the same rectangle has the same HOG: update() after a
-    // detect() that changed the scale finds most of its samples among detect()'s.
-    const std::vector<float>* d = nullptr;
-    if (reuse) {
-      for (const Sample& sample : *reuse) {
-        if (sample.width == w && sample.height == h && sample.centre == c) {
-          d = &sample.hog;
-          break;
+  // Every scale's rectangle and HOG, each independent of the others: with a pool, chunks of
+  // scales run on its threads (HOGDescriptor::compute is const), the same values.
+  std::vector<Sample> samples(static_cast<size_t>(scales_));
+  std::vector<const std::vector<float>*> hogs(static_cast<size_t>(scales_), nullptr);
+  auto sample = [&](int begin, int end) {
+    cv::Mat patch, small;
+    for (int k = begin; k < end; ++k) {
+      const double a = std::pow(step_, k - scales_ / 2);
+      // kScale: both sides × a. kAspect: height/width × a at the same area.
+      const double aw = axis_ == Axis::kScale ? a : 1.0 / std::sqrt(a);
+      const double ah = axis_ == Axis::kScale ? a : std::sqrt(a);
+      const int w = std::max(4, static_cast<int>(std::lround(size.width * aw)));
+      const int h = std::max(4, static_cast<int>(std::lround(size.height * ah)));
+      const cv::Point2f c(static_cast<float>(centre.x), static_cast<float>(centre.y));
+      Sample& s = samples[static_cast<size_t>(k)];
+      s.width = w;
+      s.height = h;
+      s.centre = c;
+      // A sample of the same frame with the same rectangle has the same HOG: update() after a
+      // detect() that changed the scale finds most of its samples among detect()'s.
+      const std::vector<float>*& d = hogs[static_cast<size_t>(k)];
+      if (reuse) {
+        for (const Sample& r : *reuse) {
+          if (r.width == w && r.height == h && r.centre == c) {
+            d = &r.hog;
+            break;
+          }
         }
       }
-    }
-    if (!d) {
-      // Outside the image getRectSubPix replicates the border.
-      cv::getRectSubPix(grey8, cv::Size(w, h), c, patch);
-      cv::resize(patch, small, cv::Size(kModelSide, kModelSide), 0, 0, cv::INTER_AREA);
-      hog_.compute(small, computed);
-      d = &computed;
-      if (keep) {
-        keep->push_back(Sample{w, h, c, std::move(computed)});
-        d = &keep->back().hog;
+      if (!d) {
+        // Outside the image getRectSubPix replicates the border.
+        cv::getRectSubPix(grey8, cv::Size(w, h), c, patch);
+        cv::resize(patch, small, cv::Size(kModelSide, kModelSide), 0, 0, cv::INTER_AREA);
+        hog_.compute(small, s.hog);
+        d = &s.hog;
       }
-    } else if (keep) {
-      keep->push_back(Sample{w, h, c, *d});
     }
+  };
+  if (pool && pool->size() > 1) {
+    pool->run(scales_, sample);
+  } else {
+    sample(0, scales_);
+  }
+  cv::Mat f;
+  for (int k = 0; k < scales_; ++k) {
+    const std::vector<float>* d = hogs[static_cast<size_t>(k)];
     if (d->empty()) return false;
     if (f.empty()) f.create(static_cast<int>(d->size()), scales_, CV_32F);
     if (static_cast<int>(d->size()) != f.rows) return false;
     const float wk = window_[static_cast<size_t>(k)];
     for (int i = 0; i < f.rows; ++i) f.at<float>(i, k) = (*d)[static_cast<size_t>(i)] * wk;
   }
-  cv::dft(f, *out, cv::DFT_ROWS | cv::DFT_COMPLEX_OUTPUT);
+  if (keep) {
+    for (int k = 0; k < scales_; ++k) {
+      Sample& s = samples[static_cast<size_t>(k)];
+      if (hogs[static_cast<size_t>(k)] != &s.hog) s.hog = *hogs[static_cast<size_t>(k)];
+    }
+    *keep = std::move(samples);
+  }
+  // DFT_ROWS transforms every feature row on its own: with a pool, row chunks (same values).
+  const int flags = cv::DFT_ROWS | cv::DFT_COMPLEX_OUTPUT;
+  if (pool && pool->size() > 1) {
+    out->create(f.rows, scales_, CV_32FC2);
+    pool->run(f.rows, [&](int begin, int end) {
+      cv::Mat rows = out->rowRange(begin, end);
+      cv::dft(f.rowRange(begin, end), rows, flags);
+    });
+  } else {
+    cv::dft(f, *out, flags);
+  }
   return true;
 }
 
@@ -133,13 +164,14 @@ void ScaleFilter::train(const cv::Mat& fh, double rate) {
 }
 
 double ScaleFilter::detect(const cv::Mat& grey8, const cv::Point2d& centre,
-                           const cv::Size2d& size, const Params& params) {
+                           const cv::Size2d& size, const Params& params,
+                           detail::WorkPool* pool) {
   response_.clear();
   has_last_ = false;
   if (!initialised_ || !usable(grey8, centre, size)) return 1.0;
   cv::Mat& zh = last_spectrum_;
   last_samples_.clear();
-  if (!spectrum(grey8, centre, size, &zh, nullptr, &last_samples_) ||
+  if (!spectrum(grey8, centre, size, &zh, nullptr, &last_samples_, pool) ||
       zh.rows != numerator_.rows) {
     last_samples_.clear();
     return 1.0;
@@ -171,7 +203,7 @@ double ScaleFilter::detect(const cv::Mat& grey8, const cv::Point2d& centre,
 }
 
 void ScaleFilter::update(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
-                         const Params& params) {
+                         const Params& params, detail::WorkPool* pool) {
   if (!initialised_ || !usable(grey8, centre, size)) return;
   // The box detect() just sampled (the scale filter kept the scale): its spectrum is reused.
   const bool same = has_last_ && centre == last_centre_ && size == last_size_;
@@ -179,7 +211,7 @@ void ScaleFilter::update(const cv::Mat& grey8, const cv::Point2d& centre, const 
   if (same) {
     train(last_spectrum_, params.scale_filter_rate);
   } else if (spectrum(grey8, centre, size, &fresh, has_last_ ? &last_samples_ : nullptr,
-                      nullptr)) {
+                      nullptr, pool)) {
     train(fresh, params.scale_filter_rate);
   }
   has_last_ = false;

@@ -10,6 +10,7 @@
 #include "sht_tracker/params.hpp"
 #include "sht_tracker/scale_filter.hpp"
 #include "sht_tracker/tracker.hpp"
+#include "core/work_pool.hpp"
 
 namespace {
 
@@ -143,6 +144,47 @@ TEST(ScaleFilter, UpdateAtTheRescaledBoxLearnsAsFromFreshSamples) {
   const cv::Mat shrunk = scaledAboutCentre(frame, 0.95);
   EXPECT_EQ(reused.detect(shrunk, kCentre, grown, p), fresh.detect(shrunk, kCentre, grown, p));
   EXPECT_EQ(reused.lastResponse(), fresh.lastResponse());
+}
+
+TEST(ScaleFilter, DetectAndUpdateWithAPoolEqualTheSerialCallsBitForBit) {
+  // With a pool the 33 (17, 5) samples' HOG and the DFT rows go in chunks to its threads: over
+  // frames that grow, shrink and stretch, with update() both at detect()'s box (its spectrum)
+  // and at the rescaled box (reused samples), every factor and response equals those of a
+  // serial twin, for both axes and 1-3 threads.
+  const cv::Mat frame = texturedFrame();
+  const std::vector<cv::Mat> frames = {scaledAboutCentre(frame, 1.1), scaledAboutCentre(frame, 0.93),
+                                       stretchedAboutCentre(frame, 1.15), frame};
+  sht::detail::WorkPool pools[] = {sht::detail::WorkPool(1), sht::detail::WorkPool(2),
+                                   sht::detail::WorkPool(3)};
+  for (auto axis : {sht::ScaleFilter::Axis::kScale, sht::ScaleFilter::Axis::kAspect}) {
+    for (int scales : {33, 17, 5}) {
+      sht::Params p;
+      p.scale_filter_scales = scales;
+      p.scale_filter_rate = 0.3;
+      for (auto& pool : pools) {
+        sht::ScaleFilter serial(axis), split(axis);
+        serial.init(frame, kCentre, kSize, p);
+        split.init(frame, kCentre, kSize, p);
+        cv::Size2d size = kSize;
+        for (size_t i = 0; i < frames.size(); ++i) {
+          const double a = serial.detect(frames[i], kCentre, size, p);
+          const double b = split.detect(frames[i], kCentre, size, p, &pool);
+          ASSERT_EQ(a, b) << "frame " << i << " scales " << scales << " threads " << pool.size();
+          ASSERT_EQ(serial.lastResponse(), split.lastResponse()) << "frame " << i;
+          // Odd frames: update at the box detect() sampled; even: at the rescaled box.
+          const cv::Size2d next = i % 2 ? size : cv::Size2d(size.width * a, size.height * a);
+          serial.update(frames[i], kCentre, next, p);
+          split.update(frames[i], kCentre, next, p, &pool);
+          size = next;
+        }
+        // A last detect() compares the filters both learnt.
+        const double a = serial.detect(frame, cv::Point2d(121.0, 118.0), size, p);
+        const double b = split.detect(frame, cv::Point2d(121.0, 118.0), size, p, &pool);
+        EXPECT_EQ(a, b);
+        EXPECT_EQ(serial.lastResponse(), split.lastResponse());
+      }
+    }
+  }
 }
 
 TEST(ScaleFilter, ParametersAreValidated) {
