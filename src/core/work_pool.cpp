@@ -26,7 +26,7 @@ void WorkPool::start(int threads) {
   }
   // A new worker waits for the next run after the current generation (it may start late).
   workers_.reserve(static_cast<size_t>(size_ - 1));
-  for (int i = 1; i < size_; ++i) workers_.emplace_back(&WorkPool::workerLoop, this, i, generation);
+  for (int i = 1; i < size_; ++i) workers_.emplace_back(&WorkPool::workerLoop, this, generation);
 }
 
 void WorkPool::stop() {
@@ -42,23 +42,29 @@ void WorkPool::stop() {
 
 int WorkPool::parts(int n) const { return n <= 0 ? 0 : std::min(size_, n); }
 
-void WorkPool::workerLoop(int index, std::uint64_t seen) {
+void WorkPool::workerLoop(std::uint64_t seen) {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
     work_cv_.wait(lock, [&] { return stopping_ || generation_ != seen; });
     if (stopping_) return;
     seen = generation_;
-    if (index >= parts_) continue;  // this run has fewer parts than threads
+    runClaimed(lock);
+  }
+}
+
+void WorkPool::runClaimed(std::unique_lock<std::mutex>& lock) {
+  while (next_ < parts_) {
+    const int part = next_++;
     const std::function<void(int)>* task = task_;
     lock.unlock();
     std::exception_ptr error;
     try {
-      (*task)(index);
+      (*task)(part);
     } catch (...) {
       error = std::current_exception();
     }
     lock.lock();
-    errors_[static_cast<size_t>(index)] = error;
+    errors_[static_cast<size_t>(part)] = error;
     if (--remaining_ == 0) done_cv_.notify_one();
   }
 }
@@ -74,7 +80,8 @@ void WorkPool::dispatch(int parts, const std::function<void(int)>& task) {
       busy_ = true;
       task_ = &task;
       parts_ = parts;
-      remaining_ = parts - 1;
+      next_ = 1;  // part 0 is the caller's
+      remaining_ = parts;
       errors_.assign(static_cast<size_t>(parts), nullptr);
       ++generation_;
     }
@@ -90,11 +97,16 @@ void WorkPool::dispatch(int parts, const std::function<void(int)>& task) {
   } catch (...) {
     own = std::current_exception();
   }
-  std::exception_ptr first = own;
+  std::exception_ptr first;
   {
     std::unique_lock<std::mutex> lock(mutex_);
+    errors_[0] = own;
+    --remaining_;
+    // Parts no worker has started yet (all busy elsewhere on a loaded machine) run here, so a
+    // split is never much slower than the serial call.
+    runClaimed(lock);
     done_cv_.wait(lock, [&] { return remaining_ == 0; });
-    for (size_t i = 1; !first && i < errors_.size(); ++i) first = errors_[i];
+    for (size_t i = 0; !first && i < errors_.size(); ++i) first = errors_[i];
     task_ = nullptr;
     busy_ = false;
   }
@@ -123,6 +135,23 @@ void WorkPool::runBoth(const std::function<void()>& f, const std::function<void(
   }
   const std::function<void(int)> task = [&](int i) { i == 0 ? f() : g(); };
   dispatch(2, task);
+}
+
+std::vector<std::vector<int>> balanceByCost(const std::vector<double>& cost, int parts) {
+  parts = std::max(1, parts);
+  std::vector<int> order(cost.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return cost[static_cast<size_t>(a)] > cost[static_cast<size_t>(b)];
+  });
+  std::vector<std::vector<int>> lists(static_cast<size_t>(parts));
+  std::vector<double> load(static_cast<size_t>(parts), 0.0);
+  for (int item : order) {
+    const size_t p = static_cast<size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+    lists[p].push_back(item);
+    load[p] += cost[static_cast<size_t>(item)];
+  }
+  return lists;
 }
 
 }  // namespace detail

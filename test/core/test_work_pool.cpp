@@ -42,11 +42,34 @@ TEST(WorkPool, PartsRunOnDifferentThreadsAndSizeOneInline) {
   one.run(10, [&](int, int) { seen = std::this_thread::get_id(); });
   EXPECT_EQ(seen, std::this_thread::get_id());
 
+  // Part 0 runs on the caller; part 1 on the worker, which part 0 waits for here (otherwise
+  // the caller may take part 1 itself when the worker is slow to wake).
   WorkPool two(2);
   std::vector<std::thread::id> ids(2);
-  two.runParts(2, [&](int part, int, int) { ids[static_cast<size_t>(part)] = std::this_thread::get_id(); });
-  EXPECT_EQ(ids[0], std::this_thread::get_id());  // part 0 on the caller
+  std::atomic<bool> second_started{false};
+  two.runParts(2, [&](int part, int, int) {
+    ids[static_cast<size_t>(part)] = std::this_thread::get_id();
+    if (part == 1) second_started = true;
+    while (part == 0 && !second_started.load()) std::this_thread::yield();
+  });
+  EXPECT_EQ(ids[0], std::this_thread::get_id());
   EXPECT_NE(ids[1], std::this_thread::get_id());
+}
+
+TEST(WorkPool, EveryPartIsClaimedOnceWhoeverRunsIt) {
+  // Part 0 holds the caller until part 1 has run; part 2 goes to the other worker or to the
+  // caller afterwards, whichever claims it first: every part of every run runs exactly once.
+  WorkPool pool(3);
+  for (int run = 0; run < 200; ++run) {
+    std::vector<std::atomic<int>> count(3);
+    std::atomic<bool> one_done{false};
+    pool.runParts(3, [&](int part, int, int) {
+      ++count[static_cast<size_t>(part)];
+      if (part == 1) one_done = true;
+      while (part == 0 && !one_done.load()) std::this_thread::yield();
+    });
+    for (auto& c : count) ASSERT_EQ(c.load(), 1) << "run " << run;
+  }
 }
 
 TEST(WorkPool, ExceptionsPropagateAfterEveryPartFinished) {
