@@ -13,6 +13,9 @@
 #include "sht_tracker/types.hpp"
 
 namespace sht {
+namespace detail {
+class WorkPool;  // src/core/work_pool.hpp
+}
 
 /// How every one of the 19 maps is normalised before the regression.
 enum class MapNormalisation : int {
@@ -44,8 +47,11 @@ class SaliencySearch {
   /// Computes the 19 normalised maps of a frame (CV_8UC3 BGR, CV_8UC4 BGRA or CV_8UC1 grey;
   /// 16-bit is scaled to 8) resized to saliency_size × saliency_size (aspect not kept).
   /// Grey frames give all-zero colour and skin maps (F_I is the grey level). Throws
-  /// std::invalid_argument, naming the value, on an empty frame or another type.
-  void computeFeatures(const cv::Mat& frame, const Params& params);
+  /// std::invalid_argument, naming the value, on an empty frame or another type. `pool`
+  /// (optional) runs the pyramid's bands and the 13 band maps on its threads: the same maps for
+  /// any pool size.
+  void computeFeatures(const cv::Mat& frame, const Params& params,
+                       detail::WorkPool* pool = nullptr);
 
   /// Ridge regression w_S = (FᵀF + λS I)⁻¹ FᵀX_b* with X_b* = 1 inside the box of `target`
   /// (image coordinates of a frame of `frame_size`), on the maps of the last computeFeatures.
@@ -105,7 +111,8 @@ class SaliencySearch {
  private:
   void prepare(int side);
   void computeColourMaps(const cv::Mat& small, bool colour);
-  void computeSubbandMaps();
+  void computeSubbandMaps(detail::WorkPool* pool);
+  void subbandMaps(int begin, int end);  // bands [begin, end) of computeSubbandMaps
   // Normalises column k of features_ (z-score or min-max, see normalisation()).
   void normaliseMap(int k);
   static void fillDistancePrior(cv::Mat* prior, cv::Point2d centre, double delta_s);

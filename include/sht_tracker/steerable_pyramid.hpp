@@ -8,6 +8,9 @@
 #include <vector>
 
 namespace sht {
+namespace detail {
+class WorkPool;  // src/core/work_pool.hpp
+}
 
 /// Real steerable pyramid of a single-channel image, built in the frequency domain.
 ///
@@ -37,7 +40,10 @@ class SteerablePyramid {
   /// `with_lowpass`) last the low-pass residual: real CV_32F images of size bandSize(b).
   /// The vector's images are reused across calls (no allocation once sizes are settled).
   /// Throws std::invalid_argument if the pyramid is not built or the image does not fit it.
-  void decompose(const cv::Mat& image, std::vector<cv::Mat>* bands, bool with_lowpass = true);
+  /// `pool` (optional) runs the bands' inverse transforms on its threads, dealt by grid size:
+  /// the same bands for any pool size.
+  void decompose(const cv::Mat& image, std::vector<cv::Mat>* bands, bool with_lowpass = true,
+                 detail::WorkPool* pool = nullptr);
 
   /// Synthesis: filters every band again by its conjugate mask and sums in the frequency
   /// domain. Exact (up to floating point) for the output of decompose with the low-pass
@@ -75,6 +81,7 @@ class SteerablePyramid {
   cv::Mat spectrum_;                     // workspace: real (CCS) dft of the image
   std::vector<cv::Mat> cropped_;         // workspace: cropped CCS spectrum of each level ≥ 1
   std::vector<cv::Mat> products_;        // workspace per level: spectrum ⊙ mask
+  std::vector<std::vector<cv::Mat>> part_products_;  // the same for a pool's parts 1, 2, ...
 };
 
 }  // namespace sht

@@ -12,6 +12,8 @@
 
 #include "sht_tracker/warp.hpp"
 
+#include "work_pool.hpp"
+
 namespace sht {
 namespace {
 
@@ -102,7 +104,8 @@ void SaliencySearch::prepare(int side) {
   features_.setZero(static_cast<Eigen::Index>(side) * side, kNumMaps);
 }
 
-void SaliencySearch::computeFeatures(const cv::Mat& frame, const Params& params) {
+void SaliencySearch::computeFeatures(const cv::Mat& frame, const Params& params,
+                                     detail::WorkPool* pool) {
   if (frame.empty() || frame.dims != 2) {
     throw std::invalid_argument("saliency: empty frame or not a 2-D image");
   }
@@ -139,19 +142,28 @@ void SaliencySearch::computeFeatures(const cv::Mat& frame, const Params& params)
   grey8_.convertTo(grey_, CV_32F, 1.0 / 255.0);
   timings_.resize = lap(&t);
 
-  pyramid_.decompose(grey_, &bands_, /*with_lowpass=*/false);
+  pyramid_.decompose(grey_, &bands_, /*with_lowpass=*/false, pool);
   timings_.pyramid = lap(&t);
-  computeSubbandMaps();
+  computeSubbandMaps(pool);
   timings_.band_maps = lap(&t);
   computeColourMaps(colour ? small_bgr_ : grey8_, colour);
   timings_.colour = lap(&t);
 }
 
-void SaliencySearch::computeSubbandMaps() {
+void SaliencySearch::computeSubbandMaps(detail::WorkPool* pool) {
   // F_SP1..13: high-pass residual and 4 orientations × 3 scales (bands_, from decompose); the
-  // low-pass residual is dropped (paper §III-A, after Judd et al. 2009).
+  // low-pass residual is dropped (paper §III-A, after Judd et al. 2009). Each map from its own
+  // band into its own column: with a pool, contiguous chunks of bands on its threads.
+  if (pool && pool->size() > 1) {
+    pool->run(kNumSubbands, [&](int begin, int end) { subbandMaps(begin, end); });
+  } else {
+    subbandMaps(0, kNumSubbands);
+  }
+}
+
+void SaliencySearch::subbandMaps(int begin, int end) {
   const cv::Size map_size(side_, side_);
-  for (int b = 0; b < kNumSubbands; ++b) {
+  for (int b = begin; b < end; ++b) {
     cv::Mat& band = bands_[static_cast<size_t>(b)];
     cv::Mat map(map_size, CV_32F, features_.col(b).data());
     cv::absdiff(band, cv::Scalar::all(0.0), band);  // |band|

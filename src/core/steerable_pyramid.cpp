@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "work_pool.hpp"
+
 namespace sht {
 namespace {
 
@@ -291,7 +293,7 @@ cv::Size SteerablePyramid::bandSize(int band) const {
 }
 
 void SteerablePyramid::decompose(const cv::Mat& image, std::vector<cv::Mat>* bands,
-                                 bool with_lowpass) {
+                                 bool with_lowpass, detail::WorkPool* pool) {
   if (masks_.empty()) throw std::invalid_argument("steerable pyramid: build() was not called");
   if (image.type() != CV_32FC1 || image.size() != size_) {
     std::ostringstream os;
@@ -309,9 +311,12 @@ void SteerablePyramid::decompose(const cv::Mat& image, std::vector<cv::Mat>* ban
     cropSpectrum(spectrum_, &cropped_[static_cast<size_t>(j)],
                  level_sizes_[static_cast<size_t>(j)]);
   }
-  for (int b = 0; b < count; ++b) {
+  // Each band from the shared spectrum into its own image: with a pool, the bands are dealt
+  // to its threads by grid area (a level-0 band costs ~4 of level 1), each thread with its own
+  // product buffers.
+  auto band = [&](int b, std::vector<cv::Mat>& products) {
     const int level = band_level_[static_cast<size_t>(b)];
-    cv::Mat& product = products_[static_cast<size_t>(level)];
+    cv::Mat& product = products[static_cast<size_t>(level)];
     if (level == 0) {
       multiplyCcs(spectrum_, ccs_factors_[static_cast<size_t>(b)],
                   ccs_imaginary_[static_cast<size_t>(b)], &product);
@@ -321,7 +326,21 @@ void SteerablePyramid::decompose(const cv::Mat& image, std::vector<cv::Mat>* ban
     }
     // The masks carry the 1/N of the inverse transform, so no DFT_SCALE here.
     cv::dft(product, (*bands)[static_cast<size_t>(b)], cv::DFT_INVERSE | cv::DFT_REAL_OUTPUT);
+  };
+  if (!pool || pool->size() == 1) {
+    for (int b = 0; b < count; ++b) band(b, products_);
+    return;
   }
+  std::vector<double> cost(static_cast<size_t>(count));
+  for (int b = 0; b < count; ++b) cost[static_cast<size_t>(b)] = bandSize(b).area();
+  const std::vector<std::vector<int>> lists = detail::balanceByCost(cost, pool->size());
+  if (part_products_.size() + 1 < lists.size()) part_products_.resize(lists.size() - 1);
+  for (std::vector<cv::Mat>& p : part_products_) p.resize(products_.size());
+  pool->runParts(static_cast<int>(lists.size()), [&](int part, int, int) {
+    std::vector<cv::Mat>& products =
+        part == 0 ? products_ : part_products_[static_cast<size_t>(part - 1)];
+    for (int b : lists[static_cast<size_t>(part)]) band(b, products);
+  });
 }
 
 cv::Mat SteerablePyramid::reconstruct(const std::vector<cv::Mat>& bands) const {

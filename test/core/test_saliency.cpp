@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <stdexcept>
@@ -10,6 +11,7 @@
 #include "sht_tracker/saliency.hpp"
 #include "sht_tracker/steerable_pyramid.hpp"
 #include "sht_tracker/warp.hpp"
+#include "core/work_pool.hpp"
 
 namespace {
 
@@ -211,6 +213,37 @@ TEST(SteerablePyramid, CroppedBandsAreInRegisterWithTheImage) {
       }
     }
     EXPECT_LT(worst, 1e-3) << scales << " scales";
+  }
+}
+
+TEST(SteerablePyramid, BandsWithAPoolEqualTheSerialCallBitForBit) {
+  // With a pool the bands' inverse transforms are dealt to its threads by grid size: for 1-3
+  // threads, with and without the low-pass residual, several sizes and band counts, every band
+  // equals the serial call's (memcmp of equal sizes).
+  sht::detail::WorkPool pools[] = {sht::detail::WorkPool(1), sht::detail::WorkPool(2),
+                                   sht::detail::WorkPool(3)};
+  const int shapes[][4] = {{200, 200, 3, 4}, {96, 64, 2, 3}, {64, 64, 3, 1}};
+  for (const auto& shape : shapes) {
+    sht::SteerablePyramid pyramid;
+    pyramid.build(cv::Size(shape[0], shape[1]), shape[2], shape[3]);
+    const cv::Mat image = randomImage(cv::Size(shape[0], shape[1]), 5);
+    for (bool lowpass : {true, false}) {
+      std::vector<cv::Mat> serial, split;
+      pyramid.decompose(image, &serial, lowpass);
+      for (auto& pool : pools) {
+        for (int repeat = 0; repeat < 2; ++repeat) {
+          pyramid.decompose(image, &split, lowpass, &pool);
+          ASSERT_EQ(split.size(), serial.size());
+          for (size_t b = 0; b < serial.size(); ++b) {
+            ASSERT_EQ(split[b].size(), serial[b].size()) << "band " << b;
+            ASSERT_EQ(split[b].type(), serial[b].type());
+            ASSERT_TRUE(split[b].isContinuous() && serial[b].isContinuous());
+            EXPECT_EQ(std::memcmp(split[b].data, serial[b].data, serial[b].total() * serial[b].elemSize()), 0)
+                << "band " << b << " threads " << pool.size();
+          }
+        }
+      }
+    }
   }
 }
 
@@ -552,6 +585,34 @@ TEST(SaliencySearch, FeaturesAreNormalised) {
   EXPECT_NO_THROW(search.computeFeatures(bgra, params));
   EXPECT_THROW(search.computeFeatures(cv::Mat(), params), std::invalid_argument);
   EXPECT_THROW(search.computeFeatures(cv::Mat(10, 10, CV_32FC3), params), std::invalid_argument);
+}
+
+TEST(SaliencySearch, FeaturesWithAPoolEqualTheSerialCallBitForBit) {
+  // The 19 maps of colour, grey and BGRA frames at two map sizes, computed with 1-3 threads,
+  // equal the serial call's bit for bit (Eigen ==).
+  sht::detail::WorkPool pools[] = {sht::detail::WorkPool(1), sht::detail::WorkPool(2),
+                                   sht::detail::WorkPool(3)};
+  cv::RNG rng(13);
+  cv::Mat colour(180, 320, CV_8UC3), grey, bgra;
+  rng.fill(colour, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(colour, colour, cv::Size(5, 5), 1.5);
+  cv::cvtColor(colour, grey, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(colour, bgra, cv::COLOR_BGR2BGRA);
+  for (int side : {200, 72}) {
+    sht::Params params;
+    params.saliency_size = side;
+    for (const cv::Mat* frame : {&colour, &grey, &bgra}) {
+      sht::SaliencySearch serial;
+      serial.computeFeatures(*frame, params);
+      for (auto& pool : pools) {
+        sht::SaliencySearch split;
+        split.computeFeatures(*frame, params, &pool);
+        split.computeFeatures(*frame, params, &pool);  // again, on the kept buffers
+        ASSERT_TRUE(split.features() == serial.features())
+            << "side " << side << " channels " << frame->channels() << " threads " << pool.size();
+      }
+    }
+  }
 }
 
 TEST(SaliencySearch, SkinMapPeaksOnSkinChromaticity) {
