@@ -59,6 +59,7 @@ set(SHT_CORE_SOURCES
   src/core/scale_filter.cpp
   src/core/translation_filter.cpp
   src/core/global_search.cpp
+  src/core/local_search.cpp
   src/core/tracker.cpp
   src/core/work_pool.cpp)
 # The exported core (installed, linked by the nodelet): compiled for any CPU of the architecture.

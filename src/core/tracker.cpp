@@ -1,18 +1,17 @@
+// sht::Tracker: the facade over Tracker::Impl, the frame checks, init, and the steps of update()
+// after the searches: shape filters, status, model updates (paper Algorithm 2).
 #include "sht_tracker/tracker.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
 
-#include "sht_tracker/particle_filter.hpp"
-#include "sht_tracker/refinement.hpp"
 #include "sht_tracker/warp.hpp"
 #include "stage_timer.hpp"
+#include "tracker_impl.hpp"
 
 namespace sht {
 namespace {
@@ -29,18 +28,6 @@ bool finiteBox(const cv::Rect2d& b) {
          std::isfinite(b.height);
 }
 
-// Indices of the `count` smallest values, smallest first (ties by index: deterministic).
-std::vector<int> smallestIndices(const Eigen::VectorXf& values, int count) {
-  std::vector<int> idx(static_cast<size_t>(values.size()));
-  std::iota(idx.begin(), idx.end(), 0);
-  count = std::min<int>(count, static_cast<int>(idx.size()));
-  std::partial_sort(idx.begin(), idx.begin() + count, idx.end(), [&](int a, int b) {
-    return values(a) < values(b) || (values(a) == values(b) && a < b);
-  });
-  idx.resize(static_cast<size_t>(count));
-  return idx;
-}
-
 // The scale filter works on a state's axis-aligned box: its centre and its size.
 struct CentreSize {
   cv::Point2d centre;
@@ -50,8 +37,8 @@ CentreSize centreSize(const AffineState& s, int template_size) {
   return {cv::Point2d(s.cx, s.cy), stateBox(s, template_size).size()};
 }
 
-// The checks and conversions of every accepted frame (Tracker::prepareFrame, confidenceAt).
-bool convertFrame(const cv::Mat& image, detail::ConvertedFrame* out, std::string* error) {
+// The frame's dimensions, size, depth and channels against what convertFrame accepts.
+bool checkFrame(const cv::Mat& image, std::string* error) {
   // dims first: a 3-D Mat has rows = cols = -1 and would otherwise read as "empty".
   if (image.dims > 2) {
     *error = "image has " + std::to_string(image.dims) + " dimensions, expected 2";
@@ -80,12 +67,64 @@ bool convertFrame(const cv::Mat& image, detail::ConvertedFrame* out, std::string
     *error = "image has " + std::to_string(channels) + " channels, expected 1, 3 or 4";
     return false;
   }
+  return true;
+}
+
+// The init state's invalid fields, named ("" when it is valid).
+std::string invalidStateFields(const AffineState& state) {
+  if (finiteState(state) && state.scale > 0.0 && state.aspect > 0.0) return "";
+  std::ostringstream os;
+  os << "init state is not valid:";
+  struct Field {
+    const char* name;
+    double value;
+    bool positive;  // must also be > 0
+  };
+  const Field fields[] = {{"cx", state.cx, false},       {"cy", state.cy, false},
+                          {"rotation", state.rotation, false}, {"scale", state.scale, true},
+                          {"aspect", state.aspect, true}, {"skew", state.skew, false}};
+  for (const Field& f : fields) {
+    if (!std::isfinite(f.value)) {
+      os << " " << f.name << " = " << f.value << " must be finite;";
+    } else if (f.positive && f.value <= 0.0) {
+      os << " " << f.name << " = " << f.value << " must be > 0 (non-positive);";
+    }
+  }
+  std::string s = os.str();
+  s.pop_back();
+  return s;
+}
+
+// Why an init box cannot be tracked in a frame of `size` ("" when it can).
+std::string badInitBox(const AffineState& state, const cv::Size& size, int template_size) {
+  const double t = template_size;
+  const cv::Rect2d box = stateBox(state, template_size);
+  const cv::Rect2d frame(0, 0, size.width, size.height);
+  std::ostringstream os;
+  if ((box & frame).area() < 0.5 * box.area()) {
+    os << "init box (" << box.x << ", " << box.y << ", " << box.width << ", " << box.height
+       << ") lies less than half inside the " << size.width << "x" << size.height << " image";
+  } else if (state.scale * t < 2.0 || state.scale * state.aspect * t < 2.0 ||
+             box.width > 4.0 * size.width || box.height > 4.0 * size.height) {
+    os << "init box size " << box.width << "x" << box.height
+       << " is outside 2x2 .. 4x the image size";
+  }
+  return os.str();
+}
+
+}  // namespace
+
+namespace detail {
+
+bool convertFrame(const cv::Mat& image, ConvertedFrame* out, std::string* error) {
+  if (!checkFrame(image, error)) return false;
   cv::Mat eight;
-  if (depth == CV_16U) {
+  if (image.depth() == CV_16U) {
     image.convertTo(eight, CV_8U, 1.0 / 257.0);  // a buffer of its own, not a view
   } else {
     eight = image;
   }
+  const int channels = image.channels();
   out->colour = channels != 1;
   // grey8 or bgr may still be a view of the caller's previous frame (assigned below without a
   // copy): released before anything is written into them, so that a grey frame after a colour
@@ -114,13 +153,75 @@ bool convertFrame(const cv::Mat& image, detail::ConvertedFrame* out, std::string
   return true;
 }
 
-}  // namespace
+}  // namespace detail
 
-Tracker::Tracker(const Params& params) : active_(params), pending_(params) {
-  rng_.seed(static_cast<uint64_t>(active_.seed));
+// ---- the facade ----
+
+Tracker::Tracker(const Params& params) : impl_(std::make_unique<Impl>(params)) {}
+Tracker::~Tracker() = default;
+Tracker::Tracker(const Tracker& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+Tracker& Tracker::operator=(const Tracker& other) {
+  if (this != &other) *impl_ = *other.impl_;
+  return *this;
 }
 
 bool Tracker::setParams(const Params& params, std::string* error) {
+  return impl_->setParams(params, error);
+}
+const Params& Tracker::params() const { return impl_->active_; }
+const Params& Tracker::pendingParams() const { return impl_->pending_; }
+
+TrackResult Tracker::init(const cv::Mat& image, const cv::Rect2d& box) {
+  TrackResult r;
+  std::ostringstream os;
+  if (!finiteBox(box)) {
+    os << "init box (" << box.x << ", " << box.y << ", " << box.width << ", " << box.height
+       << ") has a non-finite value";
+  } else if (box.width < 2.0 || box.height < 2.0) {
+    os << "init box " << box.width << "x" << box.height << " is smaller than the minimum 2x2";
+  } else {
+    return init(image, boxToState(box, impl_->pending_.template_size));
+  }
+  r.error = os.str();
+  return r;
+}
+TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
+  return impl_->init(image, state);
+}
+TrackResult Tracker::update(const cv::Mat& image) { return impl_->update(image); }
+void Tracker::stop() { impl_->stop(); }
+
+double Tracker::confidenceAt(const cv::Mat& image, const AffineState& state,
+                             std::string* error) const {
+  return impl_->confidenceAt(image, state, error);
+}
+double Tracker::confidenceAt(const cv::Mat& image, const cv::Rect2d& box,
+                             std::string* error) const {
+  if (!finiteBox(box) || !(box.width > 0.0) || !(box.height > 0.0)) {
+    if (error) *error = "box has a non-finite value or a side that is not positive";
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return confidenceAt(image, boxToState(box, impl_->active_.template_size), error);
+}
+
+bool Tracker::tracking() const { return impl_->initialised_; }
+const AffineState& Tracker::state() const { return impl_->state_; }
+cv::Size Tracker::frameSize() const { return impl_->frame_size_; }
+const cv::Mat& Tracker::saliencyMap() const { return impl_->saliency_.saliencyMap(); }
+const cv::Mat& Tracker::binarySaliencyMap() const { return impl_->saliency_.binaryMap(); }
+const cv::Mat& Tracker::superpixelImage() const { return impl_->matcher_.lastSegmentation(); }
+std::vector<float> Tracker::histogramTemplate() const {
+  const Eigen::VectorXf& h = impl_->matcher_.histogramTemplate();
+  return std::vector<float>(h.data(), h.data() + h.size());
+}
+
+// ---- the implementation ----
+
+Tracker::Impl::Impl(const Params& params) : active_(params), pending_(params) {
+  rng_.seed(static_cast<uint64_t>(active_.seed));
+}
+
+bool Tracker::Impl::setParams(const Params& params, std::string* error) {
   const std::vector<std::string> errors = params.validate();
   if (!errors.empty()) {
     if (error) {
@@ -144,12 +245,14 @@ bool Tracker::setParams(const Params& params, std::string* error) {
   return true;
 }
 
-bool Tracker::prepareFrame(const cv::Mat& image, std::string* error) {
-  return convertFrame(image, &frame_, error);
+void Tracker::Impl::stop() {
+  initialised_ = false;
+  last_status_ = TrackStatus::kNoTarget;
+  reported_status_ = TrackStatus::kNoTarget;
 }
 
-double Tracker::confidenceAt(const cv::Mat& image, const AffineState& state,
-                             std::string* error) const {
+double Tracker::Impl::confidenceAt(const cv::Mat& image, const AffineState& state,
+                                   std::string* error) const {
   auto fail = [error](const std::string& message) {
     if (error) *error = message;
     return std::numeric_limits<double>::quiet_NaN();
@@ -160,7 +263,7 @@ double Tracker::confidenceAt(const cv::Mat& image, const AffineState& state,
   }
   detail::ConvertedFrame frame;  // local buffers: the tracker is left as it was
   std::string e;
-  if (!convertFrame(image, &frame, &e)) return fail(e);
+  if (!detail::convertFrame(image, &frame, &e)) return fail(e);
   if (image.size() != frame_size_) {
     std::ostringstream os;
     os << "image size " << image.cols << "x" << image.rows << " differs from the tracked "
@@ -175,16 +278,7 @@ double Tracker::confidenceAt(const cv::Mat& image, const AffineState& state,
   return scores.confidence(0);
 }
 
-double Tracker::confidenceAt(const cv::Mat& image, const cv::Rect2d& box,
-                             std::string* error) const {
-  if (!finiteBox(box) || !(box.width > 0.0) || !(box.height > 0.0)) {
-    if (error) *error = "box has a non-finite value or a side that is not positive";
-    return std::numeric_limits<double>::quiet_NaN();
-  }
-  return confidenceAt(image, boxToState(box, active_.template_size), error);
-}
-
-AffineState Tracker::clampToFrame(const AffineState& s) const {
+AffineState Tracker::Impl::clampToFrame(const AffineState& s) const {
   AffineState c = s;
   c.cx = std::min(std::max(c.cx, 0.0), frame_size_.width - 1.0);
   c.cy = std::min(std::max(c.cy, 0.0), frame_size_.height - 1.0);
@@ -196,86 +290,38 @@ AffineState Tracker::clampToFrame(const AffineState& s) const {
   return c;
 }
 
-void Tracker::fillResult(const AffineState& estimate, TrackResult* result) const {
+void Tracker::Impl::fillResult(const AffineState& estimate, TrackResult* result) const {
   result->state = estimate;
   result->corners = stateCorners(estimate, active_.template_size);
   result->box = stateBox(estimate, active_.template_size);
   result->mirrored = mirrored_;
 }
 
-TrackResult Tracker::init(const cv::Mat& image, const cv::Rect2d& box) {
-  if (!finiteBox(box)) {
-    TrackResult r;
-    std::ostringstream os;
-    os << "init box (" << box.x << ", " << box.y << ", " << box.width << ", " << box.height
-       << ") has a non-finite value";
-    r.error = os.str();
-    return r;
-  }
-  if (box.width < 2.0 || box.height < 2.0) {
-    TrackResult r;
-    std::ostringstream os;
-    os << "init box " << box.width << "x" << box.height << " is smaller than the minimum 2x2";
-    r.error = os.str();
-    return r;
-  }
-  return init(image, boxToState(box, pending_.template_size));
+void Tracker::Impl::orientedPatches(const std::vector<AffineState>& states, bool mirrored,
+                                    Eigen::MatrixXf* patches, cv::Mat* map_buffer) const {
+  samplePatches(frame_.grey, states, active_.template_size, patches, map_buffer);
+  if (mirrored) mirrorPatches(*patches, active_.template_size);
 }
 
-TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
+L2RlsScores Tracker::Impl::scoreState(const AffineState& s, bool mirrored) const {
+  Eigen::MatrixXf patch;
+  orientedPatches({s}, mirrored, &patch);
+  L2RlsScores scores;
+  model_.evaluate(patch, active_, &scores);
+  return scores;
+}
+
+TrackResult Tracker::Impl::init(const cv::Mat& image, const AffineState& state) {
   TrackResult result;
   StageTimer t0;
-  std::string error;
-  if (!prepareFrame(image, &error)) {
-    result.error = error;
-    return result;
-  }
-  if (!finiteState(state) || state.scale <= 0.0 || state.aspect <= 0.0) {
-    std::ostringstream os;
-    os << "init state is not valid:";
-    struct Field {
-      const char* name;
-      double value;
-      bool positive;  // must also be > 0
-    };
-    const Field fields[] = {{"cx", state.cx, false},       {"cy", state.cy, false},
-                            {"rotation", state.rotation, false}, {"scale", state.scale, true},
-                            {"aspect", state.aspect, true}, {"skew", state.skew, false}};
-    for (const Field& f : fields) {
-      if (!std::isfinite(f.value)) {
-        os << " " << f.name << " = " << f.value << " must be finite;";
-      } else if (f.positive && f.value <= 0.0) {
-        os << " " << f.name << " = " << f.value << " must be > 0 (non-positive);";
-      }
-    }
-    result.error = os.str();
-    result.error.pop_back();
-    return result;
-  }
-  const cv::Size size = image.size();
-  const double t = pending_.template_size;
-  const cv::Rect2d box = stateBox(state, pending_.template_size);
-  const cv::Rect2d frame(0, 0, size.width, size.height);
-  const double inter = (box & frame).area();
-  if (inter < 0.5 * box.area()) {
-    std::ostringstream os;
-    os << "init box (" << box.x << ", " << box.y << ", " << box.width << ", " << box.height
-       << ") lies less than half inside the " << size.width << "x" << size.height << " image";
-    result.error = os.str();
-    return result;
-  }
-  if (state.scale * t < 2.0 || state.scale * state.aspect * t < 2.0 ||
-      box.width > 4.0 * size.width || box.height > 4.0 * size.height) {
-    std::ostringstream os;
-    os << "init box size " << box.width << "x" << box.height
-       << " is outside 2x2 .. 4x the image size";
-    result.error = os.str();
-    return result;
-  }
+  if (!detail::convertFrame(image, &frame_, &result.error)) return result;
+  result.error = invalidStateFields(state);
+  if (result.error.empty()) result.error = badInitBox(state, image.size(), pending_.template_size);
+  if (!result.error.empty()) return result;
 
   active_ = pending_;
   rng_.seed(static_cast<uint64_t>(active_.seed));
-  frame_size_ = size;
+  frame_size_ = image.size();
   state_ = state;
   mirrored_ = false;
 
@@ -317,12 +363,65 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   return result;
 }
 
-void Tracker::initShapeFilter(ScaleFilter* filter, const AffineState& at) {
+void Tracker::Impl::initShapeFilter(ScaleFilter* filter, const AffineState& at) {
   const CentreSize b = centreSize(at, active_.template_size);
   filter->init(frame_.grey8, b.centre, b.size, active_);
 }
 
-bool Tracker::detectTranslation(TrackResult* result) {
+// One frame: paper Fig. 1 — global search, integration, local search, refinement (inside the
+// local search), then this package's shape filters, the status and the model updates.
+TrackResult Tracker::Impl::update(const cv::Mat& image) {
+  TrackResult result;
+  StageTimer t_start;
+  if (!acceptFrame(image, &result)) return result;
+  result.timings_ms["l2rls"] = 0.0;
+  result.cpu_timings_ms["l2rls"] = 0.0;
+
+  detail::SearchPlan plan;
+  plan.centre = plan.best_candidate = state_;
+  plan.candidate_mirrored = mirrored_;
+  if (active_.use_global_search) plan = globalSearch(&result);
+  const detail::TranslationCheck check = checkTranslation(&plan, &result);
+  // use_superpixel_matching is a live parameter: switched on after an init made without it, the
+  // HSV template H_t starts from the last estimate (as init starts it from the init box).
+  if (active_.use_superpixel_matching && !matcher_.initialised()) {
+    matcher_.init(frame_.bgr, state_, active_);
+  }
+  detail::LocalEstimate local = searchLocally(plan, check, &result);
+  const AffineState estimate = fitShape(clampToFrame(local.state), &result);
+  mirrored_ = local.mirrored;  // reported by fillResult
+  const detail::Assessment assessment = assess(estimate, check.have_response, &result);
+  updateModels(estimate, assessment, std::move(local.histogram), plan.theta_star,
+               check.have_response, &result);
+  commit(estimate, assessment.model_status, &result);
+  t_start.setIn(&result, "total");
+  return result;
+}
+
+bool Tracker::Impl::acceptFrame(const cv::Mat& image, TrackResult* result) {
+  if (!initialised_) {
+    result->error = "not tracking: call init first";
+    result->status = TrackStatus::kNoTarget;
+    return false;
+  }
+  if (!detail::convertFrame(image, &frame_, &result->error)) {
+    result->status = reported_status_;
+    fillResult(state_, result);
+    return false;
+  }
+  if (image.size() != frame_size_) {
+    std::ostringstream os;
+    os << "image size changed from " << frame_size_.width << "x" << frame_size_.height << " to "
+       << image.cols << "x" << image.rows << "; tracking stopped, re-initialise";
+    result->error = os.str();
+    stop();
+    result->status = TrackStatus::kNoTarget;
+    return false;
+  }
+  return true;
+}
+
+bool Tracker::Impl::detectTranslation(TrackResult* result) {
   const Params& p = active_;
   if (!p.use_translation_filter) {
     translation_filter_.reset();  // switched on again, it starts afresh
@@ -337,7 +436,7 @@ bool Tracker::detectTranslation(TrackResult* result) {
   return ok;
 }
 
-double Tracker::translationCost(const AffineState& s) const {
+double Tracker::Impl::translationCost(const AffineState& s) const {
   if (!translation_sure_ || !translation_filter_.hasResponse()) return 0.0;
   const cv::Point2d c(s.cx, s.cy);
   double r = translation_filter_.relativeResponseAt(c);
@@ -351,424 +450,177 @@ double Tracker::translationCost(const AffineState& s) const {
   return active_.translation_filter_weight * (1.0 - std::min(1.0, std::max(-1.0, r)));
 }
 
-void Tracker::stop() {
-  initialised_ = false;
-  last_status_ = TrackStatus::kNoTarget;
-  reported_status_ = TrackStatus::kNoTarget;
-}
-
-void Tracker::orientedPatches(const std::vector<AffineState>& states, bool mirrored,
-                              Eigen::MatrixXf* patches, cv::Mat* map_buffer) const {
-  samplePatches(frame_.grey, states, active_.template_size, patches, map_buffer);
-  if (mirrored) mirrorPatches(*patches, active_.template_size);
-}
-
-AffineState Tracker::localSearch(const AffineState& centre, bool centre_mirrored,
-                                 TrackResult* result, Eigen::VectorXf* best_histogram,
-                                 bool* estimate_mirrored, const AffineState* also_around,
-                                 double share) {
+// Not in the paper (params.hpp, use_translation_filter): a saliency candidate that would move
+// the search (cases (i) and (ii)) must also answer the filter better than the window around the
+// last estimate does; otherwise case (iii).
+detail::TranslationCheck Tracker::Impl::checkTranslation(detail::SearchPlan* plan,
+                                                         TrackResult* result) {
   const Params& p = active_;
-  StageTimer t0;
-  // The share `share` of the particles is drawn around `also_around` (see update()):
-  //  - case (ii) of §IV moves the search to a saliency candidate whose θ* passed τc; with one
-  //    threshold set for every sequence θ* > τc also happens on a wrong region (Girl: a box at
-  //    the frame corner), and the paper's local search would then never return. With
-  //    local_keep_last_share of the particles around the last estimate, the candidate wins only
-  //    if its particles score better;
-  //  - after an unconfident frame, recovery_share of them go back to the last confident
-  //    estimate.
-  // Each particle's transition prior is taken from the centre it was drawn around.
-  std::vector<int> origin;
-  std::vector<AffineState> particles =
-      also_around ? drawParticlesAround(centre, *also_around, share, p, &rng_, &origin)
-                  : drawParticles(centre, p, &rng_);
-  origin.resize(particles.size(), 0);
-  std::vector<const AffineState*> drawn_around(particles.size(), &centre);
-  for (size_t i = 0; i < particles.size(); ++i) {
-    if (origin[i] == 1) drawn_around[i] = also_around;
-  }
-  for (AffineState& s : particles) s = clampToFrame(s);
-  Eigen::MatrixXf& patches = patches_;
-  samplePatches(frame_.grey, particles, p.template_size, &patches, &map_buffer_);
-  // Each cloud in its orientation: around `centre` centre_mirrored, around also_around the
-  // model's present one (they differ only when a mirrored candidate moved the search).
-  for (size_t i = 0; i < particles.size(); ++i) {
-    if ((origin[i] == 0 ? centre_mirrored : mirrored_)) {
-      mirrorPatch(patches.col(static_cast<Eigen::Index>(i)), p.template_size);
-    }
-  }
-  L2RlsScores scores;
-  model_.evaluate(patches, p, &scores);
-  // MAP of paper eq. (2): likelihood times transition prior, as a cost to minimise.
-  Eigen::VectorXf cost(static_cast<int>(particles.size()));
-  for (size_t i = 0; i < particles.size(); ++i) {
-    cost(static_cast<int>(i)) = static_cast<float>(
-        scores.error(static_cast<int>(i)) / p.likelihood_scale +
-        p.motion_prior_weight * transitionCost(particles[i], *drawn_around[i], p));
-  }
-  // The translation filter's verdict (use_translation_filter): a particle whose centre the
-  // filter of target against surroundings does not answer pays for it.
-  if (translation_sure_) {
-    for (size_t i = 0; i < particles.size(); ++i) {
-      cost(static_cast<int>(i)) += static_cast<float>(translationCost(particles[i]));
-    }
-  }
-  // The jump penalty (params.hpp, jump_penalty): with a second cloud, the particles drawn
-  // around `centre` pay for their distance from the last estimate beyond the free distance. In
-  // case (ii) `centre` is the candidate; after an unconfident frame without one it is the last
-  // estimate itself, and the penalty then adds to the transition prior of the particles that
-  // strayed farther than the free distance. The refine guard below compares the combination's
-  // own MAP cost, which has no penalty term, with the best particle's, which has it: a
-  // combination from the penalised cloud passes the guard a little more easily (the measured
-  // behaviour; params.hpp).
-  if (also_around && p.jump_penalty > 0.0) {
-    const double width = state_.scale * p.template_size;
-    for (size_t i = 0; i < particles.size(); ++i) {
-      if (origin[i] == 1) continue;
-      const double d = std::hypot(particles[i].cx - state_.cx, particles[i].cy - state_.cy) / width;
-      const double capped = p.jump_max_distance > 0.0 ? std::min(d, p.jump_max_distance) : d;
-      cost(static_cast<int>(i)) +=
-          static_cast<float>(p.jump_penalty * std::max(0.0, capped - p.jump_free_distance));
-    }
-  }
-  t0.addTo(result, "l2rls");
-
-  // Rank by L2-RLS; with superpixel matching, re-rank the Ns best by the joint likelihood.
-  std::vector<int> order;
-  Eigen::VectorXf likelihood;
-  if (p.use_superpixel_matching && matcher_.initialised()) {
-    t0.restart();
-    order = smallestIndices(cost, p.num_superpixel_candidates);
-    std::vector<AffineState> chosen;
-    Eigen::VectorXf e1(static_cast<int>(order.size()));
-    // The transition prior of the chosen, needed only when it multiplies the joint likelihood.
-    Eigen::VectorXf prior = Eigen::VectorXf::Zero(static_cast<int>(order.size()));
-    for (size_t i = 0; i < order.size(); ++i) {
-      const AffineState& s = particles[static_cast<size_t>(order[i])];
-      chosen.push_back(s);
-      if (p.joint_motion_prior) {
-        prior(static_cast<int>(i)) = static_cast<float>(
-            p.motion_prior_weight * transitionCost(s, *drawn_around[order[i]], p));
-      }
-      // e_v1: the L2-RLS error alone when the prior multiplies the joint likelihood below.
-      e1(static_cast<int>(i)) = cost(order[i]) - prior(static_cast<int>(i));
-    }
-    Eigen::MatrixXf histograms;
-    Eigen::VectorXf e2;
-    matcher_.score(frame_.bgr, chosen, p, &histograms, &e2);
-    Eigen::VectorXf joint = jointLikelihood(e1, e2, p.appearance_weight);
-    if (p.joint_motion_prior) {
-      // MAP of eq. (2) with the joint likelihood of eq. (condce): p(y|x)·p(x|x_{t−1}). Inside
-      // e_v1 the prior would be range-normalised with it and lose its scale; the colour cue,
-      // which ranks near-by candidates only weakly, then pulls the estimate away step by step.
-      joint = (joint.array() * (-prior.array()).exp()).matrix();
-    }
-    // Sort the chosen by decreasing joint likelihood.
-    const std::vector<int> by_joint = smallestIndices(-joint, static_cast<int>(order.size()));
-    std::vector<int> reordered;
-    likelihood.resize(static_cast<int>(order.size()));
-    for (size_t i = 0; i < by_joint.size(); ++i) {
-      reordered.push_back(order[static_cast<size_t>(by_joint[i])]);
-      likelihood(static_cast<int>(i)) = joint(by_joint[i]);
-    }
-    *best_histogram = histograms.col(by_joint[0]);
-    order = reordered;
-    t0.addTo(result, "superpixel");
-  } else {
-    const int keep = std::max(p.num_refine, 1);
-    order = smallestIndices(cost, keep);
-    likelihood.resize(static_cast<int>(order.size()));
-    for (size_t i = 0; i < order.size(); ++i) {
-      likelihood(static_cast<int>(i)) = std::exp(cost(order[0]) - cost(order[i]));
-    }
-  }
-
-  AffineState estimate = particles[static_cast<size_t>(order[0])];
-  // The refinement below combines particles of the best one's cloud only: one orientation.
-  *estimate_mirrored = origin[static_cast<size_t>(order[0])] == 0 ? centre_mirrored : mirrored_;
-  if (p.use_refinement && model_.basis().cols() > 0 && p.num_refine > 1 && order.size() > 1) {
-    t0.restart();
-    // The Nl best drawn around the same centre as the best: a combination of states from the
-    // two clouds of drawParticlesAround would land between them, on neither.
-    std::vector<int> pick;  // positions in `order`
-    for (size_t i = 0; i < order.size() && static_cast<int>(pick.size()) < p.num_refine; ++i) {
-      if (drawn_around[order[i]] == drawn_around[order[0]]) pick.push_back(static_cast<int>(i));
-    }
-    const int nl = static_cast<int>(pick.size());
-    Eigen::MatrixXf cand(patches.rows(), nl);
-    std::vector<AffineState> states;
-    Eigen::VectorXd alpha0(nl);
-    for (int i = 0; i < nl; ++i) {
-      const int o = order[static_cast<size_t>(pick[static_cast<size_t>(i)])];
-      cand.col(i) = patches.col(o);
-      states.push_back(particles[static_cast<size_t>(o)]);
-      alpha0(i) = std::max(1e-12, static_cast<double>(likelihood(pick[static_cast<size_t>(i)])));
-    }
-    // Rows (pixels) kept in eq. (refin): all (rows empty), or with refine_mask_occlusion those
-    // that no candidate's square templates mark occluded (|e| ≥ τ_occ); all again if fewer than
-    // a quarter would remain (the fit would rest on too few pixels).
-    std::vector<int> rows;
-    if (p.refine_mask_occlusion) {
-      L2RlsScores cs;
-      Eigen::MatrixXf occ;
-      model_.evaluate(cand, p, &cs, &occ);
-      rows = unoccludedRows(occ, p.occlusion_threshold, static_cast<int>(cand.rows()) / 4);
-    }
-    const int d = rows.empty() ? static_cast<int>(cand.rows()) : static_cast<int>(rows.size());
-    Eigen::MatrixXd m(d, nl);
-    Eigen::MatrixXd dict(d, model_.basis().cols());
-    for (int r = 0; r < d; ++r) {
-      const int src = rows.empty() ? r : rows[static_cast<size_t>(r)];
-      for (int i = 0; i < nl; ++i) m(r, i) = cand(src, i) - model_.mean()(src);
-      dict.row(r) = model_.basis().row(src).cast<double>();
-    }
-    const RefinementResult refined = refineCombination(m, dict, alpha0, p);
-    if (refined.alpha.allFinite() && refined.alpha.sum() > 0.5) {
-      const AffineState combined = clampToFrame(combineStates(states, refined.alpha));
-      bool accept = true;
-      if (p.refine_guard) {
-        // The combined state's own patch, scored by the same MAP cost as the particles.
-        Eigen::MatrixXf patch;
-        orientedPatches({combined}, *estimate_mirrored, &patch);
-        L2RlsScores s;
-        model_.evaluate(patch, p, &s);
-        double c = s.error(0) / p.likelihood_scale +
-                   p.motion_prior_weight * transitionCost(combined, *drawn_around[order[0]], p);
-        c += translationCost(combined);
-        accept = c <= cost(order[0]);
-      }
-      if (accept) estimate = combined;
-    }
-    t0.addTo(result, "refinement");
-  }
-  return estimate;
-}
-
-TrackResult Tracker::update(const cv::Mat& image) {
-  TrackResult result;
-  StageTimer t_start;
-  if (!initialised_) {
-    result.error = "not tracking: call init first";
-    result.status = TrackStatus::kNoTarget;
-    return result;
-  }
-  std::string error;
-  if (!prepareFrame(image, &error)) {
-    result.error = error;
-    result.status = reported_status_;
-    fillResult(state_, &result);
-    return result;
-  }
-  if (image.size() != frame_size_) {
-    std::ostringstream os;
-    os << "image size changed from " << frame_size_.width << "x" << frame_size_.height << " to "
-       << image.cols << "x" << image.rows << "; tracking stopped, re-initialise";
-    result.error = os.str();
-    stop();
-    result.status = TrackStatus::kNoTarget;
-    return result;
-  }
-  const Params& p = active_;
-  result.timings_ms["l2rls"] = 0.0;
-  result.cpu_timings_ms["l2rls"] = 0.0;
-
-  // ---- global search and integration mechanism (paper §III-IV), src/core/global_search.cpp ----
-  AffineState centre = state_;
-  bool skip_local = false;
-  double theta_star = 0.0;
-  AffineState best_candidate = state_;
-  bool candidate_mirrored = mirrored_;
-  if (p.use_global_search) {
-    globalSearch(&result, &centre, &best_candidate, &theta_star, &skip_local, &candidate_mirrored);
-  }
-
-  // ---- translation filter (not in the paper, params.hpp use_translation_filter) ----
-  // A saliency candidate that would move the search (cases (i) and (ii)) must also answer the
-  // filter better than the window around the last estimate does; otherwise case (iii).
   double candidate_peak = 0.0;
   candidate_response_ = TranslationResponse();
-  const bool moved = result.search_case == SearchCase::kAcceptCandidate ||
-                     result.search_case == SearchCase::kLocalAtCandidate;
-  if (moved && p.use_translation_filter && p.translation_filter_check_candidates &&
-      translation_filter_.initialised()) {
+  const bool moved = result->search_case == SearchCase::kAcceptCandidate ||
+                     result->search_case == SearchCase::kLocalAtCandidate;
+  const bool check_candidate = moved && p.use_translation_filter &&
+                               p.translation_filter_check_candidates;
+  if (check_candidate && translation_filter_.initialised()) {
     StageTimer tc;
-    const CentreSize c = centreSize(best_candidate, p.template_size);
+    const CentreSize c = centreSize(plan->best_candidate, p.template_size);
     if (translation_filter_.detect(frame_.bgr, c.centre, c.size, p)) {
       candidate_peak = translation_filter_.peakValue();
       candidate_response_ = translation_filter_.lastResponse();
     }
-    tc.addTo(&result, "translation");
+    tc.addTo(result, "translation");
   }
-  const bool have_translation = detectTranslation(&result);
+  detail::TranslationCheck check;
+  check.have_response = detectTranslation(result);
   // The filter steers the search only while its own peak stands out (translation_filter_min_psr):
   // after the target has left or changed, its peak is wherever the window resembles the model.
-  translation_sure_ = have_translation && translation_filter_.psr() >= p.translation_filter_min_psr;
-  if (moved && translation_sure_ && p.translation_filter_check_candidates &&
-      candidate_peak < translation_filter_.peakValue()) {
+  translation_sure_ =
+      check.have_response && translation_filter_.psr() >= p.translation_filter_min_psr;
+  if (check_candidate && translation_sure_ && candidate_peak < translation_filter_.peakValue()) {
     candidate_response_ = TranslationResponse();  // vetoed: its window is not searched
-    result.search_case = SearchCase::kLocalAtLast;
-    centre = state_;
-    skip_local = false;
-    candidate_mirrored = mirrored_;
+    result->search_case = SearchCase::kLocalAtLast;
+    plan->centre = state_;
+    plan->skip_local = false;
+    plan->candidate_mirrored = mirrored_;
   }
-  AffineState at_peak = state_;  // the last estimate moved to the filter's peak
+  check.at_peak = state_;
   if (translation_sure_ && p.translation_filter_centre) {
-    at_peak.cx = translation_filter_.peak().x;
-    at_peak.cy = translation_filter_.peak().y;
-    at_peak = clampToFrame(at_peak);
-    if (result.search_case != SearchCase::kLocalAtCandidate) centre = at_peak;
+    check.at_peak.cx = translation_filter_.peak().x;
+    check.at_peak.cy = translation_filter_.peak().y;
+    check.at_peak = clampToFrame(check.at_peak);
+    if (result->search_case != SearchCase::kLocalAtCandidate) plan->centre = check.at_peak;
   }
+  return check;
+}
 
-  // use_superpixel_matching is a live parameter: switched on after an init made without it, the
-  // HSV template H_t starts from the last estimate (as init starts it from the init box).
-  if (p.use_superpixel_matching && !matcher_.initialised()) matcher_.init(frame_.bgr, state_, p);
-
-  // ---- local search (paper §V) ----
-  // Particles stay around the last estimate (local_keep_last_share) only while that estimate was
-  // confident: after a low-confidence or lost frame it is most likely not on the target (it left
-  // the frame or was hidden), and holding particles there delays re-acquisition at the candidate
-  // (test_occlusion: target leaving a crop window, IoU after its return 0.27 without this gate).
-  const bool at_candidate = result.search_case == SearchCase::kLocalAtCandidate;
-  const AffineState* other = nullptr;
-  double share = 0.0;
-  if (at_candidate && last_status_ == TrackStatus::kTracking) {
-    other = &at_peak;
-    share = p.local_keep_last_share;
-  } else if (last_status_ != TrackStatus::kTracking && p.recovery_share > 0.0 &&
-             frames_since_confident_ <= p.recovery_frames) {
-    // After an unconfident frame, recovery_share of the particles goes back to the last
-    // confident estimate (params.hpp, recovery_share).
-    other = &last_confident_;
-    share = p.recovery_share;
-    result.recovery_search = !skip_local;
-  }
-  Eigen::VectorXf best_histogram;
-  // Case 1 (or a dual search) takes the candidate's orientation; a local search the one of
-  // the particle it ends on. Only case 2 centres a cloud on a (possibly mirrored) candidate.
-  bool estimate_mirrored = skip_local ? candidate_mirrored : mirrored_;
-  AffineState estimate =
-      skip_local ? best_candidate
-                 : localSearch(centre, at_candidate ? candidate_mirrored : mirrored_, &result,
-                               &best_histogram, &estimate_mirrored, other, share);
-  estimate = clampToFrame(estimate);
-
-  // ---- scale filter (not in the paper, params.hpp use_scale_filter): the scale of the estimate
-  // from a correlation filter over scales instead of the L2-RLS likelihood ----
+AffineState Tracker::Impl::fitShape(AffineState estimate, TrackResult* result) {
+  const Params& p = active_;
+  // The scale filter (params.hpp, use_scale_filter): the estimate's scale from a correlation
+  // filter over scales instead of the L2-RLS likelihood.
   if (p.use_scale_filter) {
     StageTimer ts;
     // Switched on after an init made without it: trained from the last estimate, as the HSV
-    // template above.
+    // template in update().
     if (!scale_filter_.initialised()) initShapeFilter(&scale_filter_, state_);
     const CentreSize b = centreSize(estimate, p.template_size);
-    const double factor = scale_filter_.detect(frame_.grey8, b.centre, b.size, p);
-    estimate.scale *= factor;
+    estimate.scale *= scale_filter_.detect(frame_.grey8, b.centre, b.size, p);
     estimate = clampToFrame(estimate);
-    ts.addTo(&result, "scale");
+    ts.addTo(result, "scale");
   } else {
     scale_filter_.reset();  // switched off: switched on again, it starts afresh
   }
-  // ---- aspect filter (not in the paper, params.hpp use_aspect_filter): the same filter over the
-  // height/width ratio at a constant area, after the scale ----
+  // The aspect filter (use_aspect_filter): the same filter over the height/width ratio at a
+  // constant area, after the scale.
   if (p.use_aspect_filter) {
     StageTimer ts;
     if (!aspect_filter_.initialised()) initShapeFilter(&aspect_filter_, state_);
     const CentreSize b = centreSize(estimate, p.template_size);
     const double factor = aspect_filter_.detect(frame_.grey8, b.centre, b.size, p);
-    estimate.aspect *= factor;         // height × √factor, width / √factor: the area is kept
+    estimate.aspect *= factor;  // height × √factor, width / √factor: the area is kept
     estimate.scale /= std::sqrt(factor);
     estimate = clampToFrame(estimate);
-    ts.addTo(&result, "scale");
+    ts.addTo(result, "scale");
   } else {
     aspect_filter_.reset();
   }
+  return estimate;
+}
 
-  // ---- confidence of the estimate and status ----
+// The model's status (the L2-RLS confidence alone) steers the next frame's search. With the
+// translation filter the reported one is the filter's peak-to-sidelobe ratio against
+// status_low_psr / status_lost_psr (calibrated on dev + val, docs/ACCURACY.md), lost below
+// lost_threshold as well; the status thresholds never change the boxes.
+detail::Assessment Tracker::Impl::assess(const AffineState& estimate, bool have_translation,
+                                         TrackResult* result) const {
+  const Params& p = active_;
   StageTimer t0;
-  mirrored_ = estimate_mirrored;  // reported by fillResult
-  Eigen::MatrixXf patch;
-  orientedPatches({estimate}, mirrored_, &patch);
+  detail::Assessment a;
+  orientedPatches({estimate}, mirrored_, &a.patch);
   L2RlsScores scores;
-  model_.evaluate(patch, p, &scores);
-  result.confidence = scores.confidence(0);
-  result.occlusion_ratio = scores.occlusion_ratio(0);
+  model_.evaluate(a.patch, p, &scores);
+  result->confidence = scores.confidence(0);
+  result->occlusion_ratio = scores.occlusion_ratio(0);
   if (have_translation) {
-    result.translation_psr = translation_filter_.psr();
-    result.translation_response =
+    result->translation_psr = translation_filter_.psr();
+    result->translation_response =
         translation_filter_.relativeResponseAt(cv::Point2d(estimate.cx, estimate.cy));
   }
-  // The model's status (the L2-RLS confidence alone) steers the next frame's search. With the
-  // translation filter the reported one is the filter's peak-to-sidelobe ratio against
-  // status_low_psr / status_lost_psr (calibrated on dev + val, docs/ACCURACY.md), lost below
-  // lost_threshold as well; the status thresholds never change the boxes.
-  TrackStatus model_status = TrackStatus::kTracking;
-  if (result.confidence < p.lost_threshold) {
-    model_status = TrackStatus::kLost;
-  } else if (result.confidence < p.low_confidence_threshold) {
-    model_status = TrackStatus::kLowConfidence;
+  a.model_status = TrackStatus::kTracking;
+  if (result->confidence < p.lost_threshold) {
+    a.model_status = TrackStatus::kLost;
+  } else if (result->confidence < p.low_confidence_threshold) {
+    a.model_status = TrackStatus::kLowConfidence;
   }
-  result.status = model_status;
+  result->status = a.model_status;
   if (have_translation) {
-    if (result.confidence < p.lost_threshold || result.translation_psr < p.status_lost_psr) {
-      result.status = TrackStatus::kLost;
-    } else if (result.translation_psr < p.status_low_psr) {
-      result.status = TrackStatus::kLowConfidence;
+    if (result->confidence < p.lost_threshold || result->translation_psr < p.status_lost_psr) {
+      result->status = TrackStatus::kLost;
+    } else if (result->translation_psr < p.status_low_psr) {
+      result->status = TrackStatus::kLowConfidence;
     } else {
-      result.status = TrackStatus::kTracking;
+      result->status = TrackStatus::kTracking;
     }
   }
+  // None of the models learns below update_min_confidence: not the background, not an occluder.
+  a.learn = result->confidence >= p.update_min_confidence;
+  t0.addTo(result, "l2rls");
+  return a;
+}
 
-  // ---- model updates (paper Algorithm 2, lines 22-25); none below update_min_confidence, so
-  // the models do not learn the background or an occluder ----
-  const bool learn = result.confidence >= p.update_min_confidence;
-  if (learn) {
-    model_.addTrackedPatch(patch.col(0), p);
-  }
-  t0.addTo(&result, "l2rls");
-  // Off, a filter was reset above and is not initialised.
+void Tracker::Impl::updateModels(const AffineState& estimate,
+                                 const detail::Assessment& assessment, Eigen::VectorXf histogram,
+                                 double theta_star, bool have_translation, TrackResult* result) {
+  const Params& p = active_;
+  const bool learn = assessment.learn;
+  StageTimer t0;
+  if (learn) model_.addTrackedPatch(assessment.patch.col(0), p);
+  t0.addTo(result, "l2rls");
+  const CentreSize b = centreSize(estimate, p.template_size);
+  // Off, a filter was reset by fitShape and is not initialised.
   if (learn && (scale_filter_.initialised() || aspect_filter_.initialised())) {
     t0.restart();
-    const CentreSize b = centreSize(estimate, p.template_size);
     if (scale_filter_.initialised()) scale_filter_.update(frame_.grey8, b.centre, b.size, p);
     if (aspect_filter_.initialised()) aspect_filter_.update(frame_.grey8, b.centre, b.size, p);
-    t0.addTo(&result, "scale");
+    t0.addTo(result, "scale");
   }
-  if (have_translation && learn && result.translation_psr >= p.translation_filter_update_psr) {
+  if (have_translation && learn && result->translation_psr >= p.translation_filter_update_psr) {
     t0.restart();
-    const CentreSize b = centreSize(estimate, p.template_size);
     translation_filter_.update(frame_.bgr, b.centre, b.size, p);
-    t0.addTo(&result, "translation");
+    t0.addTo(result, "translation");
   }
   if (p.use_superpixel_matching && matcher_.initialised() && learn) {
     t0.restart();
-    if (best_histogram.size() != kHistogramLength) {
+    if (histogram.size() != kHistogramLength) {  // the local search did not rank by colour
       Eigen::MatrixXf h;
       Eigen::VectorXf e;
       matcher_.score(frame_.bgr, {estimate}, p, &h, &e);
-      best_histogram = h.col(0);
+      histogram = h.col(0);
     }
-    matcher_.updateTemplate(best_histogram, p);
-    t0.addTo(&result, "superpixel");
+    matcher_.updateTemplate(histogram, p);
+    t0.addTo(result, "superpixel");
   }
   if (p.use_global_search && theta_star > p.tau_weight) {
     t0.restart();
     saliency_.learnWeights(estimate, p.template_size, frame_size_, p);
-    result.saliency_weights_updated = true;
-    t0.setIn(&result, "saliency_update");
+    result->saliency_weights_updated = true;
+    t0.setIn(result, "saliency_update");
   }
+}
 
+void Tracker::Impl::commit(const AffineState& estimate, TrackStatus model_status,
+                           TrackResult* result) {
   state_ = estimate;
   last_status_ = model_status;
-  reported_status_ = result.status;
+  reported_status_ = result->status;
   if (model_status == TrackStatus::kTracking) {
     last_confident_ = estimate;
     frames_since_confident_ = 0;
   } else if (frames_since_confident_ < std::numeric_limits<int>::max()) {
     ++frames_since_confident_;
   }
-  result.ok = true;
-  fillResult(state_, &result);
-  t_start.setIn(&result, "total");
-  return result;
+  result->ok = true;
+  fillResult(state_, result);
 }
 
 }  // namespace sht

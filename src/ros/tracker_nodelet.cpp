@@ -804,7 +804,9 @@ void TrackerNodelet::publish(const BufferedFrame& frame, const cv::Mat& image,
     }
   }
   if (updated && superpixel_pub_.getNumSubscribers() > 0) {
-    const cv::Mat s = drawSuperpixels(image, result, tracker_.superpixelMatcher().histogramTemplate(),
+    const std::vector<float> h = tracker_.histogramTemplate();
+    const cv::Mat s = drawSuperpixels(image, result,
+                                      Eigen::Map<const Eigen::VectorXf>(h.data(), Eigen::Index(h.size())),
                                       tracker_.params());
     if (!s.empty()) {
       superpixel_pub_.publish(cv_bridge::CvImage(frame.header, "bgr8", s).toImageMsg());

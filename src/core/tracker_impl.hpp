@@ -1,0 +1,215 @@
+// sht::Tracker's hidden implementation: the stages, their state, and the steps of one frame
+// (paper Fig. 1). tracker.cpp: frames, init, the update pipeline, the shape filters, the status
+// and the model updates; global_search.cpp: the global search and the integration mechanism;
+// local_search.cpp: the local search. Private to the core library.
+#pragma once
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "sht_tracker/l2rls.hpp"
+#include "sht_tracker/params.hpp"
+#include "sht_tracker/saliency.hpp"
+#include "sht_tracker/scale_filter.hpp"
+#include "sht_tracker/superpixel_matching.hpp"
+#include "sht_tracker/tracker.hpp"
+#include "sht_tracker/translation_filter.hpp"
+#include "sht_tracker/types.hpp"
+
+namespace sht {
+namespace detail {
+
+// An accepted frame as the stages use it (convertFrame). grey8 and bgr may be views of the
+// caller's image (no copy); the flags say so, so that the next frame's conversion does not
+// write into the caller's buffer.
+struct ConvertedFrame {
+  cv::Mat grey;   // CV_32FC1 in [0, 1]
+  cv::Mat grey8;  // CV_8UC1
+  cv::Mat bgr;    // CV_8UC3
+  bool colour = false;
+  bool grey8_is_view = false;
+  bool bgr_is_view = false;
+};
+
+// Checks an input frame and converts it into *out; false with *error naming the problem.
+bool convertFrame(const cv::Mat& image, ConvertedFrame* out, std::string* error);
+
+// What the global search and the integration mechanism decide (paper §III-IV).
+struct SearchPlan {
+  AffineState centre;               // where the local search is centred
+  AffineState best_candidate;       // the best candidate; after a dual search, its winner
+  bool candidate_mirrored = false;  // best_candidate's orientation
+  double theta_star = 0.0;          // θ*: the best candidate's L2-RLS confidence
+  bool skip_local = false;          // case (i), or a dual search that has decided
+};
+
+// The best of the saliency candidates (and the samples around them).
+struct CandidateScore {
+  AffineState state;
+  double theta_star = 0.0;
+  bool mirrored = false;
+};
+
+// The saliency candidates after the coarse pass: those to sample around, best first, and those
+// that keep their centroid's score.
+struct CoarseCandidates {
+  std::vector<AffineState> to_sample;
+  std::vector<CandidateScore> settled;
+};
+
+// The translation filter's part in a frame (use_translation_filter).
+struct TranslationCheck {
+  bool have_response = false;  // the filter answered around the last estimate
+  AffineState at_peak;         // the last estimate moved to the filter's peak (when sure)
+};
+
+// One local search's particles; each one's transition prior is taken from the centre it was
+// drawn around (origin 0: the search's centre, 1: the second cloud's).
+struct ParticleCloud {
+  std::vector<AffineState> particles;
+  std::vector<int> origin;
+  std::vector<const AffineState*> drawn_around;
+};
+
+// The particles the local search keeps, best first, with the likelihood of each and the HSV
+// histogram of the best (empty when the superpixels did not rank them).
+struct Ranking {
+  std::vector<int> order;
+  Eigen::VectorXf likelihood;
+  Eigen::VectorXf best_histogram;
+};
+
+// A local search's estimate, its orientation and its HSV histogram (may be empty).
+struct LocalEstimate {
+  AffineState state;
+  bool mirrored = false;
+  Eigen::VectorXf histogram;
+};
+
+// The dual local search's winner (integrate, dual_local_search).
+struct DualOutcome {
+  LocalEstimate winner;
+  bool candidate_won = false;
+};
+
+// The estimate as the appearance model sees it.
+struct Assessment {
+  Eigen::MatrixXf patch;                            // in the model's orientation
+  TrackStatus model_status = TrackStatus::kNoTarget;  // the L2-RLS confidence's alone
+  bool learn = false;                               // confidence ≥ update_min_confidence
+};
+
+}  // namespace detail
+
+class Tracker::Impl {
+ public:
+  explicit Impl(const Params& params);
+
+  bool setParams(const Params& params, std::string* error);
+  TrackResult init(const cv::Mat& image, const AffineState& state);
+  TrackResult update(const cv::Mat& image);
+  void stop();
+  double confidenceAt(const cv::Mat& image, const AffineState& state, std::string* error) const;
+
+  Params active_;
+  Params pending_;
+  bool initialised_ = false;
+  AffineState state_;
+  cv::Size frame_size_;
+  SaliencySearch saliency_;
+  SuperpixelMatcher matcher_;
+
+ private:
+  // ---- the steps of update(), in order ----
+  // Checks and converts the frame; false with result->error (and the state to report) set.
+  bool acceptFrame(const cv::Mat& image, TrackResult* result);
+  // Global search and integration (paper §III-IV, global_search.cpp).
+  detail::SearchPlan globalSearch(TrackResult* result);
+  // The translation filter around the last estimate, and its veto of a candidate that would
+  // move the search but answers it worse than the last estimate's window.
+  detail::TranslationCheck checkTranslation(detail::SearchPlan* plan, TrackResult* result);
+  // The local search the plan calls for, with its second cloud (local_search.cpp).
+  detail::LocalEstimate searchLocally(const detail::SearchPlan& plan,
+                                      const detail::TranslationCheck& check, TrackResult* result);
+  // The scale and aspect filters (not in the paper) on the estimate.
+  AffineState fitShape(AffineState estimate, TrackResult* result);
+  // The estimate's confidence and the reported status.
+  detail::Assessment assess(const AffineState& estimate, bool have_translation,
+                            TrackResult* result) const;
+  // Model updates (paper Algorithm 2, lines 22-25).
+  void updateModels(const AffineState& estimate, const detail::Assessment& assessment,
+                    Eigen::VectorXf histogram, double theta_star, bool have_translation,
+                    TrackResult* result);
+  // The estimate becomes the state; the status history for the next frame's search.
+  void commit(const AffineState& estimate, TrackStatus model_status, TrackResult* result);
+
+  // ---- global search (global_search.cpp) ----
+  std::vector<AffineState> findCandidates(TrackResult* result);
+  detail::CandidateScore scoreCandidates(const std::vector<AffineState>& candidates);
+  detail::CoarseCandidates rankCentroids(const std::vector<AffineState>& candidates);
+  void integrate(const detail::CandidateScore& best, detail::SearchPlan* plan,
+                 TrackResult* result);
+  detail::DualOutcome dualSearch(const detail::SearchPlan& plan, TrackResult* result);
+
+  // ---- local search (paper §V, local_search.cpp) ----
+  // Around `centre`, in orientation `centre_mirrored`; with `also_around`, the share `share` of
+  // the particles is drawn around that state instead, in the model's orientation.
+  detail::LocalEstimate localSearch(const AffineState& centre, bool centre_mirrored,
+                                    TrackResult* result, const AffineState* also_around = nullptr,
+                                    double share = 0.0);
+  detail::ParticleCloud drawCloud(const AffineState& centre, const AffineState* also_around,
+                                  double share);
+  // The particles' patches into patches_, each cloud in its orientation.
+  void sampleCloud(const detail::ParticleCloud& cloud, bool centre_mirrored);
+  // The MAP cost of each particle (paper eq. (2)) with this package's additional terms.
+  Eigen::VectorXf particleCosts(const detail::ParticleCloud& cloud, bool two_clouds) const;
+  // Best first: by the joint likelihood with the superpixels, or by the cost.
+  detail::Ranking rankParticles(const detail::ParticleCloud& cloud, const Eigen::VectorXf& cost,
+                                TrackResult* result);
+  // The linear combination of the best particles (paper §V-C), if its own cost is no worse.
+  AffineState refine(const detail::ParticleCloud& cloud, const Eigen::VectorXf& cost,
+                     const detail::Ranking& ranking, bool mirrored, AffineState estimate) const;
+
+  // ---- helpers ----
+  // Runs the translation filter around the last estimate (use_translation_filter); false when
+  // it gave no response.
+  bool detectTranslation(TrackResult* result);
+  // translation_filter_weight · (1 − r) for the filter's relative response r at the state's
+  // centre, clamped to [−1, 1]; 0 unless the filter is sure this frame.
+  double translationCost(const AffineState& s) const;
+  // Trains the scale or aspect filter from scratch at `at` on the current frame.
+  void initShapeFilter(ScaleFilter* filter, const AffineState& at);
+  // Clamps a state to the frame so that a drifting estimate stays a valid warp.
+  AffineState clampToFrame(const AffineState& s) const;
+  // samplePatches on the current frame, each patch flipped left-right when `mirrored`.
+  void orientedPatches(const std::vector<AffineState>& states, bool mirrored,
+                       Eigen::MatrixXf* patches, cv::Mat* map_buffer = nullptr) const;
+  // The L2-RLS scores of one state's patch in the given orientation.
+  L2RlsScores scoreState(const AffineState& s, bool mirrored) const;
+  void fillResult(const AffineState& estimate, TrackResult* result) const;
+
+  std::mt19937_64 rng_;
+  L2RlsModel model_;
+  ScaleFilter scale_filter_;                               // use_scale_filter
+  ScaleFilter aspect_filter_{ScaleFilter::Axis::kAspect};  // use_aspect_filter
+  TranslationFilter translation_filter_;                   // use_translation_filter
+  TranslationResponse candidate_response_;  // the filter at a candidate it preferred, this frame
+  bool translation_sure_ = false;  // this frame's filter peak steers the search (min_psr)
+  TrackStatus last_status_ = TrackStatus::kNoTarget;      // from the L2-RLS confidence alone
+  TrackStatus reported_status_ = TrackStatus::kNoTarget;  // with the filter's PSR as well
+  AffineState last_confident_;      // the last estimate with status tracking (recovery_share)
+  int frames_since_confident_ = 0;  // frames since last_confident_
+  // The current frame; its buffers are reused from frame to frame.
+  detail::ConvertedFrame frame_;
+  // The model's orientation: true once the target matched it flipped (use_mirror); every patch
+  // is then flipped before it is scored or learnt.
+  bool mirrored_ = false;
+  cv::Mat map_buffer_;       // sampling grid, reused every frame
+  Eigen::MatrixXf patches_;  // the particles' patches, reused every frame
+};
+
+}  // namespace sht
