@@ -1,15 +1,10 @@
-# Reliability targets (docs/RELIABILITY.md): the libFuzzer harness of the core (clang only), its
-# corpus replayed as an ordinary test by every compiler, and the soak tool.
+# The fuzzing targets (docs/RELIABILITY.md): the libFuzzer harness of the core (clang only), its
+# corpus replayed as an ordinary test by every compiler, and the rejection messages it checks.
 
 # ---- corpus regression: the harness without libFuzzer, one test case per corpus file ----------
 sht_core_test(test_fuzz_corpus test/fuzz/fuzz_tracker.cpp test/fuzz/test_fuzz_corpus.cpp)
 target_compile_definitions(test_fuzz_corpus PRIVATE
   SHT_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/corpus")
-
-# ---- soak tool: a real sequence looped for tens of thousands of frames, RSS sampled -------------
-add_executable(sht_soak src/tools/sht_soak.cpp)
-target_link_libraries(sht_soak sht_tools_common)
-set_target_properties(sht_soak PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
 
 # ---- libFuzzer harness ------------------------------------------------------------------------
 option(SHT_FUZZ "Build the libFuzzer harness fuzz_tracker (clang only; see scripts/fuzz.sh)" OFF)
@@ -39,5 +34,3 @@ endif()
 # ---- every rejection names the value and the limit ----------------------------------------------
 sht_core_test(test_rejections test/fuzz/test_rejections.cpp)
 
-# ---- fault behaviour on real frames: full occlusion and the target leaving the frame ----------
-sht_core_test(test_occlusion test/reliability/test_occlusion.cpp)

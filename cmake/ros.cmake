@@ -2,15 +2,29 @@
 
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
-# Message/config conversions, frame buffer and debug drawing: no node handles, so the ROS-layer
-# unit tests link them without a master.
+# The ROS layer is built on the exported (portable) core: the tool helpers and the debug drawings
+# built on it too serve the nodelet and its tests, and a sequence runner built on it lets the
+# nodelet-vs-runner checks (tracking.test, demo.sh) compare like with like (SHT_NATIVE changes
+# the boxes: README, "Install space").
+if(SHT_NATIVE)
+  sht_tools_library(_portable sht_tracker_core)
+else()
+  add_library(sht_tools_common_portable ALIAS sht_tools_common)
+  add_library(sht_overlay_portable ALIAS sht_overlay)
+endif()
+add_executable(sht_track_portable src/tools/sht_track.cpp)
+target_link_libraries(sht_track_portable sht_tools_common_portable)
+set_target_properties(sht_track_portable PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
+
+# Message/config conversions, diagnostics and the frame buffer (private headers beside them): no
+# node handles, so the ROS-layer unit tests link them without a master.
 add_library(sht_tracker_ros STATIC
   src/ros/config_conversion.cpp
   src/ros/conversions.cpp
   src/ros/diagnostics.cpp
-  src/ros/frame_buffer.cpp
-  src/ros/overlay.cpp)
-target_link_libraries(sht_tracker_ros PUBLIC sht_tracker_core ${catkin_LIBRARIES})
+  src/ros/frame_buffer.cpp)
+target_include_directories(sht_tracker_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/ros)
+target_link_libraries(sht_tracker_ros PUBLIC sht_tracker_core sht_overlay_portable ${catkin_LIBRARIES})
 set_target_properties(sht_tracker_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_dependencies(sht_tracker_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
@@ -26,33 +40,13 @@ target_link_libraries(sht_tracker_node ${catkin_LIBRARIES})
 set_target_properties(sht_tracker_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
 add_dependencies(sht_tracker_node sht_tracker_nodelet)
 
-# The ROS layer is built on the exported (portable) core: the tool helpers and a sequence runner
-# built on it too serve its tests, and the nodelet-vs-runner checks (tracking.test, demo.sh)
-# compare like with like (SHT_NATIVE changes the boxes: README, "Install space").
-if(SHT_NATIVE)
-  sht_tools_library(sht_tools_common_portable sht_tracker_core)
-else()
-  add_library(sht_tools_common_portable ALIAS sht_tools_common)
-endif()
-add_executable(sht_track_portable src/tools/sht_track.cpp)
-target_link_libraries(sht_track_portable sht_tools_common_portable)
-set_target_properties(sht_track_portable PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
-
-# Prints the parameter table for scripts/gen_tracker_cfg.py (cfg/Tracker.cfg, default.yaml).
-add_executable(sht_param_table src/ros/param_table_main.cpp)
-target_link_libraries(sht_param_table sht_tracker_core)
-set_target_properties(sht_param_table PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
-
-# Scores a recorded track like sht_track does (used by scripts/demo.sh).
-add_executable(sht_score src/ros/score_track_main.cpp)
-target_link_libraries(sht_score sht_tools_common)
-set_target_properties(sht_score PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
-
 # The core is a shared library the nodelet and the exported package need at run time.
 install(TARGETS sht_tracker_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# include/sht_tracker holds the exported core's headers only (the tools' and the ROS layer's
+# are private, beside their sources).
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(TARGETS sht_tracker_nodelet

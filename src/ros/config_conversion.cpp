@@ -1,4 +1,4 @@
-#include "sht_tracker/ros/config_conversion.hpp"
+#include "config_conversion.hpp"
 
 #include <boost/any.hpp>
 

@@ -1,4 +1,4 @@
-#include "sht_tracker/ros/conversions.hpp"
+#include "conversions.hpp"
 
 #include <algorithm>
 #include <cmath>

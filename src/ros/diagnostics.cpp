@@ -1,4 +1,4 @@
-#include "sht_tracker/ros/diagnostics.hpp"
+#include "diagnostics.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "sht_tracker/ros/frame_buffer.hpp"
+#include "frame_buffer.hpp"
 
 #include <cmath>
 

@@ -64,11 +64,11 @@
 
 #include "sht_tracker/TrackedObject.h"
 #include "sht_tracker/TrackerConfig.h"
-#include "sht_tracker/ros/config_conversion.hpp"
-#include "sht_tracker/ros/conversions.hpp"
-#include "sht_tracker/ros/diagnostics.hpp"
-#include "sht_tracker/ros/frame_buffer.hpp"
-#include "sht_tracker/ros/overlay.hpp"
+#include "config_conversion.hpp"
+#include "conversions.hpp"
+#include "diagnostics.hpp"
+#include "frame_buffer.hpp"
+#include "overlay.hpp"
 #include "sht_tracker/tracker.hpp"
 #include "sht_tracker/warp.hpp"
 

@@ -1,4 +1,4 @@
-#include "sht_tracker/bench_plot.hpp"
+#include "bench_plot.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "sht_tracker/bench_trackers.hpp"
+#include "bench_trackers.hpp"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "sht_tracker/metrics.hpp"
+#include "metrics.hpp"
 
 #include <algorithm>
 #include <cmath>

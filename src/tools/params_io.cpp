@@ -1,4 +1,4 @@
-#include "sht_tracker/params_io.hpp"
+#include "params_io.hpp"
 
 #include <yaml-cpp/yaml.h>
 

@@ -1,4 +1,4 @@
-#include "sht_tracker/sequence.hpp"
+#include "sequence.hpp"
 
 #include <algorithm>
 #include <cmath>

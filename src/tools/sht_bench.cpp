@@ -36,11 +36,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "sht_tracker/bench_plot.hpp"
-#include "sht_tracker/bench_trackers.hpp"
-#include "sht_tracker/metrics.hpp"
-#include "sht_tracker/params_io.hpp"
-#include "sht_tracker/sequence.hpp"
+#include "bench_plot.hpp"
+#include "bench_trackers.hpp"
+#include "metrics.hpp"
+#include "params_io.hpp"
+#include "sequence.hpp"
 #include "sht_tracker/types.hpp"
 
 #ifndef SHT_BUILD_TYPE

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "sht_tracker/params_io.hpp"
-#include "sht_tracker/sequence.hpp"
+#include "params_io.hpp"
+#include "sequence.hpp"
 #include "sht_tracker/tracker.hpp"
 
 namespace {

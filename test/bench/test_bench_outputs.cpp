@@ -18,10 +18,10 @@
 
 #include <gtest/gtest.h>
 
-#include "sht_tracker/metrics.hpp"
+#include "metrics.hpp"
 #include "sht_tracker/params.hpp"
-#include "sht_tracker/params_io.hpp"
-#include "sht_tracker/sequence.hpp"
+#include "params_io.hpp"
+#include "sequence.hpp"
 
 namespace fs = std::filesystem;
 

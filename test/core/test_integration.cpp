@@ -16,8 +16,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "sht_tracker/metrics.hpp"
-#include "sht_tracker/params_io.hpp"
+#include "metrics.hpp"
+#include "params_io.hpp"
 #include "sht_tracker/tracker.hpp"
 
 namespace {

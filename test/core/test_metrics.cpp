@@ -12,8 +12,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "sht_tracker/metrics.hpp"
-#include "sht_tracker/sequence.hpp"
+#include "metrics.hpp"
+#include "sequence.hpp"
 
 namespace fs = std::filesystem;
 

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "sht_tracker/params.hpp"
-#include "sht_tracker/params_io.hpp"
+#include "params_io.hpp"
 
 TEST(Params, DefaultsAreValid) {
   const sht::Params p;

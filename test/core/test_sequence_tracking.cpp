@@ -9,9 +9,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "sht_tracker/metrics.hpp"
-#include "sht_tracker/params_io.hpp"
-#include "sht_tracker/sequence.hpp"
+#include "metrics.hpp"
+#include "params_io.hpp"
+#include "sequence.hpp"
 #include "sht_tracker/tracker.hpp"
 
 namespace {

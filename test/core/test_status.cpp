@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "sht_tracker/sequence.hpp"
+#include "sequence.hpp"
 #include "sht_tracker/tracker.hpp"
 
 namespace {

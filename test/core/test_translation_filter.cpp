@@ -21,7 +21,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sht_tracker/params.hpp"
-#include "sht_tracker/sequence.hpp"
+#include "sequence.hpp"
 #include "sht_tracker/tracker.hpp"
 #include "sht_tracker/translation_filter.hpp"
 

@@ -10,8 +10,8 @@
 
 #include "sht_tracker/TrackerConfig.h"
 #include "sht_tracker/params.hpp"
-#include "sht_tracker/params_io.hpp"
-#include "sht_tracker/ros/config_conversion.hpp"
+#include "params_io.hpp"
+#include "config_conversion.hpp"
 
 namespace {
 

@@ -8,9 +8,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "sht_tracker/ros/conversions.hpp"
-#include "sht_tracker/ros/frame_buffer.hpp"
-#include "sht_tracker/ros/overlay.hpp"
+#include "conversions.hpp"
+#include "frame_buffer.hpp"
+#include "overlay.hpp"
 #include "sht_tracker/warp.hpp"
 
 namespace {

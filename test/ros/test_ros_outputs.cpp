@@ -9,10 +9,10 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "sht_tracker/ros/conversions.hpp"
-#include "sht_tracker/ros/diagnostics.hpp"
-#include "sht_tracker/ros/frame_buffer.hpp"
-#include "sht_tracker/ros/overlay.hpp"
+#include "conversions.hpp"
+#include "diagnostics.hpp"
+#include "frame_buffer.hpp"
+#include "overlay.hpp"
 #include "sht_tracker/superpixel_matching.hpp"
 #include "sht_tracker/warp.hpp"
 

@@ -1,4 +1,4 @@
-#include "sht_tracker/ros/overlay.hpp"
+#include "overlay.hpp"
 
 #include <algorithm>
 #include <array>

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "sht_tracker/metrics.hpp"
-#include "sht_tracker/sequence.hpp"
+#include "metrics.hpp"
+#include "sequence.hpp"
 
 int main(int argc, char** argv) {
   std::string track_path, truth_path;
