@@ -13,7 +13,7 @@ else()
   add_library(sht_overlay_portable ALIAS sht_overlay)
 endif()
 add_executable(sht_track_portable src/tools/sht_track.cpp)
-target_link_libraries(sht_track_portable sht_tools_common_portable)
+target_link_libraries(sht_track_portable sht_tools_common_portable sht_overlay_portable)
 set_target_properties(sht_track_portable PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
 
 # Message/config conversions, diagnostics and the frame buffer (private headers beside them): no

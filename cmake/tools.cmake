@@ -21,7 +21,7 @@ endfunction()
 sht_tools_library("" sht_tracker_core_native)
 
 add_executable(sht_track src/tools/sht_track.cpp)
-target_link_libraries(sht_track sht_tools_common)
+target_link_libraries(sht_track sht_tools_common sht_overlay)
 set_target_properties(sht_track PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
 
 # Scores a recorded track like sht_track does (scripts/demo.sh scores the nodelet's track).

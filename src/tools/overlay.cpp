@@ -14,42 +14,6 @@
 
 namespace sht_tracker {
 
-cv::Mat drawOverlay(const cv::Mat& frame, const sht::TrackResult& result, bool has_estimate) {
-  cv::Mat canvas;
-  if (frame.channels() == 1) {
-    cv::cvtColor(frame, canvas, cv::COLOR_GRAY2BGR);
-  } else {
-    canvas = frame.clone();
-  }
-  if (has_estimate) {
-    for (const sht::AffineState& c : result.candidates) {
-      cv::circle(canvas, cv::Point(int(std::lround(c.cx)), int(std::lround(c.cy))), 3,
-                 cv::Scalar(255, 0, 255), -1);
-    }
-    std::vector<cv::Point> quad;
-    for (const cv::Point2d& p : result.corners) {
-      quad.emplace_back(int(std::lround(p.x)), int(std::lround(p.y)));
-    }
-    const cv::Scalar colour = result.status == sht::TrackStatus::kTracking ? cv::Scalar(0, 0, 255)
-                              : result.status == sht::TrackStatus::kLowConfidence
-                                  ? cv::Scalar(0, 200, 255)
-                                  : cv::Scalar(128, 128, 128);
-    cv::polylines(canvas, quad, true, colour, 2);
-  }
-  char text[160];
-  if (has_estimate) {
-    std::snprintf(text, sizeof(text), "%s conf %.2f %s", sht::toString(result.status),
-                  result.confidence, sht::toString(result.search_case));
-  } else {
-    std::snprintf(text, sizeof(text), "%s", sht::toString(result.status));
-  }
-  cv::putText(canvas, text, cv::Point(5, 15), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0),
-              3);
-  cv::putText(canvas, text, cv::Point(5, 15), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-              cv::Scalar(255, 255, 255), 1);
-  return canvas;
-}
-
 namespace {
 
 std::vector<cv::Point> quadPoints(const std::array<cv::Point2d, 4>& corners) {
@@ -70,6 +34,41 @@ bool finiteState(const sht::AffineState& s) {
 }
 
 }  // namespace
+
+cv::Mat drawOverlay(const cv::Mat& frame, const sht::TrackResult& result, bool has_estimate,
+                    const cv::Rect2d* truth) {
+  cv::Mat canvas;
+  if (frame.channels() == 1) {
+    cv::cvtColor(frame, canvas, cv::COLOR_GRAY2BGR);
+  } else {
+    canvas = frame.clone();
+  }
+  if (truth && std::isfinite(truth->x)) {
+    cv::rectangle(canvas, cv::Rect(cv::Point(int(truth->x), int(truth->y)),
+                                   cv::Size(int(truth->width), int(truth->height))),
+                  cv::Scalar(0, 255, 0), 1);
+  }
+  if (has_estimate) {
+    for (const sht::AffineState& c : result.candidates) {
+      cv::circle(canvas, cv::Point(int(std::lround(c.cx)), int(std::lround(c.cy))), 3,
+                 cv::Scalar(255, 0, 255), -1);
+    }
+    const cv::Scalar colour = result.status == sht::TrackStatus::kTracking ? cv::Scalar(0, 0, 255)
+                              : result.status == sht::TrackStatus::kLowConfidence
+                                  ? cv::Scalar(0, 200, 255)
+                                  : cv::Scalar(128, 128, 128);
+    cv::polylines(canvas, quadPoints(result.corners), true, colour, 2);
+  }
+  char text[160];
+  if (has_estimate) {
+    std::snprintf(text, sizeof(text), "%s conf %.2f %s", sht::toString(result.status),
+                  result.confidence, sht::toString(result.search_case));
+  } else {
+    std::snprintf(text, sizeof(text), "%s", sht::toString(result.status));
+  }
+  label(&canvas, text, cv::Point(5, 15));
+  return canvas;
+}
 
 cv::Mat drawSaliency(const cv::Mat& saliency, const cv::Mat& binary, cv::Size frame_size,
                      const sht::TrackResult& result, int template_size, double tau_low,

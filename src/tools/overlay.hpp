@@ -1,4 +1,6 @@
-// Debug images of the tracker nodelet (~debug/overlay, ~debug/saliency, ~debug/superpixels).
+// Debug images of a track, without ROS: the overlay sht_track writes to its video and the
+// nodelet publishes on ~debug/overlay, and the nodelet's ~debug/saliency and ~debug/superpixels.
+// (Namespace sht_tracker, the package's, as the nodelet that publishes them.)
 #pragma once
 
 #include <Eigen/Core>
@@ -11,8 +13,10 @@ namespace sht_tracker {
 
 /// BGR copy of `frame` (CV_8UC3 or CV_8UC1) with the saliency candidates (magenta dots), the
 /// tracked quadrilateral (red: tracking, orange: low confidence, grey: lost) and a status line.
-/// Without an estimate only the status line is drawn.
-cv::Mat drawOverlay(const cv::Mat& frame, const sht::TrackResult& result, bool has_estimate);
+/// Without an estimate only the status line is drawn. `truth` (0-based; none if null or NaN)
+/// is drawn first as a green rectangle.
+cv::Mat drawOverlay(const cv::Mat& frame, const sht::TrackResult& result, bool has_estimate,
+                    const cv::Rect2d* truth = nullptr);
 
 /// The core's saliency map (CV_32F, any range) as mono8 scaled by its maximum and resized to
 /// `frame_size` so that it lies over the image; empty if the map is empty.
