@@ -1,10 +1,14 @@
-# The benchmark tool sht_bench (issue 6): SHT beside OpenCV's trackers on OTB sequences.
+# The benchmark tool sht_bench (issue 6): SHT beside OpenCV's trackers on OTB sequences. Its
+# trackers, results and plots in sht_bench_common; running, the CSV and the Markdown writers in
+# the program.
 add_library(sht_bench_common STATIC
   src/tools/bench_trackers.cpp
-  src/tools/bench_plot.cpp)
+  src/tools/bench_plot.cpp
+  src/tools/bench_results.cpp)
 target_link_libraries(sht_bench_common PUBLIC sht_tools_common ${OpenCV_LIBS})
 
-add_executable(sht_bench src/tools/sht_bench.cpp)
+add_executable(sht_bench src/tools/sht_bench.cpp src/tools/bench_run.cpp src/tools/bench_csv.cpp
+  src/tools/bench_report.cpp)
 target_link_libraries(sht_bench sht_bench_common)
 if(SHT_NATIVE)
   set(SHT_BENCH_NATIVE 1)

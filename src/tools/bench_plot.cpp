@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace sht {
@@ -141,6 +142,62 @@ cv::Mat drawPlot(const PlotSpec& spec, const std::vector<Curve>& curves) {
     ly += 26;
   }
   return img;
+}
+
+namespace {
+
+// The curves of one group's success (or precision) plot, the best entry first.
+std::vector<Curve> groupCurves(const BenchResults& r, const Summary& s, size_t gi, bool success) {
+  const std::vector<Aggregate>& a = s.agg[gi];
+  const size_t nt = r.specs.size();
+  std::vector<size_t> order(nt);
+  for (size_t i = 0; i < nt; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) {
+    return success ? a[x].scores.auc > a[y].scores.auc
+                   : a[x].scores.precision20 > a[y].scores.precision20;
+  });
+  std::vector<Curve> curves;
+  for (size_t ti : order) {
+    Curve c;
+    const sht::Scores& sc = a[ti].scores;
+    c.label = r.specs[ti].name + " [" + fixed(success ? sc.auc : sc.precision20, 3) + "]";
+    c.y = success ? sc.success : sc.precision;
+    for (size_t k = 0; k < c.y.size(); ++k) c.x.push_back(success ? 0.05 * double(k) : double(k));
+    c.colour_index = int(ti);
+    c.dashed = r.specs[ti].kind != TrackerKind::kSht;
+    c.thickness = r.specs[ti].name == "SHT" ? 3 : 2;
+    curves.push_back(c);
+  }
+  return curves;
+}
+
+}  // namespace
+
+bool writeGroupPlots(const std::string& dir, const BenchResults& r, const Summary& s,
+                     std::string* failed) {
+  for (size_t gi = 0; gi < r.groups.size(); ++gi) {
+    PlotSpec success;
+    success.title = "Success plots of OPE (" + groupLabel(r, r.groups[gi]) + ")";
+    success.x_label = "Overlap threshold";
+    success.y_label = "Success rate";
+    PlotSpec precision;
+    precision.title = "Precision plots of OPE (" + groupLabel(r, r.groups[gi]) + ")";
+    precision.x_label = "Location error threshold (px)";
+    precision.y_label = "Precision";
+    precision.x_max = 50;
+    precision.x_step = 5;
+    precision.x_decimals = 0;
+    for (const bool is_success : {true, false}) {
+      const cv::Mat img = drawPlot(is_success ? success : precision,
+                                   groupCurves(r, s, gi, is_success));
+      const std::string name = plotName(r.groups[gi], is_success ? "success" : "precision");
+      if (!cv::imwrite(dir + "/" + name, img)) {
+        *failed = name;
+        return false;
+      }
+    }
+  }
+  return true;
 }
 
 }  // namespace bench

@@ -10,6 +10,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "bench_results.hpp"
+
 namespace sht {
 namespace bench {
 
@@ -42,6 +44,13 @@ cv::Mat drawPlot(const PlotSpec& spec, const std::vector<Curve>& curves);
 
 /// BGR colour `index` of the palette (cycled).
 cv::Scalar paletteColour(int index);
+
+/// sht_bench's success and precision plots of every group (success.png, precision.png for all
+/// sequences, success_NAME.png ... for group NAME) into `dir`: the per-sequence curves averaged,
+/// as the OTB toolkit does, best entry first. False with *failed (the file name) when one
+/// cannot be written.
+bool writeGroupPlots(const std::string& dir, const BenchResults& r, const Summary& s,
+                     std::string* failed);
 
 }  // namespace bench
 }  // namespace sht
