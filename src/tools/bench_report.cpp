@@ -408,28 +408,17 @@ void Report::perSequence() {
     auto value = [&](size_t row, size_t ti) {
       const Aggregate& a = row < ns ? per_run[row][ti] : agg[row - ns][ti];
       const sht::Scores& s = a.scores;
-      switch (m) {
-        case 0:
-          return s.auc;
-        case 1:
-          return s.mean_iou;
-        case 2:
-          return s.precision20;
-        case 3:
-          return s.mean_centre_error;
-        case 4:
-          return s.iou_true_size;
-        case 5:
-          return s.size_ratio;
-        case 6:
-          return a.status.falseTrackingShare();
-        case 7:
-          return a.status.missedShare();
-        case 8:
-          return a.fps();
-        default:
-          return a.frames > 0 ? a.cpuMsPerFrame() : NAN;
-      }
+      const double values[] = {s.auc,
+                               s.mean_iou,
+                               s.precision20,
+                               s.mean_centre_error,
+                               s.iou_true_size,
+                               s.size_ratio,
+                               a.status.falseTrackingShare(),
+                               a.status.missedShare(),
+                               a.fps(),
+                               a.frames > 0 ? a.cpuMsPerFrame() : NAN};  // in `metrics` order
+      return values[m];
     };
     for (size_t row : table_rows) {
       double best = metrics[m].higher_is_better ? -1e300 : 1e300;

@@ -12,6 +12,7 @@
 #include <memory>
 #include <sstream>
 #include <thread>
+#include <tuple>
 #include <utility>
 
 #include <opencv2/core/utility.hpp>
@@ -219,12 +220,9 @@ RunResult mergeRepeats(std::vector<RunResult>& repeats, size_t ti, size_t tracke
   }
   RunResult merged = first;
   const RunResult& timed = repeats[fastest];
-  merged.ms = timed.ms;
-  merged.cpu_ms = timed.cpu_ms;
-  merged.total_ms = timed.total_ms;
-  merged.total_cpu_ms = timed.total_cpu_ms;
-  merged.stage_sum = timed.stage_sum;
-  merged.stage_frames = timed.stage_frames;
+  std::tie(merged.ms, merged.cpu_ms, merged.total_ms, merged.total_cpu_ms, merged.stage_sum,
+           merged.stage_frames) = std::tie(timed.ms, timed.cpu_ms, timed.total_ms,
+                                           timed.total_cpu_ms, timed.stage_sum, timed.stage_frames);
   merged.repeats = count;
   merged.differing_repeats = differing;
   return merged;
