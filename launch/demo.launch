@@ -1,11 +1,11 @@
 <launch>
-  <!-- Plays the bundled bag (OTB Bird2, CompressedImage) frame by frame through the tracker,
-       initialised from the bag's first ground-truth box, and records the output:
-         OUT_DIR/track.txt   one x,y,w,h line a frame (1-based, like the ground truth)
-         OUT_DIR/track.avi   annotated video (ground truth green, track red)
-         OUT_DIR/timing.txt  timing and counter line
-         OUT_DIR/tracks.bag  the ~track and ~polygon topics
-       Ends when the bag is done. scripts/demo.sh runs it and scores the track. -->
+  <!-- Plays the bundled bag (OTB Bird2, CompressedImage) frame by frame through the tracker
+       (bag_player.py), initialised from the bag's first ground-truth box, and records the output:
+         OUT_DIR/tracks.bag  the ~track and ~polygon topics (rosbag record)
+         OUT_DIR/track.avi   the nodelet's ~debug/overlay (image_view's video_recorder)
+         OUT_DIR/timing.txt  the player's timing and counter line
+       Ends when the bag is done. scripts/demo.sh runs it and scores the recorded track with
+       sht_score. -->
   <arg name="bag" default="$(find sht_tracker)/test/data/bags/bird2.bag"/>
   <arg name="out_dir" default="/tmp" doc="existing folder for the outputs"/>
   <arg name="mode" default="compressed" doc="compressed or raw (the player decodes the JPEGs)"/>
@@ -22,15 +22,19 @@
 
   <node pkg="rosbag" type="record" name="recorder" output="log"
         args="-O $(arg out_dir)/tracks.bag /sht_tracker/track /sht_tracker/polygon"/>
+  <node pkg="image_view" type="video_recorder" name="video_recorder" output="log">
+    <remap from="image" to="/sht_tracker/debug/overlay"/>
+    <param name="filename" value="$(arg out_dir)/track.avi"/>
+    <param name="fps" value="$(arg rate)"/>
+    <param name="codec" value="MJPG"/>
+  </node>
 
   <node pkg="sht_tracker" type="bag_player.py" name="player" output="screen" required="true">
     <param name="bag" value="$(arg bag)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="wait" value="$(arg wait)"/>
     <param name="rate" value="$(arg rate)"/>
-    <param name="output_track" value="$(arg out_dir)/track.txt"/>
-    <param name="output_video" value="$(arg out_dir)/track.avi"/>
     <param name="output_summary" value="$(arg out_dir)/timing.txt"/>
-    <rosparam param="wait_for_subscribers">["/recorder"]</rosparam>
+    <rosparam param="wait_for_subscribers">["/recorder", "/video_recorder"]</rosparam>
   </node>
 </launch>

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Plays a bag made by make_bag.py through the tracker nodelet and records its answers.
+"""Plays a bag made by make_bag.py through the tracker nodelet, frame by frame (lock-step).
 
 Unlike `rosbag play`, it waits for the tracker's answer to each frame before sending the next
 (~wait, default true), so every frame is tracked whatever the machine's load; with
@@ -19,21 +19,20 @@ Private parameters:
   ~wait, ~rate      see above (rate default 10)
   ~timeout          seconds to wait for one frame's answer (default 60)
   ~max_frames       0 = all
-  ~output_track     file for one x,y,w,h line per frame ('' = none); 0,0,0,0 when no target
-  ~one_based        write the track 1-based like OTB ground truth (default true)
-  ~output_video     annotated MJPG .avi ('' = none): ground truth green, track red
   ~output_summary   file for the timing line ('' = none)
-  ~wait_for_subscribers  node names (list) that must subscribe to the track topic before the
-                    first frame, e.g. a rosbag recorder, so that they miss nothing
+  ~wait_for_subscribers  node names (list) that must subscribe to a topic before the first
+                    frame, e.g. a rosbag recorder of the track, so that they miss nothing
+
+It records nothing itself: launch/demo.launch records ~track with rosbag record and the overlay
+with image_view's video_recorder, and sht_score scores the recorded track.
 
 The last line printed is key=value pairs: frames, ms_per_frame and ms_<stage> (core time per
-tracked frame, as sht_track prints it), node_ms (decode + track + publish in the nodelet),
-latency_ms and latency_p95_ms (from publishing a frame to receiving its track: the end-to-end
-latency, mean and 95th percentile), tracked (frames with a target), dropped and rejected (the
-nodelet's counters).
+tracked frame, each stage the messages name), node_ms (decode + track + publish in the
+nodelet), latency_ms and latency_p95_ms (from publishing a frame to receiving its track: the
+end-to-end latency, mean and 95th percentile), tracked (frames with a target), dropped and
+rejected (the nodelet's counters).
 """
 import math
-import os
 import sys
 import threading
 import time
@@ -47,10 +46,6 @@ from geometry_msgs.msg import Point32, PolygonStamped
 from sensor_msgs.msg import CompressedImage, Image
 
 from sht_tracker.msg import TrackedObject
-
-STAGES = ["l2rls", "saliency", "saliency_update", "superpixel", "refinement", "scale",
-          "translation"]
-
 
 def load_bag(path, bag_topic, max_frames=0):
     """Frames (CompressedImage, in bag order) and ground truth {stamp: (x, y, w, h) 0-based}."""
@@ -116,24 +111,6 @@ def box_polygon(box, stamp, frame_id=""):
     msg.header.frame_id = frame_id
     msg.polygon.points = [Point32(x, y, 0.0), Point32(x + w, y + h, 0.0)]
     return msg
-
-
-def iou(a, b):
-    """Intersection over union of x, y, w, h boxes; 0 when either has no area (metrics.cpp)."""
-    if a is None or b is None or not (a[2] > 0 and a[3] > 0 and b[2] > 0 and b[3] > 0):
-        return 0.0
-    x0, y0 = max(a[0], b[0]), max(a[1], b[1])
-    x1, y1 = min(a[0] + a[2], b[0] + b[2]), min(a[1] + a[3], b[1] + b[3])
-    inter = max(0.0, x1 - x0) * max(0.0, y1 - y0)
-    union = a[2] * a[3] + b[2] * b[3] - inter
-    return inter / union if union > 0 else 0.0
-
-
-def track_box(msg):
-    """The box a TrackedObject reports (None without a target)."""
-    if msg is None or msg.status == TrackedObject.STATUS_NO_TARGET:
-        return None
-    return (msg.box.x, msg.box.y, msg.box.width, msg.box.height)
 
 
 class FramePlayer(object):
@@ -275,7 +252,7 @@ def play_sequence(player, frames, truth, init_frame=0, wait=True, rate=10.0, tim
 
 def summary_line(results, player):
     """key=value timing and counter line (see the module doc)."""
-    stage_sum = dict((s, 0.0) for s in STAGES)
+    stage_sum = {}  # stage -> ms over the timed frames, in the order the messages name them
     total, node, timed = 0.0, 0.0, 0
     tracked = 0
     last = None
@@ -287,17 +264,18 @@ def summary_line(results, player):
             tracked += 1
         if msg.init_frame or msg.error or msg.status == TrackedObject.STATUS_NO_TARGET:
             continue
-        stages = dict(zip(msg.stage_names, msg.stage_ms))
-        for s in STAGES:
-            stage_sum[s] += stages.get(s, 0.0)
-        total += stages.get("total", 0.0)
+        for name, ms in zip(msg.stage_names, msg.stage_ms):
+            if name == "total":
+                total += ms
+            else:
+                stage_sum[name] = stage_sum.get(name, 0.0) + ms
         node += msg.processing_ms
         timed += 1
     n = max(timed, 1)
     lat = sorted(player.latencies)
     p95 = lat[min(len(lat) - 1, int(math.ceil(0.95 * len(lat))) - 1)] if lat else float("nan")
     parts = ["frames=%d" % len(results), "ms_per_frame=%.4f" % (total / n)]
-    parts += ["ms_%s=%.4f" % (s, stage_sum[s] / n) for s in STAGES]
+    parts += ["ms_%s=%.4f" % (s, ms / n) for s, ms in stage_sum.items()]
     parts += ["node_ms=%.4f" % (node / n),
               "latency_ms=%.4f" % (1e3 * sum(lat) / len(lat) if lat else float("nan")),
               "latency_p95_ms=%.4f" % (1e3 * p95),
@@ -307,63 +285,15 @@ def summary_line(results, player):
     return " ".join(parts)
 
 
-def write_track(path, results, one_based=True):
-    offset = 1.0 if one_based else 0.0
-    with open(path, "w") as f:
-        for msg in results:
-            box = track_box(msg)
-            if box is None:
-                f.write("0,0,0,0\n")
-            else:
-                f.write("%.4f,%.4f,%.4f,%.4f\n" % (box[0] + offset, box[1] + offset, box[2],
-                                                   box[3]))
-
-
-def write_video(path, frames, truth, results, fps=10.0):
-    writer = None
-    for index, (frame, msg) in enumerate(zip(frames, results)):
-        canvas = decode(frame)
-        if canvas.ndim == 2:
-            canvas = cv2.cvtColor(canvas, cv2.COLOR_GRAY2BGR)
-        gt = truth.get(frame.header.stamp)
-        if gt is not None:
-            cv2.rectangle(canvas, (int(gt[0]), int(gt[1])),
-                          (int(gt[0] + gt[2]), int(gt[1] + gt[3])), (0, 255, 0), 1)
-        text = "#%d no answer" % (index + 1)
-        if msg is not None:
-            text = "#%d %s" % (index + 1,
-                               ["no target", "tracking", "low confidence", "lost"][msg.status])
-            if msg.status != TrackedObject.STATUS_NO_TARGET:
-                quad = np.array([[int(round(c.x)), int(round(c.y))] for c in msg.corners],
-                                np.int32)
-                colour = (0, 0, 255) if msg.status == TrackedObject.STATUS_TRACKING else \
-                    (0, 200, 255) if msg.status == TrackedObject.STATUS_LOW_CONFIDENCE else \
-                    (128, 128, 128)
-                cv2.polylines(canvas, [quad], True, colour, 2)
-                text += " conf %.2f" % msg.confidence
-        cv2.putText(canvas, text, (5, 15), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 3)
-        cv2.putText(canvas, text, (5, 15), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (255, 255, 255), 1)
-        if writer is None:
-            writer = cv2.VideoWriter(path, cv2.VideoWriter_fourcc(*"MJPG"), fps,
-                                     (canvas.shape[1], canvas.shape[0]))
-            if not writer.isOpened():
-                rospy.logerr("cannot write video %s", path)
-                return
-        writer.write(canvas)
-    if writer is not None:
-        writer.release()
-
-
-def wait_for_subscribers(topic, nodes, timeout):
-    """Waits until every node in `nodes` subscribes to `topic` (resolved name)."""
+def wait_for_subscribers(nodes, timeout):
+    """Waits until every node in `nodes` subscribes to a topic."""
     master = rosgraph.Master(rospy.get_name())
     deadline = time.time() + timeout
     while time.time() < deadline and not rospy.is_shutdown():
         _, subscriptions, _ = master.getSystemState()
         have = set()
-        for name, subscribers in subscriptions:
-            if name == topic:
-                have.update(subscribers)
+        for _, subscribers in subscriptions:
+            have.update(subscribers)
         if all(n in have for n in nodes):
             return True
         time.sleep(0.1)
@@ -388,9 +318,8 @@ def main():
         rospy.logfatal("the tracker did not connect within %g s", timeout)
         sys.exit(1)
     others = list(rospy.get_param("~wait_for_subscribers", []))
-    track_topic = rospy.resolve_name(rospy.get_param("~track_topic", "/sht_tracker/track"))
-    if others and not wait_for_subscribers(track_topic, others, timeout):
-        rospy.logfatal("%s did not subscribe to %s within %g s", others, track_topic, timeout)
+    if others and not wait_for_subscribers(others, timeout):
+        rospy.logfatal("%s did not subscribe within %g s", others, timeout)
         sys.exit(1)
     rospy.loginfo("playing %d frames of %s (%s, %s)", len(frames), bag, mode,
                   "frame by frame" if wait else "%g Hz" % rate)
@@ -400,12 +329,6 @@ def main():
         rospy.logfatal(str(e))
         sys.exit(1)
     line = summary_line(results, player)
-    track_path = rospy.get_param("~output_track", "")
-    if track_path:
-        write_track(track_path, results, bool(rospy.get_param("~one_based", True)))
-    video_path = rospy.get_param("~output_video", "")
-    if video_path:
-        write_video(video_path, frames, truth, results, rate if rate > 0 else 10.0)
     summary_path = rospy.get_param("~output_summary", "")
     if summary_path:
         with open(summary_path, "w") as f:

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, starts a ROS master on a free port (stopped
 # at exit), plays the bundled bag test/data/bags/bird2.bag (OTB Bird2 as CompressedImage) frame
-# by frame through the tracker nodelet (launch/demo.launch), scores the published track against
-# the ground truth and prints one key=value line, then writes into ${OUT_DIR:-out/demo}:
-#   track.txt   one x,y,w,h line a frame (1-based, like the ground truth)
-#   track.avi   annotated video (ground truth green, track red)
-#   tracks.bag  the nodelet's ~track and ~polygon topics
+# by frame through the tracker nodelet (launch/demo.launch), scores the recorded track against
+# the ground truth with sht_score and prints one key=value line, then writes into
+# ${OUT_DIR:-out/demo}:
+#   tracks.bag  the nodelet's ~track and ~polygon topics (rosbag record)
+#   track.txt   one x,y,w,h line a frame (1-based, like the ground truth), from tracks.bag
+#   track.avi   the nodelet's ~debug/overlay (image_view's video_recorder)
 #   scores.txt  the printed line; runner.txt the sequence runner's line on the same frames
 # SKIP_SETUP=1 skips the install and build step (for a test run inside a built tree).
 set -euo pipefail
@@ -15,7 +16,7 @@ out_dir="${OUT_DIR:-$here/out/demo}"
 [ "${SKIP_SETUP:-0}" = 1 ] || "$here/scripts/setup.sh"
 mkdir -p "$out_dir"
 out_dir="$(cd "$out_dir" && pwd)"
-rm -f "$out_dir/track.txt" "$out_dir/timing.txt" "$out_dir/tracks.bag"
+rm -f "$out_dir/track.txt" "$out_dir/track.csv" "$out_dir/timing.txt" "$out_dir/tracks.bag"
 
 set +u
 # shellcheck disable=SC1091
@@ -51,8 +52,11 @@ if ! roslaunch sht_tracker demo.launch bag:="$bag" out_dir:="$out_dir" >"$out_di
   exit 1
 fi
 
-# Scores by the same code as sht_track, then the nodelet's timing and counters.
-scores="$("$build_dir/devel/lib/sht_tracker/sht_score" --track "$out_dir/track.txt" --groundtruth "$truth")"
+# The recorded ~track as CSV, scored by the same code as sht_track (which also writes it as
+# track.txt), then the player's timing and the nodelet's counters.
+rostopic echo -b "$out_dir/tracks.bag" -p --nostr --noarr /sht_tracker/track >"$out_dir/track.csv"
+scores="$("$build_dir/devel/lib/sht_tracker/sht_score" --track-csv "$out_dir/track.csv" \
+  --groundtruth "$truth" --write-track "$out_dir/track.txt")"
 timing="$(sed 's/^frames=[0-9]* //' "$out_dir/timing.txt")"
 # The runner built on the core the nodelet links (SHT_NATIVE's native tools give other boxes).
 "$build_dir/devel/lib/sht_tracker/sht_track_portable" --sequence "$here/test/data/sequences/Bird2" \

@@ -104,14 +104,14 @@ class FastPlaybackTest(unittest.TestCase):
         player.publish_image(frames[-1])
         end = player.wait_answer(frames[-1].header.stamp, tid, 60.0)
         self.assertIsNotNone(end, "no answer after the fast run: the node is down or stuck")
-        end_iou = bag_player.iou(bag_player.track_box(end), truth.get(frames[-1].header.stamp))
+        end_iou = util.iou(util.track_box(end), truth.get(frames[-1].header.stamp))
         # ... and tracking: a re-init on the bag's first frames, played frame by frame.
         FastPlaybackTest.clock += 1000.0
         again, again_truth = bag_player.shifted(
             self.frames[:8], self.truth, FastPlaybackTest.clock - self.frames[0].header.stamp.to_sec())
         after = bag_player.play_sequence(player, again, again_truth, 0)
         after_iou = util.mean_iou(after[1:], again[1:], again_truth)
-        ious = [bag_player.iou(bag_player.track_box(m), truth[m.header.stamp])
+        ious = [util.iou(util.track_box(m), truth[m.header.stamp])
                 for m, _ in answered if m.header.stamp in truth]
         print("speed %gx: sent %d frames in %.2f s (%.0f Hz); received %d, tracked %d, "
               "dropped %d (%.0f %%); latency mean %.1f ms, max %.1f ms (bound %.1f = 2 x max "

@@ -108,7 +108,8 @@ echo "player=$(catkin_find --first-only sht_tracker bag_player.py)"
 echo "plugin=$(rospack plugins --attrib=plugin nodelet | grep '^sht_tracker ')"
 roslaunch -p {port} sht_tracker demo.launch bag:={share}/test/data/bags/bird2.bag out_dir:={out} \
     > {out}/roslaunch.log 2>&1
-"{prefix}/lib/sht_tracker/sht_score" --track {out}/track.txt \
+rostopic echo -b {out}/tracks.bag -p --nostr --noarr /sht_tracker/track > {out}/track.csv
+"{prefix}/lib/sht_tracker/sht_score" --track-csv {out}/track.csv \
     --groundtruth {share}/test/data/bags/bird2_groundtruth.txt
 """.format(prefix=self.prefix, port=port, share=share, out=out)
         # Nothing of the build or the source tree: Debian's ROS under /usr and the install space.

@@ -74,7 +74,7 @@ class ReconfigureReinitTest(unittest.TestCase):
         player.send_init(truth[frames[21].header.stamp], frames[21].header.stamp)
         r21 = self.answer(player, frames, 21, first_id + 1, lambda m: m.init_frame)
         self.assertEqual(r21.track_id, first_id + 1)
-        for got, want in zip(bag_player.track_box(r21), truth[frames[21].header.stamp]):
+        for got, want in zip(util.track_box(r21), truth[frames[21].header.stamp]):
             self.assertAlmostEqual(got, want, places=4)
         self.assertAlmostEqual(r21.box.width / r21.state.scale, 16.0, places=6)  # applied now
         for i in (22, 23):  # the frames after it were tracked again for the new target

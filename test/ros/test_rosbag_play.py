@@ -87,12 +87,12 @@ class RosbagPlayTest(unittest.TestCase):
         first = answers.get(stamps[0])
         self.assertIsNotNone(first, "the first frame was not answered")
         self.assertTrue(first.init_frame)
-        for got, want in zip(bag_player.track_box(first), truth[stamps[0]]):
+        for got, want in zip(util.track_box(first), truth[stamps[0]]):
             self.assertAlmostEqual(got, want, places=4)
 
         answered = [s for s in stamps if s in answers]
         lost = [a for a in answered if answers[a].status == TrackedObject.STATUS_NO_TARGET]
-        ious = [bag_player.iou(bag_player.track_box(answers[s]), truth[s])
+        ious = [util.iou(util.track_box(answers[s]), truth[s])
                 for s in answered if s in truth]
         miou = sum(ious) / len(ious)
         dropped = last.frames_dropped

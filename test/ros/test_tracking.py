@@ -40,7 +40,7 @@ class TrackingTest(unittest.TestCase):
             self.assertNotEqual(r.status, TrackedObject.STATUS_NO_TARGET)
         # Frame 0 reports the init box itself (the ground truth, 0-based).
         gt0 = truth[frames[0].header.stamp]
-        for got, want in zip(bag_player.track_box(results[0]), gt0):
+        for got, want in zip(util.track_box(results[0]), gt0):
             self.assertAlmostEqual(got, want, places=6)
         self.assertEqual(results[-1].frames_dropped, 0)
         self.assertEqual(results[-1].frames_rejected, 0)
