@@ -27,7 +27,7 @@ It records nothing itself: launch/demo.launch records ~track with rosbag record 
 with image_view's video_recorder, and sht_score scores the recorded track.
 
 The last line printed is key=value pairs: frames, ms_per_frame and ms_<stage> (core time per
-tracked frame, each stage the messages name), node_ms (decode + track + publish in the
+tracked frame, every stage the messages name, by name), node_ms (decode + track + publish in the
 nodelet), latency_ms and latency_p95_ms (from publishing a frame to receiving its track: the
 end-to-end latency, mean and 95th percentile), tracked (frames with a target), dropped and
 rejected (the nodelet's counters).
@@ -252,7 +252,7 @@ def play_sequence(player, frames, truth, init_frame=0, wait=True, rate=10.0, tim
 
 def summary_line(results, player):
     """key=value timing and counter line (see the module doc)."""
-    stage_sum = {}  # stage -> ms over the timed frames, in the order the messages name them
+    stage_sum = {}  # stage -> ms over the timed frames
     total, node, timed = 0.0, 0.0, 0
     tracked = 0
     last = None
@@ -275,7 +275,7 @@ def summary_line(results, player):
     lat = sorted(player.latencies)
     p95 = lat[min(len(lat) - 1, int(math.ceil(0.95 * len(lat))) - 1)] if lat else float("nan")
     parts = ["frames=%d" % len(results), "ms_per_frame=%.4f" % (total / n)]
-    parts += ["ms_%s=%.4f" % (s, ms / n) for s, ms in stage_sum.items()]
+    parts += ["ms_%s=%.4f" % (s, ms / n) for s, ms in sorted(stage_sum.items())]
     parts += ["node_ms=%.4f" % (node / n),
               "latency_ms=%.4f" % (1e3 * sum(lat) / len(lat) if lat else float("nan")),
               "latency_p95_ms=%.4f" % (1e3 * p95),
