@@ -6,7 +6,7 @@ use_refinement: false
 use_scale_filter: false
 # update_min_confidence 0.3 and motion_prior_weight 0.15, the values the L2-RLS figures were
 # measured with: the defaults (0.21, 0.195) are set for the full SHT, and without its colour cue
-# they cost L2-RLS alone 0.554 -> 0.454 mean IoU over seeds 1-3 (params.hpp, tau_low).
+# they cost L2-RLS alone 0.554 -> 0.454 mean IoU over seeds 1-3 (docs/ACCURACY.md#tau_low).
 update_min_confidence: 0.3
 motion_prior_weight: 0.15
 # No jump penalty (jump_penalty, set for the full SHT; measured with the paper's unpenalised

@@ -1,7 +1,7 @@
 # The paper's SHT: its stages (saliency-guided global search with the integration mechanism,
 # L2-RLS local search, superpixel HSV matching, linear refinement search) and its updates alone.
 # Every addition this package makes beyond the paper is switched off here; each is a gap-fill
-# documented (with its measurements) in include/sht_tracker/params.hpp:
+# declared in include/sht_tracker/params.def, its measurements in docs/ACCURACY.md:
 #   use_scale_filter       false  DSST scale filter after the local search (scale_filter.hpp);
 #                                 with it off the particles' scale spread is sigma_scale again
 #   use_aspect_filter      false  the same filter over the aspect ratio

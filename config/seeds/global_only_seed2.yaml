@@ -8,7 +8,7 @@ seed: 2
 # configuration's figures were measured with: the defaults (0.165, 0.21, 0.195) are set for the
 # full SHT. Without the superpixel matching only the L2-RLS confidence vouches for a candidate:
 # at τc 0.25 this configuration falls to 0.536 mean IoU (seeds 1-3) against 0.568 at 0.30, and
-# the default gate and weight cost it 0.568 -> 0.555 (params.hpp, tau_low).
+# the default gate and weight cost it 0.568 -> 0.555 (docs/ACCURACY.md#tau_low).
 tau_low: 0.3
 update_min_confidence: 0.3
 motion_prior_weight: 0.15

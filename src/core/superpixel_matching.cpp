@@ -567,7 +567,7 @@ void SuperpixelMatcher::updateTemplate(const Eigen::VectorXf& best, const Params
   }
   const float gamma = static_cast<float>(std::min(std::max(params.template_rate, 0.0), 1.0));
   const float rho = static_cast<float>(std::min(std::max(params.template_anchor, 0.0), 1.0));
-  // eq. (htupdate), with the first frame's histogram mixed into what is learnt (params.hpp,
+  // eq. (htupdate), with the first frame's histogram mixed into what is learnt (params.def,
   // template_anchor): H_t keeps a share ρ of H_1 however long the box sits off the target.
   template_ = gamma * template_ + (1.0f - gamma) * ((1.0f - rho) * best + rho * initial_);
 }

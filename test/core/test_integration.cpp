@@ -4,10 +4,10 @@
 //   (i)   θ* > τ̄c, candidate accepted: the target jumps far beyond the local search unchanged;
 //   (ii)  τc < θ* < τ̄c, local search at the candidate: it jumps again, with its look changed;
 //   (iii) θ* < τc, local search at the last estimate: the target is gone.
-// And the jump penalty (params.hpp, jump_penalty) keeps the estimate on a slightly changed
+// And the jump penalty (params.def, jump_penalty) keeps the estimate on a slightly changed
 // target when a look-alike that fits a little better appears far from it, at the price of a far
 // jump of the target itself with its look changed, which only a cap on the penalty follows.
-// Last, the mirror hypothesis (params.hpp, use_mirror): a target that turns round (its mirror
+// Last, the mirror hypothesis (params.def, use_mirror): a target that turns round (its mirror
 // image) and moves out of the local search's reach is found again with it, and not without.
 #include <cmath>
 #include <cstdio>

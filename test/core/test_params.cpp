@@ -1,6 +1,9 @@
 #include <cmath>
+#include <functional>
 #include <set>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -65,6 +68,73 @@ TEST(Params, TableCoversEveryFieldOnce) {
     EXPECT_LE(v, info.max_value) << info.name;
   }
   EXPECT_GE(names.size(), 40u);
+}
+
+namespace {
+template <typename T>
+sht::ParamType typeOf() {
+  return std::is_same<T, bool>::value  ? sht::ParamType::kBool
+         : std::is_same<T, int>::value ? sht::ParamType::kInt
+                                       : sht::ParamType::kDouble;
+}
+}  // namespace
+
+// The struct and the table both come from params.def: each row, in the list's order, carries the
+// entry's name, type, range, stage, flag and description, reads the member's default, and
+// writes that member and no other; and there is one row per entry.
+TEST(Params, TableAndStructFollowParamsDef) {
+  const std::vector<sht::ParamInfo>& table = sht::paramTable();
+  const std::set<std::string> stages = {"particle_filter", "l2rls",      "global_search",
+                                        "superpixel",      "refinement", "status"};
+  const sht::Params defaults;
+  constexpr bool live = false;
+  constexpr bool reinit = true;
+  size_t i = 0;
+  auto check = [&](const sht::ParamInfo& info, const char* name, sht::ParamType type,
+                   double list_default, double member_default, double lo, double hi,
+                   const char* stage, bool needs_reinit, const char* description,
+                   const std::function<double(const sht::Params&)>& member) {
+    SCOPED_TRACE(name);
+    EXPECT_EQ(info.name, name);
+    EXPECT_TRUE(info.type == type);
+    EXPECT_EQ(member_default, list_default);
+    EXPECT_EQ(info.read(defaults), member_default);
+    EXPECT_EQ(info.min_value, lo);
+    EXPECT_EQ(info.max_value, hi);
+    EXPECT_EQ(info.stage, stage);
+    EXPECT_TRUE(stages.count(info.stage)) << "stage " << info.stage;
+    EXPECT_EQ(info.needs_reinit, needs_reinit);
+    EXPECT_EQ(info.description, description);
+    // A value in range other than the default, written through the row: only this member moves.
+    const double d = info.read(defaults);
+    const double probe = type == sht::ParamType::kBool ? (d != 0.0 ? 0.0 : 1.0)
+                         : d != hi                      ? hi
+                                                        : lo;
+    sht::Params p;
+    info.write(p, probe);
+    EXPECT_EQ(member(p), probe);
+    EXPECT_EQ(info.read(p), probe);
+    for (const sht::ParamInfo& other : table) {
+      if (other.name != info.name) {
+        EXPECT_EQ(other.read(p), other.read(defaults)) << "writing " << name << " moved "
+                                                       << other.name;
+      }
+    }
+  };
+#define SHT_PARAM(type, name, default_value, min, max, stage, flag, description)              \
+  ASSERT_LT(i, table.size()) << #name;                                                        \
+  check(table[i++], #name, typeOf<type>(),                                                    \
+        static_cast<double>(static_cast<type>(default_value)),                                \
+        static_cast<double>(defaults.name), min, max, #stage, flag, description,              \
+        [](const sht::Params& q) { return static_cast<double>(q.name); });                   \
+  static_assert(std::is_same<decltype(sht::Params::name), type>::value, #name);
+  using sht::SuperpixelMode;
+#include "sht_tracker/params.def"
+#undef SHT_PARAM
+  EXPECT_EQ(i, table.size());
+  std::set<std::string> names;
+  for (const sht::ParamInfo& info : table) names.insert(info.name);
+  EXPECT_EQ(names.size(), table.size());
 }
 
 // The benchmark's seed entries (config/seeds/*.yaml) restate their configuration with another

@@ -235,7 +235,7 @@ TEST(ScaleFilter, TrackerTimesItAndSwitchesItOffAndOn) {
 TEST(ScaleFilter, TrackerFollowsAStretchedTargetWithTheAspectFilter) {
   // The target's height/width ratio grows by 8 % a frame for three frames (about 1.26 in all),
   // its area unchanged; the particles explore the aspect only with σ_a 0.005. The scale filter
-  // is off: its errors in size mislead the aspect filter (params.hpp, use_aspect_filter).
+  // is off: its errors in size mislead the aspect filter (params.def, use_aspect_filter).
   cv::Mat frame;
   cv::cvtColor(texturedFrame(), frame, cv::COLOR_GRAY2BGR);
   const cv::Rect2d init(90, 90, 60, 60);

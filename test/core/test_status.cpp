@@ -1,4 +1,4 @@
-// The reported status with the translation filter (params.hpp, status_low_psr): it follows the
+// The reported status with the translation filter (params.def, status_low_psr): it follows the
 // filter's peak-to-sidelobe ratio, never changes the boxes, and says low confidence while the
 // target is replaced by something else.
 #include <cmath>
