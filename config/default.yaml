@@ -68,14 +68,6 @@ refine_max_iterations: 20
 refine_tolerance: 1.0e-06
 refine_mask_occlusion: true
 refine_guard: true
-use_scale_filter: true
-scale_filter_scales: 33
-scale_filter_step: 1.02
-scale_filter_cell: 4
-scale_filter_rate: 0.01
-scale_filter_lambda: 0.01
-scale_filter_sigma_scale: 0.005
-use_aspect_filter: false
 use_translation_filter: true
 translation_filter_weight: 3.0
 translation_filter_centre: true
@@ -91,6 +83,15 @@ translation_filter_support: 1.2
 translation_filter_support_floor: 0.25
 translation_filter_colour_weight: 0.0
 translation_filter_colour_rate: 0.04
+# ---- shape_filters
+use_scale_filter: true
+scale_filter_scales: 33
+scale_filter_step: 1.02
+scale_filter_cell: 4
+scale_filter_rate: 0.01
+scale_filter_lambda: 0.01
+scale_filter_sigma_scale: 0.005
+use_aspect_filter: false
 # ---- status
 low_confidence_threshold: 0.35
 lost_threshold: 0.15

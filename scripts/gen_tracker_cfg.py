@@ -13,13 +13,15 @@ import subprocess
 import sys
 
 # Level bits of the dynamic_reconfigure callback: one per stage, plus REINIT for values that only
-# take effect at the next init (the nodelet says so when they change).
+# take effect at the next init (the nodelet says so when they change). Listed in the table's
+# order; a bit, once given, is kept (shape_filters came after REINIT).
 STAGE_BITS = [
     ("particle_filter", 1),
     ("l2rls", 2),
     ("global_search", 4),
     ("superpixel", 8),
     ("refinement", 16),
+    ("shape_filters", 256),
     ("status", 32),
 ]
 REINIT_BIT = 64
