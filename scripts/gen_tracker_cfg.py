@@ -14,8 +14,9 @@ import sys
 
 # Level bits of the dynamic_reconfigure callback: one per stage, plus REINIT for values that only
 # take effect at the next init (the nodelet says so when they change). Listed in the table's
-# order; a bit, once given, is kept (shape_filters came after REINIT).
+# order; a bit, once given, is kept (general and shape_filters came after REINIT).
 STAGE_BITS = [
+    ("general", 128),
     ("particle_filter", 1),
     ("l2rls", 2),
     ("global_search", 4),

@@ -48,6 +48,7 @@ bool readValue(const Description& d, const TrackerConfig& config, sht::ParamType
 
 uint32_t stageLevel(const std::string& stage) {
   // Must match STAGE_BITS of scripts/gen_tracker_cfg.py (test_ros_config checks every level).
+  if (stage == "general") return 128;
   if (stage == "particle_filter") return 1;
   if (stage == "l2rls") return 2;
   if (stage == "global_search") return 4;

@@ -84,9 +84,9 @@ sht::ParamType typeOf() {
 // writes that member and no other; and there is one row per entry.
 TEST(Params, TableAndStructFollowParamsDef) {
   const std::vector<sht::ParamInfo>& table = sht::paramTable();
-  const std::set<std::string> stages = {"particle_filter", "l2rls",         "global_search",
-                                        "superpixel",      "refinement",    "shape_filters",
-                                        "status"};
+  const std::set<std::string> stages = {"general",    "particle_filter", "l2rls",
+                                        "global_search", "superpixel", "refinement",
+                                        "shape_filters", "status"};
   const sht::Params defaults;
   constexpr bool live = false;
   constexpr bool reinit = true;
@@ -136,6 +136,21 @@ TEST(Params, TableAndStructFollowParamsDef) {
   std::set<std::string> names;
   for (const sht::ParamInfo& info : table) names.insert(info.name);
   EXPECT_EQ(names.size(), table.size());
+}
+
+TEST(Params, ThreadsIsLiveAndDefaultsToOne) {
+  EXPECT_EQ(sht::Params().threads, 1);
+  sht::Params p;
+  std::string err;
+  EXPECT_TRUE(p.set("threads", "16", &err)) << err;
+  EXPECT_TRUE(p.valid());
+  EXPECT_FALSE(p.set("threads", "17", &err));
+  EXPECT_FALSE(p.set("threads", "0", &err));
+  for (const sht::ParamInfo& info : sht::paramTable()) {
+    if (info.name == "threads") {
+      EXPECT_FALSE(info.needs_reinit);
+    }
+  }
 }
 
 // The benchmark's seed entries (config/seeds/*.yaml) restate their configuration with another
