@@ -100,8 +100,8 @@ if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   find_package(rostest REQUIRED)
   # roslaunch-check starts with "#!/usr/bin/env python3", which may find a Python without the ROS
-  # modules first on PATH (PLATFORM.md, 2): run it with the configured interpreter, as
-  # add_rostest runs rostest.
+  # modules first on PATH (a pyenv one on some machine images): run it with the configured
+  # interpreter, as add_rostest runs rostest.
   set(roslaunch_check_script "${PYTHON_EXECUTABLE} ${roslaunch_DIR}/../scripts/roslaunch-check")
   roslaunch_add_file_check(launch/tracker.launch)
   roslaunch_add_file_check(launch/tracker_nodelet.launch manager:=camera_manager)

@@ -21,7 +21,8 @@ if [ "${#missing[@]}" -gt 0 ]; then
   "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-# The machine image may put a pyenv Python first on PATH without the ROS modules (PLATFORM.md 2).
+# The machine image may put a pyenv Python first on PATH without the ROS modules: CMake must
+# use Debian's.
 mkdir -p "$build_dir"
 cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release \
   -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 "$@" >"$build_dir/cmake.log" 2>&1 \

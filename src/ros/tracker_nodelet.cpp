@@ -224,7 +224,8 @@ void TrackerNodelet::onInit() {
   buffer_ = FrameBuffer(size_t(buffer_size), size_t(buffer_bytes));
   readDiagnosticParams();
   // The tracker has its own thread; OpenCV's pool costs more than it gains on its small patches
-  // (PLATFORM.md, 7) and would compete with the other nodes for the cores.
+  // (SLIC on a 32x32 patch: 0.26 ms without it, over 1 ms with it) and would compete with the
+  // other nodes for the cores.
   if (opencv_threads >= 0) cv::setNumThreads(opencv_threads);
   warnUnknownParameters();
 
