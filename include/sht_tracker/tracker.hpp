@@ -26,8 +26,12 @@ class Tracker {
  public:
   explicit Tracker(const Params& params = Params());
   ~Tracker();
-  Tracker(const Tracker& other);  // an independent copy of the whole state
-  Tracker& operator=(const Tracker& other);
+  // Not copyable: the stages' OpenCV matrices would share their buffers. A moved-from tracker
+  // is a fresh one with the default parameters, not tracking.
+  Tracker(const Tracker&) = delete;
+  Tracker& operator=(const Tracker&) = delete;
+  Tracker(Tracker&& other);
+  Tracker& operator=(Tracker&& other);
 
   /// Replaces the parameters after validating them (false and *error on a bad set, the old set
   /// stays). Values marked needs_reinit in paramTable() take effect at the next init.

@@ -44,10 +44,11 @@ class TranslationFilter {
   bool initialised() const { return initialised_; }
   void reset();
 
-  /// The response over the window around `centre` for a box of `size`. false when not
+  /// The response over the window around `centre` for a box of `size`, kept as the last
+  /// response, or with `out` written there instead (the last response stays). false when not
   /// initialised or the input is unusable (the response is then empty).
   bool detect(const cv::Mat& bgr, const cv::Point2d& centre, const cv::Size2d& size,
-              const Params& params);
+              const Params& params, TranslationResponse* out = nullptr);
   /// Of the last detect(): the peak's frame position (sub-cell), its value, and the
   /// peak-to-sidelobe ratio (peak minus the mean outside the peak's neighbourhood, over their
   /// standard deviation).

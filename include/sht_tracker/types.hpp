@@ -79,8 +79,9 @@ struct TrackResult {
   /// Milliseconds per stage for this frame: the kStageNames above ("scale" is the scale
   /// filter and the aspect filter), the saliency sub-steps, and "total".
   std::map<std::string, double> timings_ms;
-  /// The same stages (not the saliency sub-steps) in CPU time of the calling thread: the cost on
-  /// one core, insensitive to other load on the machine.
+  /// The same stages (not the saliency sub-steps) in CPU time of the thread that ran them: the
+  /// cost on one core, insensitive to other load on the machine. With Params::threads > 1 the
+  /// parts of a stage run on the pool's other threads are not counted.
   std::map<std::string, double> cpu_timings_ms;
 };
 

@@ -44,7 +44,7 @@ detail::SearchPlan Tracker::Impl::globalSearch(TrackResult* result) {
 // The salient regions' centres X_c (paper §III) at the last frame's shape, clamped to the frame.
 std::vector<AffineState> Tracker::Impl::findCandidates(TrackResult* result) {
   const Params& p = active_;
-  saliency_.computeFeatures(frame_.colour ? frame_.bgr : frame_.grey8, p);
+  saliency_.computeFeatures(frame_.colour ? frame_.bgr : frame_.grey8, p, pool());
   for (const cv::Point2d& c : saliency_.findCandidates(state_, frame_size_, p)) {
     AffineState s = state_;
     s.cx = c.x;
@@ -62,13 +62,13 @@ detail::CoarseCandidates Tracker::Impl::rankCentroids(const std::vector<AffineSt
   const int n = static_cast<int>(candidates.size());
   orientedPatches(candidates, mirrored_, &patches_, &map_buffer_);
   L2RlsScores scores;
-  model_.evaluate(patches_, p, &scores);
+  model_.evaluate(patches_, p, &scores, nullptr, pool());
   std::vector<bool> mirrored(static_cast<size_t>(n), mirrored_);
   if (p.use_mirror) {  // a centroid's score: the better of its two orientations
     Eigen::MatrixXf flipped = patches_;
     mirrorPatches(flipped, p.template_size);
     L2RlsScores flipped_scores;
-    model_.evaluate(flipped, p, &flipped_scores);
+    model_.evaluate(flipped, p, &flipped_scores, nullptr, pool());
     for (int i = 0; i < n; ++i) {
       if (flipped_scores.confidence(i) > scores.confidence(i)) {
         scores.confidence(i) = flipped_scores.confidence(i);
@@ -126,7 +126,7 @@ detail::CandidateScore Tracker::Impl::scoreCandidates(const std::vector<AffineSt
     mirrorPatches(patches_.rightCols(n_tried), p.template_size);
   }
   L2RlsScores scores;
-  model_.evaluate(patches_, p, &scores);
+  model_.evaluate(patches_, p, &scores, nullptr, pool());
   // The best of both orientations; a tie keeps the model's present one (unflipped come first).
   int best_index = 0;
   scores.confidence.maxCoeff(&best_index);

@@ -136,7 +136,8 @@ detail::ParticleCloud Tracker::Impl::drawCloud(const AffineState& centre,
 // Each cloud in its orientation: around the centre centre_mirrored, around the second one the
 // model's present one (they differ only when a mirrored candidate moved the search).
 void Tracker::Impl::sampleCloud(const detail::ParticleCloud& cloud, bool centre_mirrored) {
-  samplePatches(frame_.grey, cloud.particles, active_.template_size, &patches_, &map_buffer_);
+  samplePatches(frame_.grey, cloud.particles, active_.template_size, &patches_, &map_buffer_,
+                pool());
   for (size_t i = 0; i < cloud.particles.size(); ++i) {
     if (cloud.origin[i] == 0 ? centre_mirrored : mirrored_) {
       mirrorPatch(patches_.col(static_cast<Eigen::Index>(i)), active_.template_size);
@@ -151,7 +152,7 @@ Eigen::VectorXf Tracker::Impl::particleCosts(const detail::ParticleCloud& cloud,
   const Params& p = active_;
   const size_t n = cloud.particles.size();
   L2RlsScores scores;
-  model_.evaluate(patches_, p, &scores);
+  model_.evaluate(patches_, p, &scores, nullptr, pool());
   Eigen::VectorXf cost(static_cast<int>(n));
   for (size_t i = 0; i < n; ++i) {
     cost(static_cast<int>(i)) = static_cast<float>(
@@ -160,7 +161,7 @@ Eigen::VectorXf Tracker::Impl::particleCosts(const detail::ParticleCloud& cloud,
   }
   // use_translation_filter: a particle whose centre the filter of target against surroundings
   // does not answer pays for it.
-  if (translation_sure_) {
+  if (verdict_.sure) {
     for (size_t i = 0; i < n; ++i) {
       cost(static_cast<int>(i)) += static_cast<float>(translationCost(cloud.particles[i]));
     }
@@ -218,7 +219,7 @@ detail::Ranking Tracker::Impl::rankParticles(const detail::ParticleCloud& cloud,
   }
   Eigen::MatrixXf histograms;
   Eigen::VectorXf e2;
-  matcher_.score(frame_.bgr, chosen, p, &histograms, &e2);
+  matcher_.score(frame_.bgr, chosen, p, &histograms, &e2, pool());
   Eigen::VectorXf joint = jointLikelihood(e1, e2, p.appearance_weight);
   if (p.joint_motion_prior) {
     // MAP of eq. (2) with the joint likelihood of eq. (condce): p(y|x)·p(x|x_{t−1}). Inside e_v1

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 
@@ -159,9 +160,10 @@ bool convertFrame(const cv::Mat& image, ConvertedFrame* out, std::string* error)
 
 Tracker::Tracker(const Params& params) : impl_(std::make_unique<Impl>(params)) {}
 Tracker::~Tracker() = default;
-Tracker::Tracker(const Tracker& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
-Tracker& Tracker::operator=(const Tracker& other) {
-  if (this != &other) *impl_ = *other.impl_;
+Tracker::Tracker(Tracker&& other)
+    : impl_(std::exchange(other.impl_, std::make_unique<Impl>(Params()))) {}
+Tracker& Tracker::operator=(Tracker&& other) {
+  if (this != &other) impl_ = std::exchange(other.impl_, std::make_unique<Impl>(Params()));
   return *this;
 }
 
@@ -299,7 +301,7 @@ void Tracker::Impl::fillResult(const AffineState& estimate, TrackResult* result)
 
 void Tracker::Impl::orientedPatches(const std::vector<AffineState>& states, bool mirrored,
                                     Eigen::MatrixXf* patches, cv::Mat* map_buffer) const {
-  samplePatches(frame_.grey, states, active_.template_size, patches, map_buffer);
+  samplePatches(frame_.grey, states, active_.template_size, patches, map_buffer, pool());
   if (mirrored) mirrorPatches(*patches, active_.template_size);
 }
 
@@ -324,6 +326,7 @@ TrackResult Tracker::Impl::init(const cv::Mat& image, const AffineState& state) 
   frame_size_ = image.size();
   state_ = state;
   mirrored_ = false;
+  verdict_ = detail::FilterVerdict();
 
   Eigen::MatrixXf patch;
   samplePatches(frame_.grey, {state_}, active_.template_size, &patch);
@@ -374,14 +377,15 @@ TrackResult Tracker::Impl::update(const cv::Mat& image) {
   TrackResult result;
   StageTimer t_start;
   if (!acceptFrame(image, &result)) return result;
+  pool_.resize(active_.threads);
   result.timings_ms["l2rls"] = 0.0;
   result.cpu_timings_ms["l2rls"] = 0.0;
 
   detail::SearchPlan plan;
   plan.centre = plan.best_candidate = state_;
   plan.candidate_mirrored = mirrored_;
-  if (active_.use_global_search) plan = globalSearch(&result);
-  const detail::TranslationCheck check = checkTranslation(&plan, &result);
+  const detail::FilterAnswer answer = searchGlobally(&plan, &result);
+  const detail::TranslationCheck check = checkTranslation(answer, &plan, &result);
   // use_superpixel_matching is a live parameter: switched on after an init made without it, the
   // HSV template H_t starts from the last estimate (as init starts it from the init box).
   if (active_.use_superpixel_matching && !matcher_.initialised()) {
@@ -437,55 +441,70 @@ bool Tracker::Impl::detectTranslation(TrackResult* result) {
 }
 
 double Tracker::Impl::translationCost(const AffineState& s) const {
-  if (!translation_sure_ || !translation_filter_.hasResponse()) return 0.0;
+  const detail::FilterVerdict& v = verdict_;
+  if (!v.sure || v.last.empty()) return 0.0;
   const cv::Point2d c(s.cx, s.cy);
-  double r = translation_filter_.relativeResponseAt(c);
+  double r = v.last.peak_value > 0.0 ? v.last.at(c) / v.last.peak_value : 0.0;
   // A candidate the filter preferred was searched too: the response over both windows, relative
   // to the higher peak, so that the candidate's particles are read in its own window.
-  if (!candidate_response_.empty()) {
-    const TranslationResponse& last = translation_filter_.lastResponse();
-    const double peak = std::max(last.peak_value, candidate_response_.peak_value);
-    r = peak > 0.0 ? std::max(last.at(c), candidate_response_.at(c)) / peak : 0.0;
+  if (!v.candidate.empty()) {
+    const double peak = std::max(v.last.peak_value, v.candidate.peak_value);
+    r = peak > 0.0 ? std::max(v.last.at(c), v.candidate.at(c)) / peak : 0.0;
   }
   return active_.translation_filter_weight * (1.0 - std::min(1.0, std::max(-1.0, r)));
+}
+
+detail::FilterAnswer Tracker::Impl::searchGlobally(detail::SearchPlan* plan,
+                                                   TrackResult* result) {
+  detail::FilterAnswer answer;
+  answer.was_initialised = translation_filter_.initialised();
+  TrackResult filter_times;  // written on the filter's thread, merged after
+  pool()->runBoth([&] { if (active_.use_global_search) *plan = globalSearch(result); },
+                  [&] { answer.have_response = detectTranslation(&filter_times); });
+  for (const auto& t : filter_times.timings_ms) result->timings_ms[t.first] += t.second;
+  for (const auto& t : filter_times.cpu_timings_ms) result->cpu_timings_ms[t.first] += t.second;
+  return answer;
 }
 
 // Not in the paper (params.hpp, use_translation_filter): a saliency candidate that would move
 // the search (cases (i) and (ii)) must also answer the filter better than the window around the
 // last estimate does; otherwise case (iii).
-detail::TranslationCheck Tracker::Impl::checkTranslation(detail::SearchPlan* plan,
+detail::TranslationCheck Tracker::Impl::checkTranslation(const detail::FilterAnswer& answer,
+                                                         detail::SearchPlan* plan,
                                                          TrackResult* result) {
   const Params& p = active_;
-  double candidate_peak = 0.0;
-  candidate_response_ = TranslationResponse();
+  detail::FilterVerdict& v = verdict_;
+  v = detail::FilterVerdict();
+  // The filter steers the search only while its own peak stands out (translation_filter_min_psr):
+  // after the target has left or changed, its peak is wherever the window resembles the model.
+  v.sure = answer.have_response && translation_filter_.psr() >= p.translation_filter_min_psr;
+  if (answer.have_response) v.last = translation_filter_.lastResponse();
   const bool moved = result->search_case == SearchCase::kAcceptCandidate ||
                      result->search_case == SearchCase::kLocalAtCandidate;
-  const bool check_candidate = moved && p.use_translation_filter &&
-                               p.translation_filter_check_candidates;
-  if (check_candidate && translation_filter_.initialised()) {
+  const bool check_candidate =
+      moved && p.use_translation_filter && p.translation_filter_check_candidates;
+  double candidate_peak = 0.0;  // a filter trained only this frame does not answer for it
+  if (check_candidate && answer.was_initialised) {
     StageTimer tc;
     const CentreSize c = centreSize(plan->best_candidate, p.template_size);
-    if (translation_filter_.detect(frame_.bgr, c.centre, c.size, p)) {
-      candidate_peak = translation_filter_.peakValue();
-      candidate_response_ = translation_filter_.lastResponse();
+    TranslationResponse at_candidate;
+    if (translation_filter_.detect(frame_.bgr, c.centre, c.size, p, &at_candidate)) {
+      candidate_peak = at_candidate.peak_value;
+      v.candidate = at_candidate;
     }
     tc.addTo(result, "translation");
   }
-  detail::TranslationCheck check;
-  check.have_response = detectTranslation(result);
-  // The filter steers the search only while its own peak stands out (translation_filter_min_psr):
-  // after the target has left or changed, its peak is wherever the window resembles the model.
-  translation_sure_ =
-      check.have_response && translation_filter_.psr() >= p.translation_filter_min_psr;
-  if (check_candidate && translation_sure_ && candidate_peak < translation_filter_.peakValue()) {
-    candidate_response_ = TranslationResponse();  // vetoed: its window is not searched
+  if (check_candidate && v.sure && candidate_peak < translation_filter_.peakValue()) {
+    v.candidate = TranslationResponse();  // vetoed: its window is not searched
     result->search_case = SearchCase::kLocalAtLast;
     plan->centre = state_;
     plan->skip_local = false;
     plan->candidate_mirrored = mirrored_;
   }
+  detail::TranslationCheck check;
+  check.have_response = answer.have_response;
   check.at_peak = state_;
-  if (translation_sure_ && p.translation_filter_centre) {
+  if (v.sure && p.translation_filter_centre) {
     check.at_peak.cx = translation_filter_.peak().x;
     check.at_peak.cy = translation_filter_.peak().y;
     check.at_peak = clampToFrame(check.at_peak);
@@ -504,7 +523,7 @@ AffineState Tracker::Impl::fitShape(AffineState estimate, TrackResult* result) {
     // template in update().
     if (!scale_filter_.initialised()) initShapeFilter(&scale_filter_, state_);
     const CentreSize b = centreSize(estimate, p.template_size);
-    estimate.scale *= scale_filter_.detect(frame_.grey8, b.centre, b.size, p);
+    estimate.scale *= scale_filter_.detect(frame_.grey8, b.centre, b.size, p, pool());
     estimate = clampToFrame(estimate);
     ts.addTo(result, "scale");
   } else {
@@ -516,7 +535,7 @@ AffineState Tracker::Impl::fitShape(AffineState estimate, TrackResult* result) {
     StageTimer ts;
     if (!aspect_filter_.initialised()) initShapeFilter(&aspect_filter_, state_);
     const CentreSize b = centreSize(estimate, p.template_size);
-    const double factor = aspect_filter_.detect(frame_.grey8, b.centre, b.size, p);
+    const double factor = aspect_filter_.detect(frame_.grey8, b.centre, b.size, p, pool());
     estimate.aspect *= factor;  // height × √factor, width / √factor: the area is kept
     estimate.scale /= std::sqrt(factor);
     estimate = clampToFrame(estimate);
@@ -580,8 +599,9 @@ void Tracker::Impl::updateModels(const AffineState& estimate,
   // Off, a filter was reset by fitShape and is not initialised.
   if (learn && (scale_filter_.initialised() || aspect_filter_.initialised())) {
     t0.restart();
-    if (scale_filter_.initialised()) scale_filter_.update(frame_.grey8, b.centre, b.size, p);
-    if (aspect_filter_.initialised()) aspect_filter_.update(frame_.grey8, b.centre, b.size, p);
+    for (ScaleFilter* f : {&scale_filter_, &aspect_filter_}) {
+      if (f->initialised()) f->update(frame_.grey8, b.centre, b.size, p, pool());
+    }
     t0.addTo(result, "scale");
   }
   if (have_translation && learn && result->translation_psr >= p.translation_filter_update_psr) {

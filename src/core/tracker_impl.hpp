@@ -4,6 +4,7 @@
 // local_search.cpp: the local search. Private to the core library.
 #pragma once
 
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -19,9 +20,31 @@
 #include "sht_tracker/tracker.hpp"
 #include "sht_tracker/translation_filter.hpp"
 #include "sht_tracker/types.hpp"
+#include "work_pool.hpp"
 
 namespace sht {
 namespace detail {
+
+// The pool that splits one frame's work (Params::threads).
+class PoolHandle {
+ public:
+  PoolHandle() : pool_(std::make_unique<WorkPool>(1)) {}
+  void resize(int threads) {
+    if (pool_->size() != threads) pool_->resize(threads);
+  }
+  WorkPool* get() const { return pool_.get(); }
+
+ private:
+  std::unique_ptr<WorkPool> pool_;
+};
+
+// The translation filter's responses that score the particles (translationCost): its response
+// around the last estimate and at a candidate it preferred, while it is sure (min_psr).
+struct FilterVerdict {
+  bool sure = false;
+  TranslationResponse last;
+  TranslationResponse candidate;
+};
 
 // An accepted frame as the stages use it (convertFrame). grey8 and bgr may be views of the
 // caller's image (no copy); the flags say so, so that the next frame's conversion does not
@@ -59,6 +82,12 @@ struct CandidateScore {
 struct CoarseCandidates {
   std::vector<AffineState> to_sample;
   std::vector<CandidateScore> settled;
+};
+
+// The translation filter around the last estimate this frame.
+struct FilterAnswer {
+  bool have_response = false;    // it answered
+  bool was_initialised = false;  // it was trained before this frame (not switched on just now)
 };
 
 // The translation filter's part in a frame (use_translation_filter).
@@ -129,9 +158,13 @@ class Tracker::Impl {
   bool acceptFrame(const cv::Mat& image, TrackResult* result);
   // Global search and integration (paper §III-IV, global_search.cpp).
   detail::SearchPlan globalSearch(TrackResult* result);
-  // The translation filter around the last estimate, and its veto of a candidate that would
-  // move the search but answers it worse than the last estimate's window.
-  detail::TranslationCheck checkTranslation(detail::SearchPlan* plan, TrackResult* result);
+  // The global search and the translation filter around the last estimate, side by side on
+  // two threads when there are.
+  detail::FilterAnswer searchGlobally(detail::SearchPlan* plan, TrackResult* result);
+  // The filter's veto of a candidate that would move the search but answers it worse than the
+  // last estimate's window, and the verdict that scores the local search's particles.
+  detail::TranslationCheck checkTranslation(const detail::FilterAnswer& answer,
+                                            detail::SearchPlan* plan, TrackResult* result);
   // The local search the plan calls for, with its second cloud (local_search.cpp).
   detail::LocalEstimate searchLocally(const detail::SearchPlan& plan,
                                       const detail::TranslationCheck& check, TrackResult* result);
@@ -197,8 +230,9 @@ class Tracker::Impl {
   ScaleFilter scale_filter_;                               // use_scale_filter
   ScaleFilter aspect_filter_{ScaleFilter::Axis::kAspect};  // use_aspect_filter
   TranslationFilter translation_filter_;                   // use_translation_filter
-  TranslationResponse candidate_response_;  // the filter at a candidate it preferred, this frame
-  bool translation_sure_ = false;  // this frame's filter peak steers the search (min_psr)
+  // Set by checkTranslation; the global search's dual local search still reads the previous
+  // frame's (it runs before the filter's check).
+  detail::FilterVerdict verdict_;
   TrackStatus last_status_ = TrackStatus::kNoTarget;      // from the L2-RLS confidence alone
   TrackStatus reported_status_ = TrackStatus::kNoTarget;  // with the filter's PSR as well
   AffineState last_confident_;      // the last estimate with status tracking (recovery_share)
@@ -210,6 +244,8 @@ class Tracker::Impl {
   bool mirrored_ = false;
   cv::Mat map_buffer_;       // sampling grid, reused every frame
   Eigen::MatrixXf patches_;  // the particles' patches, reused every frame
+  detail::PoolHandle pool_;  // Params::threads; pool() below
+  detail::WorkPool* pool() const { return pool_.get(); }
 };
 
 }  // namespace sht

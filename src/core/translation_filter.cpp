@@ -259,8 +259,10 @@ void TranslationFilter::buildMaskedFilter(float lambda, double support, float fl
 }
 
 bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
-                               const cv::Size2d& size, const Params& params) {
-  last_.map.release();
+                               const cv::Size2d& size, const Params& params,
+                               TranslationResponse* out) {
+  TranslationResponse& res = out ? *out : last_;
+  res.map.release();
   if (!initialised_ || !usable(bgr, centre, size)) return false;
   std::vector<cv::Mat> z;
   if (!spectra(bgr, centre, size, &z) || z.size() != numerator_.size()) return false;
@@ -298,10 +300,10 @@ bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
   cv::dft(y_hat, wrapped, cv::DFT_INVERSE | cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
   // Shift so that cell (w/2, h/2) is no displacement.
   const int hx = grid_.width / 2, hy = grid_.height / 2;
-  last_.map.create(grid_, CV_32F);
+  res.map.create(grid_, CV_32F);
   for (int y = 0; y < grid_.height; ++y) {
     const float* src = wrapped.ptr<float>(y);
-    float* dst = last_.map.ptr<float>((y + hy) % grid_.height);
+    float* dst = res.map.ptr<float>((y + hy) % grid_.height);
     for (int x = 0; x < grid_.width; ++x) dst[(x + hx) % grid_.width] = src[x];
   }
   // Staple's merge: the filter's response and the colour model's, linearly.
@@ -309,16 +311,16 @@ bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
   if (alpha > 0.0 && !fg_hist_.empty()) {
     cv::Mat colour;
     colourResponse(&colour);
-    cv::addWeighted(last_.map, 1.0 - alpha, colour, alpha, 0.0, last_.map);
+    cv::addWeighted(res.map, 1.0 - alpha, colour, alpha, 0.0, res.map);
   }
-  last_.centre = centre;
+  res.centre = centre;
   // The window spectra() cut (at least a quarter of the model's side): its cells in pixels.
-  last_.cell_px_x = static_cast<double>(window_px_.width) / grid_.width;
-  last_.cell_px_y = static_cast<double>(window_px_.height) / grid_.height;
+  res.cell_px_x = static_cast<double>(window_px_.width) / grid_.width;
+  res.cell_px_y = static_cast<double>(window_px_.height) / grid_.height;
 
   double vmin = 0.0, vmax = 0.0;
   cv::Point best;
-  cv::minMaxLoc(last_.map, &vmin, &vmax, nullptr, &best);
+  cv::minMaxLoc(res.map, &vmin, &vmax, nullptr, &best);
   // Sub-cell peak: a parabola through the peak and its two neighbours on each axis.
   auto offset = [](double l, double c, double r) {
     const double d = l - 2.0 * c + r;
@@ -326,23 +328,23 @@ bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
   };
   double px = best.x, py = best.y;
   if (best.x > 0 && best.x + 1 < grid_.width) {
-    px += offset(last_.map.at<float>(best.y, best.x - 1), vmax,
-                 last_.map.at<float>(best.y, best.x + 1));
+    px += offset(res.map.at<float>(best.y, best.x - 1), vmax,
+                 res.map.at<float>(best.y, best.x + 1));
   }
   if (best.y > 0 && best.y + 1 < grid_.height) {
-    py += offset(last_.map.at<float>(best.y - 1, best.x), vmax,
-                 last_.map.at<float>(best.y + 1, best.x));
+    py += offset(res.map.at<float>(best.y - 1, best.x), vmax,
+                 res.map.at<float>(best.y + 1, best.x));
   }
-  last_.peak = cv::Point2d(centre.x + (px - hx) * last_.cell_px_x, centre.y + (py - hy) * last_.cell_px_y);
-  last_.peak_value = vmax;
-  last_.min_value = vmin;
+  res.peak = cv::Point2d(centre.x + (px - hx) * res.cell_px_x, centre.y + (py - hy) * res.cell_px_y);
+  res.peak_value = vmax;
+  res.min_value = vmin;
   // Peak-to-sidelobe ratio, the sidelobe outside a radius of a fifth of the target's cells.
   const int r = std::max(1, static_cast<int>(std::lround(0.2 * std::min(grid_.width, grid_.height) /
                                                           (1.0 + padding_) + 1.0)));
   double sum = 0.0, sum2 = 0.0;
   int n = 0;
   for (int y = 0; y < grid_.height; ++y) {
-    const float* row = last_.map.ptr<float>(y);
+    const float* row = res.map.ptr<float>(y);
     for (int x = 0; x < grid_.width; ++x) {
       if (std::abs(x - best.x) <= r && std::abs(y - best.y) <= r) continue;
       sum += row[x];
@@ -352,7 +354,7 @@ bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
   }
   const double mean = n > 0 ? sum / n : 0.0;
   const double sd = n > 0 ? std::sqrt(std::max(0.0, sum2 / n - mean * mean)) : 0.0;
-  last_.psr = sd > 1e-12 ? (vmax - mean) / sd : 0.0;
+  res.psr = sd > 1e-12 ? (vmax - mean) / sd : 0.0;
   return true;
 }
 

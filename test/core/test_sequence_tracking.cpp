@@ -2,6 +2,7 @@
 // determinism, input rejection and a mean-IoU floor set from measurement.
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,67 @@ TEST(SequenceTracking, SameSeedSameOutputTwice) {
     EXPECT_EQ(a.boxes[i].y, b.boxes[i].y) << "frame " << i;
     EXPECT_EQ(a.boxes[i].width, b.boxes[i].width) << "frame " << i;
     EXPECT_EQ(a.confidences[i], b.confidences[i]) << "frame " << i;
+  }
+}
+
+void expectSameRun(const TrackRun& a, const TrackRun& b, const std::string& what) {
+  ASSERT_EQ(a.boxes.size(), b.boxes.size()) << what;
+  for (size_t i = 0; i < a.boxes.size(); ++i) {
+    EXPECT_EQ(a.boxes[i], b.boxes[i]) << what << ", frame " << i;
+    EXPECT_EQ(a.confidences[i], b.confidences[i]) << what << ", frame " << i;
+  }
+}
+
+// Params::threads splits a frame's work over a pool; every value gives the boxes of one thread,
+// bit for bit (the whole bundled Bird2, defaults; with the translation filter off the global
+// search runs alone and splits its own work).
+TEST(SequenceTracking, ThreadsGiveTheBoxesOfOneThread) {
+  for (const bool filter : {true, false}) {
+    sht::Params one;
+    one.use_translation_filter = filter;
+    const TrackRun a = track(one);
+    ASSERT_EQ(a.boxes.size(), 99u);
+    for (const int threads : {2, 3}) {
+      sht::Params p = one;
+      p.threads = threads;
+      expectSameRun(a, track(p), "threads " + std::to_string(threads) +
+                                     (filter ? "" : ", translation filter off"));
+    }
+  }
+}
+
+// threads is live, and a tracker moved mid-sequence goes on as it would have (the moved-from
+// one is a fresh tracker, not tracking).
+TEST(SequenceTracking, ThreadsChangedLiveAndMovedTrackerKeepTheBoxes) {
+  const TrackRun reference = track(sht::Params(), 60);
+  std::vector<sht::Sequence> seqs;
+  std::string err;
+  ASSERT_TRUE(sht::loadSequences(kBird2, "", &seqs, &err)) << err;
+  const sht::Sequence& seq = seqs[0];
+  sht::Tracker first{sht::Params()};
+  const cv::Rect2d& g = seq.groundtruth[0];
+  ASSERT_TRUE(first.init(cv::imread(seq.frames[0]), cv::Rect2d(g.x - 1, g.y - 1, g.width, g.height)).ok);
+  sht::Tracker* tracker = &first;
+  std::unique_ptr<sht::Tracker> moved;
+  for (int f = 1; f < 60; ++f) {
+    if (f == 20) {
+      sht::Params p = tracker->params();
+      p.threads = 2;
+      ASSERT_TRUE(tracker->setParams(p));
+      EXPECT_EQ(tracker->params().threads, 2);
+    }
+    if (f == 40) {
+      moved = std::make_unique<sht::Tracker>(std::move(first));
+      tracker = moved.get();
+      EXPECT_FALSE(first.tracking());
+      EXPECT_EQ(first.update(cv::imread(seq.frames[static_cast<size_t>(f)])).status,
+                sht::TrackStatus::kNoTarget);
+    }
+    const sht::TrackResult r = tracker->update(cv::imread(seq.frames[static_cast<size_t>(f)]));
+    ASSERT_TRUE(r.ok) << r.error;
+    const cv::Rect2d box(r.box.x + 1, r.box.y + 1, r.box.width, r.box.height);
+    EXPECT_EQ(box, reference.boxes[static_cast<size_t>(f)]) << "frame " << f;
+    EXPECT_EQ(r.confidence, reference.confidences[static_cast<size_t>(f)]) << "frame " << f;
   }
 }
 
