@@ -42,7 +42,7 @@ const char* toString(TrackStatus status);
 const char* toString(SearchCase search_case);
 
 /// The stages TrackResult::timings_ms and cpu_timings_ms time, in pipeline order (each is
-/// absent or 0 on a frame it did not run). scripts/bag_player.py keeps the same list in Python.
+/// absent or 0 on a frame it did not run).
 inline constexpr const char* kStageNames[] = {"l2rls",      "saliency", "saliency_update",
                                               "superpixel", "refinement", "scale",
                                               "translation"};

@@ -166,7 +166,7 @@ Eigen::VectorXf Tracker::Impl::particleCosts(const detail::ParticleCloud& cloud,
       cost(static_cast<int>(i)) += static_cast<float>(translationCost(cloud.particles[i]));
     }
   }
-  // The jump penalty (params.hpp, jump_penalty): with a second cloud, the particles drawn around
+  // The jump penalty (params.def, jump_penalty): with a second cloud, the particles drawn around
   // the centre pay for their distance from the last estimate beyond the free distance (in case
   // (ii) the centre is the candidate; after an unconfident frame, the last estimate itself).
   // The refinement's guard compares a combination's cost without this term: a combination from

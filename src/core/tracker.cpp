@@ -466,7 +466,7 @@ detail::FilterAnswer Tracker::Impl::searchGlobally(detail::SearchPlan* plan,
   return answer;
 }
 
-// Not in the paper (params.hpp, use_translation_filter): a saliency candidate that would move
+// Not in the paper (params.def, use_translation_filter): a saliency candidate that would move
 // the search (cases (i) and (ii)) must also answer the filter better than the window around the
 // last estimate does; otherwise case (iii).
 detail::TranslationCheck Tracker::Impl::checkTranslation(const detail::FilterAnswer& answer,
@@ -515,7 +515,7 @@ detail::TranslationCheck Tracker::Impl::checkTranslation(const detail::FilterAns
 
 AffineState Tracker::Impl::fitShape(AffineState estimate, TrackResult* result) {
   const Params& p = active_;
-  // The scale filter (params.hpp, use_scale_filter): the estimate's scale from a correlation
+  // The scale filter (params.def, use_scale_filter): the estimate's scale from a correlation
   // filter over scales instead of the L2-RLS likelihood.
   if (p.use_scale_filter) {
     StageTimer ts;
