@@ -28,8 +28,8 @@ with image_view's video_recorder, and sht_score scores the recorded track.
 
 The last line printed is key=value pairs: frames, ms_per_frame and ms_<stage> (core time per
 tracked frame, every stage the messages name, by name), node_ms (decode + track + publish in the
-nodelet), latency_ms and latency_p95_ms (from publishing a frame to receiving its track: the
-end-to-end latency, mean and 95th percentile), tracked (frames with a target), dropped and
+nodelet), latency_ms, latency_median_ms and latency_p95_ms (from publishing a frame to receiving
+its track: the end-to-end latency, mean, median and 95th percentile), tracked (frames with a target), dropped and
 rejected (the nodelet's counters).
 """
 import math
@@ -274,10 +274,12 @@ def summary_line(results, player):
     n = max(timed, 1)
     lat = sorted(player.latencies)
     p95 = lat[min(len(lat) - 1, int(math.ceil(0.95 * len(lat))) - 1)] if lat else float("nan")
+    median = 0.5 * (lat[(len(lat) - 1) // 2] + lat[len(lat) // 2]) if lat else float("nan")
     parts = ["frames=%d" % len(results), "ms_per_frame=%.4f" % (total / n)]
     parts += ["ms_%s=%.4f" % (s, ms / n) for s, ms in sorted(stage_sum.items())]
     parts += ["node_ms=%.4f" % (node / n),
               "latency_ms=%.4f" % (1e3 * sum(lat) / len(lat) if lat else float("nan")),
+              "latency_median_ms=%.4f" % (1e3 * median),
               "latency_p95_ms=%.4f" % (1e3 * p95),
               "tracked=%d" % tracked,
               "dropped=%d" % (last.frames_dropped if last else 0),

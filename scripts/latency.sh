@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# Latency of the nodelet against the sequence runner's time a frame, on the same frames, in one
+# run (the host's speed drifts; only ratios measured together hold). For the bundled bag and for
+# every OTB folder given (recorded as a bag by make_bag.py): the runner sht_track_portable (the
+# nodelet's core) with threads 1, then launch/tracker.launch (CompressedImage, debug images off)
+# with threads 1 and with ${THREADS:-2}, each fed frame by frame by scripts/bag_player.py (the
+# demo's lock-step player), then the runner again. Prints and writes a table:
+# ${OUT:-out/latency}/latency.md.
+#   scripts/latency.sh ../datasets/Boy          # the bundled bag and a 640x480 sequence
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build_dir="$(realpath -m "${BUILD_DIR:-$here/build}")"
+out_dir="$(realpath -m "${OUT:-$here/out/latency}")"
+threads="${THREADS:-2}"
+[ -f "$build_dir/devel/setup.bash" ] || BUILD_DIR="$build_dir" "$here/scripts/setup.sh"
+mkdir -p "$out_dir"
+set +u
+# shellcheck disable=SC1091
+source "$build_dir/devel/setup.bash"
+set -u
+export ROS_PACKAGE_PATH="$here:${ROS_PACKAGE_PATH:-}"
+export ROS_HOME="${ROS_HOME:-$build_dir/ros_home}" ROS_LOG_DIR="${ROS_LOG_DIR:-$build_dir/ros_home/log}"
+runner="$build_dir/devel/lib/sht_tracker/sht_track_portable"
+[ -x "$runner" ] || { echo "latency: $runner not found"; exit 1; }
+
+# name|sequence folder|bag
+cases=("bird2|$here/test/data/sequences/Bird2|$here/test/data/bags/bird2.bag")
+for seq in "$@"; do
+  seq="$(realpath "$seq")"
+  name="$(basename "$seq")"
+  bag="$out_dir/$name.bag"
+  [ -f "$bag" ] || /usr/bin/python3 "$here/scripts/make_bag.py" --sequence "$seq" --output "$bag" \
+    --rate 30 >"$out_dir/$name.make_bag.log"
+  cases+=("$name|$seq|$bag")
+done
+
+port="$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
+export ROS_MASTER_URI="http://localhost:$port"
+roscore -p "$port" >"$out_dir/roscore.log" 2>&1 &
+core_pid=$!
+launch_pid=""
+cleanup() {
+  [ -n "$launch_pid" ] && { kill -INT "$launch_pid" 2>/dev/null || true; wait "$launch_pid" 2>/dev/null || true; }
+  kill -INT "$core_pid" 2>/dev/null || true
+  wait "$core_pid" 2>/dev/null || true
+}
+trap cleanup EXIT
+for _ in $(seq 1 100); do
+  /usr/bin/python3 -c "import rosgraph, sys; sys.exit(0 if rosgraph.is_master_online() else 1)" \
+    2>/dev/null && break
+  sleep 0.2
+done
+
+# The runner's wall-clock ms a frame with threads 1 (frames after the first).
+run_runner() {
+  "$runner" --sequence "$1" --output "$out_dir/runner_track.txt" --quiet --set threads=1 |
+    grep -oE ' ms_per_frame=[0-9.]+' | cut -d= -f2
+}
+# The nodelet with `threads` $2 on bag $1: prints the player's summary line.
+run_nodelet() {
+  local bag=$1 n=$2 params="$out_dir/params_threads$2.yaml"
+  { cat "$here/config/default.yaml"; echo "threads: $n"; } >"$params"
+  roslaunch sht_tracker tracker.launch compressed:=true debug:=false params_file:="$params" \
+    >"$out_dir/roslaunch_threads$n.log" 2>&1 &
+  launch_pid=$!
+  for _ in $(seq 1 150); do
+    rosservice list 2>/dev/null | grep -q "^/sht_tracker/stop$" && break
+    sleep 0.2
+  done
+  rosrun sht_tracker bag_player.py _bag:="$bag" _output_summary:="$out_dir/summary.txt" \
+    >"$out_dir/player_threads$n.log" 2>&1 || { echo "latency: player failed (see $out_dir)"; exit 1; }
+  kill -INT "$launch_pid" 2>/dev/null || true
+  wait "$launch_pid" 2>/dev/null || true
+  launch_pid=""
+  tail -n 1 "$out_dir/summary.txt"
+}
+field() { tr ' ' '\n' <<<"$1" | grep "^$2=" | cut -d= -f2; }
+
+report="$out_dir/latency.md"
+{
+  echo "| frames | runner, 1 thread (ms/frame) | nodelet, 1 thread: median / p95 latency (ms) | nodelet, $threads threads: median / p95 (ms) | $threads-thread median / runner |"
+  echo "|---|---|---|---|---|"
+} >"$report"
+for c in "${cases[@]}"; do
+  IFS='|' read -r name seq bag <<<"$c"
+  r1="$(run_runner "$seq")"
+  one="$(run_nodelet "$bag" 1)"
+  many="$(run_nodelet "$bag" "$threads")"
+  r2="$(run_runner "$seq")"
+  runner_ms="$(/usr/bin/python3 -c "print('%.2f' % ((float('$r1') + float('$r2')) / 2))")"
+  ratio="$(/usr/bin/python3 -c "print('%.2f' % (float('$(field "$many" latency_median_ms)') / float('$runner_ms')))")"
+  printf '| %s (%s) | %s (%s, %s) | %s / %s | %s / %s | %s |\n' "$name" "$(field "$many" frames)" \
+    "$runner_ms" "$r1" "$r2" "$(field "$one" latency_median_ms)" "$(field "$one" latency_p95_ms)" \
+    "$(field "$many" latency_median_ms)" "$(field "$many" latency_p95_ms)" "$ratio" >>"$report"
+done
+cat "$report"
