@@ -38,6 +38,12 @@ CentreSize centreSize(const AffineState& s, int template_size) {
   return {cv::Point2d(s.cx, s.cy), stateBox(s, template_size).size()};
 }
 
+// Adds one part's stage timings to the frame's result.
+void addTimings(const TrackResult& from, TrackResult* to) {
+  for (const auto& t : from.timings_ms) to->timings_ms[t.first] += t.second;
+  for (const auto& t : from.cpu_timings_ms) to->cpu_timings_ms[t.first] += t.second;
+}
+
 // The frame's dimensions, size, depth and channels against what convertFrame accepts.
 bool checkFrame(const cv::Mat& image, std::string* error) {
   // dims first: a 3-D Mat has rows = cols = -1 and would otherwise read as "empty".
@@ -461,8 +467,7 @@ detail::FilterAnswer Tracker::Impl::searchGlobally(detail::SearchPlan* plan,
   TrackResult filter_times;  // written on the filter's thread, merged after
   pool()->runBoth([&] { if (active_.use_global_search) *plan = globalSearch(result); },
                   [&] { answer.have_response = detectTranslation(&filter_times); });
-  for (const auto& t : filter_times.timings_ms) result->timings_ms[t.first] += t.second;
-  for (const auto& t : filter_times.cpu_timings_ms) result->cpu_timings_ms[t.first] += t.second;
+  addTimings(filter_times, result);
   return answer;
 }
 
@@ -587,45 +592,56 @@ detail::Assessment Tracker::Impl::assess(const AffineState& estimate, bool have_
   return a;
 }
 
+// The models are independent of one another: with threads, the L2-RLS templates, the shape
+// filters and the HSV template learn beside the translation filter and the saliency weights.
 void Tracker::Impl::updateModels(const AffineState& estimate,
                                  const detail::Assessment& assessment, Eigen::VectorXf histogram,
                                  double theta_star, bool have_translation, TrackResult* result) {
   const Params& p = active_;
   const bool learn = assessment.learn;
-  StageTimer t0;
-  if (learn) model_.addTrackedPatch(assessment.patch.col(0), p);
-  t0.addTo(result, "l2rls");
   const CentreSize b = centreSize(estimate, p.template_size);
-  // Off, a filter was reset by fitShape and is not initialised.
-  if (learn && (scale_filter_.initialised() || aspect_filter_.initialised())) {
-    t0.restart();
-    for (ScaleFilter* f : {&scale_filter_, &aspect_filter_}) {
-      if (f->initialised()) f->update(frame_.grey8, b.centre, b.size, p, pool());
+  TrackResult first, second;  // each group's timings, on its own thread; merged below
+  auto appearance = [&] {
+    StageTimer t0;
+    if (learn) model_.addTrackedPatch(assessment.patch.col(0), p);
+    t0.addTo(&first, "l2rls");
+    // Off, a filter was reset by fitShape and is not initialised.
+    if (learn && (scale_filter_.initialised() || aspect_filter_.initialised())) {
+      t0.restart();
+      for (ScaleFilter* f : {&scale_filter_, &aspect_filter_}) {
+        if (f->initialised()) f->update(frame_.grey8, b.centre, b.size, p, pool());
+      }
+      t0.addTo(&first, "scale");
     }
-    t0.addTo(result, "scale");
-  }
-  if (have_translation && learn && result->translation_psr >= p.translation_filter_update_psr) {
-    t0.restart();
-    translation_filter_.update(frame_.bgr, b.centre, b.size, p);
-    t0.addTo(result, "translation");
-  }
-  if (p.use_superpixel_matching && matcher_.initialised() && learn) {
-    t0.restart();
-    if (histogram.size() != kHistogramLength) {  // the local search did not rank by colour
-      Eigen::MatrixXf h;
-      Eigen::VectorXf e;
-      matcher_.score(frame_.bgr, {estimate}, p, &h, &e);
-      histogram = h.col(0);
+    if (p.use_superpixel_matching && matcher_.initialised() && learn) {
+      t0.restart();
+      if (histogram.size() != kHistogramLength) {  // the local search did not rank by colour
+        Eigen::MatrixXf h;
+        Eigen::VectorXf e;
+        matcher_.score(frame_.bgr, {estimate}, p, &h, &e, pool());
+        histogram = h.col(0);
+      }
+      matcher_.updateTemplate(histogram, p);
+      t0.addTo(&first, "superpixel");
     }
-    matcher_.updateTemplate(histogram, p);
-    t0.addTo(result, "superpixel");
-  }
-  if (p.use_global_search && theta_star > p.tau_weight) {
-    t0.restart();
-    saliency_.learnWeights(estimate, p.template_size, frame_size_, p);
-    result->saliency_weights_updated = true;
-    t0.setIn(result, "saliency_update");
-  }
+  };
+  auto surroundings = [&] {
+    StageTimer t0;
+    if (have_translation && learn && result->translation_psr >= p.translation_filter_update_psr) {
+      translation_filter_.update(frame_.bgr, b.centre, b.size, p);
+      t0.addTo(&second, "translation");
+    }
+    if (p.use_global_search && theta_star > p.tau_weight) {
+      t0.restart();
+      saliency_.learnWeights(estimate, p.template_size, frame_size_, p);
+      second.saliency_weights_updated = true;
+      t0.setIn(&second, "saliency_update");
+    }
+  };
+  pool()->runBoth(appearance, surroundings);
+  addTimings(first, result);
+  addTimings(second, result);
+  result->saliency_weights_updated |= second.saliency_weights_updated;
 }
 
 void Tracker::Impl::commit(const AffineState& estimate, TrackStatus model_status,
