@@ -18,15 +18,12 @@ mkdir -p "$out_dir"
 out_dir="$(cd "$out_dir" && pwd)"
 rm -f "$out_dir/track.txt" "$out_dir/track.csv" "$out_dir/timing.txt" "$out_dir/tracks.bag"
 
-set +u
-# shellcheck disable=SC1091
-source "$build_dir/devel/setup.bash"
-set -u
-export ROS_PACKAGE_PATH="$here:${ROS_PACKAGE_PATH:-}"
-export ROS_HOME="${ROS_HOME:-$build_dir/ros_home}" ROS_LOG_DIR="${ROS_LOG_DIR:-$build_dir/ros_home/log}"
+# shellcheck source=scripts/ros_env.sh
+source "$here/scripts/ros_env.sh"
+sht_ros_env "$here" "$build_dir"
 
 # A master of our own on a free port, so that other ROS users of the machine are not touched.
-port="$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
+port="$(sht_free_port)"
 export ROS_MASTER_URI="http://localhost:$port"
 roscore -p "$port" >"$out_dir/roscore.log" 2>&1 &
 roscore_pid=$!
@@ -36,11 +33,7 @@ stop_roscore() {
   wait "$roscore_pid" 2>/dev/null || true
 }
 trap stop_roscore EXIT
-for _ in $(seq 1 100); do
-  /usr/bin/python3 -c "import rosgraph, sys; sys.exit(0 if rosgraph.is_master_online() else 1)" \
-    2>/dev/null && break
-  sleep 0.2
-done
+sht_wait_for_master || { echo "$(basename "$0"): no ROS master on port $port"; exit 1; }
 
 bag="$here/test/data/bags/bird2.bag"
 truth="$here/test/data/bags/bird2_groundtruth.txt"

@@ -14,12 +14,9 @@ out_dir="$(realpath -m "${OUT:-$here/out/latency}")"
 threads="${THREADS:-2}"
 [ -f "$build_dir/devel/setup.bash" ] || BUILD_DIR="$build_dir" "$here/scripts/setup.sh"
 mkdir -p "$out_dir"
-set +u
-# shellcheck disable=SC1091
-source "$build_dir/devel/setup.bash"
-set -u
-export ROS_PACKAGE_PATH="$here:${ROS_PACKAGE_PATH:-}"
-export ROS_HOME="${ROS_HOME:-$build_dir/ros_home}" ROS_LOG_DIR="${ROS_LOG_DIR:-$build_dir/ros_home/log}"
+# shellcheck source=scripts/ros_env.sh
+source "$here/scripts/ros_env.sh"
+sht_ros_env "$here" "$build_dir"
 runner="$build_dir/devel/lib/sht_tracker/sht_track_portable"
 [ -x "$runner" ] || { echo "latency: $runner not found"; exit 1; }
 
@@ -34,45 +31,41 @@ for seq in "$@"; do
   cases+=("$name|$seq|$bag")
 done
 
-port="$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
+port="$(sht_free_port)"
 export ROS_MASTER_URI="http://localhost:$port"
 roscore -p "$port" >"$out_dir/roscore.log" 2>&1 &
 core_pid=$!
 launch_pid=""
 cleanup() {
   [ -n "$launch_pid" ] && { kill -INT "$launch_pid" 2>/dev/null || true; wait "$launch_pid" 2>/dev/null || true; }
-  kill -INT "$core_pid" 2>/dev/null || true
+  kill -TERM "$core_pid" 2>/dev/null || true  # a background job of a script ignores SIGINT
   wait "$core_pid" 2>/dev/null || true
 }
 trap cleanup EXIT
-for _ in $(seq 1 100); do
-  /usr/bin/python3 -c "import rosgraph, sys; sys.exit(0 if rosgraph.is_master_online() else 1)" \
-    2>/dev/null && break
-  sleep 0.2
-done
+sht_wait_for_master || { echo "$(basename "$0"): no ROS master on port $port"; exit 1; }
 
 # The runner's wall-clock ms a frame with threads 1 (frames after the first).
 run_runner() {
   "$runner" --sequence "$1" --output "$out_dir/runner_track.txt" --quiet --set threads=1 |
     grep -oE ' ms_per_frame=[0-9.]+' | cut -d= -f2
 }
-# The nodelet with `threads` $2 on bag $1: prints the player's summary line.
+# The nodelet with `threads` $2 on bag $1 (case $3): prints the player's summary line.
 run_nodelet() {
-  local bag=$1 n=$2 params="$out_dir/params_threads$2.yaml"
+  local bag=$1 n=$2 log="$out_dir/$3_threads$2" params="$out_dir/params_threads$2.yaml"
   { cat "$here/config/default.yaml"; echo "threads: $n"; } >"$params"
   roslaunch sht_tracker tracker.launch compressed:=true debug:=false params_file:="$params" \
-    >"$out_dir/roslaunch_threads$n.log" 2>&1 &
+    >"$log.roslaunch.log" 2>&1 &
   launch_pid=$!
   for _ in $(seq 1 150); do
     rosservice list 2>/dev/null | grep -q "^/sht_tracker/stop$" && break
     sleep 0.2
   done
-  rosrun sht_tracker bag_player.py _bag:="$bag" _output_summary:="$out_dir/summary.txt" \
-    >"$out_dir/player_threads$n.log" 2>&1 || { echo "latency: player failed (see $out_dir)"; exit 1; }
+  rosrun sht_tracker bag_player.py _bag:="$bag" _output_summary:="$log.summary.txt" \
+    >"$log.player.log" 2>&1 || { echo "latency: player failed (see $log.player.log)"; exit 1; }
   kill -INT "$launch_pid" 2>/dev/null || true
   wait "$launch_pid" 2>/dev/null || true
   launch_pid=""
-  tail -n 1 "$out_dir/summary.txt"
+  tail -n 1 "$log.summary.txt"
 }
 field() { tr ' ' '\n' <<<"$1" | grep "^$2=" | cut -d= -f2; }
 
@@ -84,8 +77,8 @@ report="$out_dir/latency.md"
 for c in "${cases[@]}"; do
   IFS='|' read -r name seq bag <<<"$c"
   r1="$(run_runner "$seq")"
-  one="$(run_nodelet "$bag" 1)"
-  many="$(run_nodelet "$bag" "$threads")"
+  one="$(run_nodelet "$bag" 1 "$name")"
+  many="$(run_nodelet "$bag" "$threads" "$name")"
   r2="$(run_runner "$seq")"
   runner_ms="$(/usr/bin/python3 -c "print('%.2f' % ((float('$r1') + float('$r2')) / 2))")"
   ratio="$(/usr/bin/python3 -c "print('%.2f' % (float('$(field "$many" latency_median_ms)') / float('$runner_ms')))")"

@@ -14,14 +14,11 @@ build_dir="${BUILD_DIR:-$here/build}"
 out_dir="${SOAK_OUT:-$here/out/soak_nodelet}"
 [ -f "$build_dir/devel/setup.bash" ] || BUILD_DIR="$build_dir" "$here/scripts/setup.sh"
 mkdir -p "$out_dir"
-set +u
-# shellcheck disable=SC1091
-source "$build_dir/devel/setup.bash"
-set -u
-export ROS_PACKAGE_PATH="$here:${ROS_PACKAGE_PATH:-}"
-export ROS_HOME="${ROS_HOME:-$build_dir/ros_home}" ROS_LOG_DIR="${ROS_LOG_DIR:-$build_dir/ros_home/log}"
+# shellcheck source=scripts/ros_env.sh
+source "$here/scripts/ros_env.sh"
+sht_ros_env "$here" "$build_dir"
 
-port="$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
+port="$(sht_free_port)"
 export ROS_MASTER_URI="http://localhost:$port"
 # roslaunch starts the master on that port and stops it with the tracker.
 roslaunch -p "$port" sht_tracker tracker.launch compressed:=true >"$out_dir/roslaunch.log" 2>&1 &
@@ -31,11 +28,7 @@ stop_launch() {
   wait "$launch_pid" 2>/dev/null || true
 }
 trap stop_launch EXIT
-for _ in $(seq 1 100); do
-  /usr/bin/python3 -c "import rosgraph, sys; sys.exit(0 if rosgraph.is_master_online() else 1)" \
-    2>/dev/null && break
-  sleep 0.2
-done
+sht_wait_for_master || { echo "$(basename "$0"): no ROS master on port $port"; exit 1; }
 
 /usr/bin/python3 "$here/scripts/soak_nodelet.py" --bag "$here/test/data/bags/bird2.bag" \
   --frames "${SOAK_FRAMES:-20000}" --warmup "${SOAK_WARMUP:-2000}" --out "$out_dir" "$@"
