@@ -400,9 +400,9 @@ TrackResult Tracker::Impl::update(const cv::Mat& image) {
   detail::LocalEstimate local = searchLocally(plan, check, &result);
   const AffineState estimate = fitShape(clampToFrame(local.state), &result);
   mirrored_ = local.mirrored;  // reported by fillResult
-  const detail::Assessment assessment = assess(estimate, check.have_response, &result);
+  const detail::Assessment assessment = assess(estimate, answer.have_response, &result);
   updateModels(estimate, assessment, std::move(local.histogram), plan.theta_star,
-               check.have_response, &result);
+               answer.have_response, &result);
   commit(estimate, assessment.model_status, &result);
   t_start.setIn(&result, "total");
   return result;
@@ -507,7 +507,6 @@ detail::TranslationCheck Tracker::Impl::checkTranslation(const detail::FilterAns
     plan->candidate_mirrored = mirrored_;
   }
   detail::TranslationCheck check;
-  check.have_response = answer.have_response;
   check.at_peak = state_;
   if (v.sure && p.translation_filter_centre) {
     check.at_peak.cx = translation_filter_.peak().x;

@@ -92,7 +92,6 @@ struct FilterAnswer {
 
 // The translation filter's part in a frame (use_translation_filter).
 struct TranslationCheck {
-  bool have_response = false;  // the filter answered around the last estimate
   AffineState at_peak;         // the last estimate moved to the filter's peak (when sure)
 };
 
