@@ -14,14 +14,16 @@
 # ${REPEAT:-1} times on every sequence (sht_bench --repeat: times from the fastest run, boxes
 # checked identical; REPEAT=3 for the timing figures). Extra arguments go to sht_bench, e.g.
 # --params NAME=FILE.yaml or --jobs 2 (sht_bench runs in the repository root, so relative paths
-# there are relative to it). DATA overrides the dev folder, VAL_DATA the val folder, OUT the
+# there are relative to it). DATA (required) is the dev folder, VAL_DATA (required) the val folder, OUT the
 # output folder, BUILD_DIR the build folder, SKIP_SETUP=1 skips the set-up and build step.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="$(realpath -m "${BUILD_DIR:-$here/build}")"
 out_dir="$(realpath -m "${OUT:-$here/out/bench}")"
-data="$(realpath -m "${DATA:-$here/../shared/datasets/otb}")"
-val_data="$(realpath -m "${VAL_DATA:-$here/../shared/datasets/val}")"
+[ -n "${DATA:-}" ] && [ -n "${VAL_DATA:-}" ] ||
+  { echo "bench: set DATA (the dev OTB folders) and VAL_DATA (the val folder)"; exit 2; }
+data="$(realpath -m "$DATA")"
+val_data="$(realpath -m "$VAL_DATA")"
 
 # SKIP_SETUP=1: use the build as it is (no package check, no rebuild).
 [ "${SKIP_SETUP:-0}" = 1 ] || BUILD_DIR="$build_dir" "$here/scripts/setup.sh"
