@@ -4,7 +4,7 @@
 # looped (the tracker re-initialised at the first ground-truth box every loop), samples VmRSS
 # every 100 frames and passes when the RSS at the end is within 2 % of the RSS after warm-up.
 #   scripts/soak.sh                                   # Bird2 (bundled), 20,000 frames
-#   SOAK_FRAMES=5000 SOAK_SEQUENCE=/work/shared/datasets/otb/Girl scripts/soak.sh
+#   SOAK_FRAMES=5000 SOAK_SEQUENCE=/path/to/OTB/Girl scripts/soak.sh
 #   scripts/soak.sh --set use_global_search=false     # extra arguments go to soak.py
 # Report and samples: ${SOAK_OUT:-out/soak}/report.txt, samples.csv.
 set -euo pipefail
