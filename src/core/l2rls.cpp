@@ -9,6 +9,7 @@
 #include <immintrin.h>
 #endif
 
+#include "fp_contract.hpp"
 #include "work_pool.hpp"
 
 namespace sht {
@@ -21,12 +22,7 @@ namespace {
 // sums run side by side here. dt: (y − μ − U c) of pixel p of patch q at dt[16 p + q]; at: the
 // square coefficients of block b at at[16 b + q]; blk: the block of each pixel. (Gathering
 // the 16 values straight from the patch columns measured slower than such copies.)
-#if defined(__clang__)
-#pragma clang fp contract(off)
-#elif defined(__GNUC__)
-#pragma GCC push_options
-#pragma GCC optimize("fp-contract=off")
-#endif
+SHT_FP_CONTRACT_OFF
 void residualSums16(const float* dt, const float* at, const int* blk, int side, float tau,
                     double* r2_out, double* e1_out, int* occluded_out) {
   const __m512 vtau = _mm512_set1_ps(tau), zero = _mm512_setzero_ps();
@@ -60,11 +56,7 @@ void residualSums16(const float* dt, const float* at, const int* blk, int side, 
   _mm512_storeu_pd(e1_out + 8, e1_hi);
   _mm512_storeu_si512(occluded_out, occluded);
 }
-#if defined(__clang__)
-#pragma clang fp contract(on)
-#elif defined(__GNUC__)
-#pragma GCC pop_options
-#endif
+SHT_FP_CONTRACT_RESTORE
 
 // out[16 p + q] = a[q·stride + p] − b[q·stride + p] (b null: a alone) for p < count, q < 16: the
 // pixel-major copy residualSums16 reads, 16×16 blocks transposed in registers.

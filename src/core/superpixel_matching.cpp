@@ -26,6 +26,7 @@
 
 #include "sht_tracker/warp.hpp"
 
+#include "fp_contract.hpp"
 #include "work_pool.hpp"
 
 namespace sht {
@@ -109,12 +110,7 @@ void drawSegmentation(const cv::Mat& bgr_crop, const cv::ximgproc::SuperpixelSLI
 
 // The steps below are those of OpenCV 4.6's SuperpixelSLICImpl (ximgproc/src/slic.cpp, algorithm
 // SLIC, 8-bit input) in its order of float operations; fused multiply-adds would round differently.
-#if defined(__clang__)
-#pragma clang fp contract(off)
-#elif defined(__GNUC__)
-#pragma GCC push_options
-#pragma GCC optimize("fp-contract=off")
-#endif
+SHT_FP_CONTRACT_OFF
 
 static bool slicMatchesOpenCv(int rows, int cols, int region) {
   // Seeds' colour and position sums stay below 2^24 (exact in float, so their order in OpenCV's
@@ -249,11 +245,7 @@ int SuperpixelMatcher::slicLabels(const cv::Mat& lab, int region, float ruler, i
   return num;
 }
 
-#if defined(__clang__)
-#pragma clang fp contract(on)
-#elif defined(__GNUC__)
-#pragma GCC pop_options
-#endif
+SHT_FP_CONTRACT_RESTORE
 
 Eigen::VectorXf softHsvHistogram(const std::vector<cv::Vec3f>& superpixel_hsv, double k_o,
                                  bool circular_hue, const std::vector<float>* weights) {

@@ -12,6 +12,7 @@
 #include <immintrin.h>
 #endif
 
+#include "fp_contract.hpp"
 #include "work_pool.hpp"
 
 namespace sht {
@@ -94,12 +95,7 @@ int saturateShort(int v) { return std::min(std::max(v, SHRT_MIN), SHRT_MAX); }
 
 // The sampling below repeats cv::remap's float arithmetic operation for operation (four
 // products summed left to right): fused multiply-adds would round differently.
-#if defined(__clang__)
-#pragma clang fp contract(off)
-#elif defined(__GNUC__)
-#pragma GCC push_options
-#pragma GCC optimize("fp-contract=off")
-#endif
+SHT_FP_CONTRACT_OFF
 
 // Samples n points (x, y interleaved in xy) of a CV_32FC1 image as cv::remap(INTER_LINEAR,
 // BORDER_CONSTANT) does in OpenCV 4 (imgwarp.cpp: RemapInvoker, remapBilinear): coordinates
@@ -183,11 +179,7 @@ void remapLinear(const cv::Mat& src, const float* xy, int n, float border, float
   if (i < n) remapLinearScalar(src, xy + 2 * i, n - i, border, out + i);
 }
 
-#if defined(__clang__)
-#pragma clang fp contract(on)
-#elif defined(__GNUC__)
-#pragma GCC pop_options
-#endif
+SHT_FP_CONTRACT_RESTORE
 
 }  // namespace
 
