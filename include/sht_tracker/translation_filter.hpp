@@ -73,6 +73,11 @@ class TranslationFilter {
   // channel (CV_32FC2, full complex spectra).
   bool spectra(const cv::Mat& bgr, const cv::Point2d& centre, const cv::Size2d& size,
                std::vector<cv::Mat>* out);
+  void orientationChannels();  // channels_ = the normalised orientation cells of resized_
+  void appendLabChannels();    // channels_ += the Lab cells of resized_
+  // The spectrum of the response to the window spectra `z`, and that response in space.
+  cv::Mat responseSpectrum(const std::vector<cv::Mat>& z, const Params& params);
+  cv::Mat centredResponse(const cv::Mat& y_hat) const;
   void train(const std::vector<cv::Mat>& f, double rate);
   // The filter A_c / (B + λ) cut to the target's cells times `support` in space, `floor` of it
   // kept outside (the background's shifts still train it, but it answers less from them).

@@ -92,9 +92,21 @@ bool TranslationFilter::spectra(const cv::Mat& bgr, const cv::Point2d& centre,
   const bool shrink = ww * wh > model_px_.area();
   cv::resize(patch_, resized_, model_px_, 0, 0, shrink ? cv::INTER_AREA : cv::INTER_LINEAR);
 
-  // Gradient orientation histograms per pixel (9 unsigned bins, linear between bins), pooled
-  // over the cells by area resampling, then divided by the gradient energy of the 3×3 cells
-  // around (HOG's block normalisation, in one step).
+  orientationChannels();
+  appendLabChannels();
+
+  out->resize(kChannels);
+  for (int k = 0; k < kChannels; ++k) {
+    cv::Mat w = channels_[static_cast<size_t>(k)].mul(cosine_);
+    cv::dft(w, (*out)[static_cast<size_t>(k)], cv::DFT_COMPLEX_OUTPUT);
+  }
+  return true;
+}
+
+// Gradient orientation histograms per pixel of resized_ (9 unsigned bins, linear between
+// bins), pooled over the cells by area resampling, then divided by the gradient energy of the
+// 3×3 cells around (HOG's block normalisation, in one step): the first channels_.
+void TranslationFilter::orientationChannels() {
   cv::cvtColor(resized_, grey_, cv::COLOR_BGR2GRAY);
   grey_.convertTo(grey_, CV_32F, 1.0 / 255.0);
   cv::Sobel(grey_, gx_, CV_32F, 1, 0, 1);
@@ -126,8 +138,10 @@ bool TranslationFilter::spectra(const cv::Mat& bgr, const cv::Point2d& centre,
   cv::sqrt(energy, energy);
   energy += 1e-3;
   for (cv::Mat& c : channels_) cv::divide(c, energy, c);
+}
 
-  // Colour: Lab per cell, centred and scaled to the orientation channels' range.
+// Colour: Lab per cell of resized_, centred and scaled to the orientation channels' range.
+void TranslationFilter::appendLabChannels() {
   cv::cvtColor(resized_, lab_, cv::COLOR_BGR2Lab);
   cv::Mat lab_cells;
   cv::resize(lab_, lab_cells, grid_, 0, 0, cv::INTER_AREA);
@@ -138,13 +152,6 @@ bool TranslationFilter::spectra(const cv::Mat& bgr, const cv::Point2d& centre,
     c.convertTo(f, CV_32F, 1.0 / 255.0, -0.5);
     channels_.push_back(f);
   }
-
-  out->resize(kChannels);
-  for (int k = 0; k < kChannels; ++k) {
-    cv::Mat w = channels_[static_cast<size_t>(k)].mul(cosine_);
-    cv::dft(w, (*out)[static_cast<size_t>(k)], cv::DFT_COMPLEX_OUTPUT);
-  }
-  return true;
 }
 
 void TranslationFilter::trainColour(double rate) {
@@ -258,15 +265,58 @@ void TranslationFilter::buildMaskedFilter(float lambda, double support, float fl
   masked_floor_ = floor;
 }
 
-bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
-                               const cv::Size2d& size, const Params& params,
-                               TranslationResponse* out) {
-  TranslationResponse& res = out ? *out : last_;
-  res.map.release();
-  if (!initialised_ || !usable(bgr, centre, size)) return false;
-  std::vector<cv::Mat> z;
-  if (!spectra(bgr, centre, size, &z) || z.size() != numerator_.size()) return false;
-  // Y = Σ_c A_c·Z_c / (B + λ); A_c = G·conj(F_c), B = Σ_c |F_c|².
+namespace {
+
+// Y_row += Σ_c H_c·Z_c on row y, for the filters H_c (masked or the numerators A_c).
+void addProducts(const std::vector<cv::Mat>& h, const std::vector<cv::Mat>& z, int y, int width,
+                 cv::Vec2f* Y) {
+  for (size_t k = 0; k < z.size(); ++k) {
+    const cv::Vec2f* H = h[k].ptr<cv::Vec2f>(y);
+    const cv::Vec2f* Z = z[k].ptr<cv::Vec2f>(y);
+    for (int x = 0; x < width; ++x) Y[x] += mul(H[x], Z[x]);
+  }
+}
+
+// The peak of `map` to a fraction of a cell: a parabola through the peak and its two
+// neighbours on each axis.
+cv::Point2d subCellPeak(const cv::Mat& map, cv::Point best, double vmax) {
+  auto offset = [](double l, double c, double r) {
+    const double d = l - 2.0 * c + r;
+    return d < 0.0 ? std::max(-0.5, std::min(0.5, 0.5 * (l - r) / d)) : 0.0;
+  };
+  double px = best.x, py = best.y;
+  if (best.x > 0 && best.x + 1 < map.cols) {
+    px += offset(map.at<float>(best.y, best.x - 1), vmax, map.at<float>(best.y, best.x + 1));
+  }
+  if (best.y > 0 && best.y + 1 < map.rows) {
+    py += offset(map.at<float>(best.y - 1, best.x), vmax, map.at<float>(best.y + 1, best.x));
+  }
+  return {px, py};
+}
+
+// Peak-to-sidelobe ratio of `map`, the sidelobe being the cells farther than r from the peak.
+double peakToSidelobe(const cv::Mat& map, cv::Point best, double vmax, int r) {
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  for (int y = 0; y < map.rows; ++y) {
+    const float* row = map.ptr<float>(y);
+    for (int x = 0; x < map.cols; ++x) {
+      if (std::abs(x - best.x) <= r && std::abs(y - best.y) <= r) continue;
+      sum += row[x];
+      sum2 += static_cast<double>(row[x]) * row[x];
+      ++n;
+    }
+  }
+  const double mean = n > 0 ? sum / n : 0.0;
+  const double sd = n > 0 ? std::sqrt(std::max(0.0, sum2 / n - mean * mean)) : 0.0;
+  return sd > 1e-12 ? (vmax - mean) / sd : 0.0;
+}
+
+}  // namespace
+
+// Y = Σ_c A_c·Z_c / (B + λ); A_c = G·conj(F_c), B = Σ_c |F_c|² (or Σ_c H_c·Z_c with the masked
+// filters H_c when translation_filter_support > 0).
+cv::Mat TranslationFilter::responseSpectrum(const std::vector<cv::Mat>& z, const Params& params) {
   cv::Mat y_hat = cv::Mat::zeros(grid_, CV_32FC2);
   const float lambda = static_cast<float>(params.translation_filter_lambda);
   const double support = params.translation_filter_support;
@@ -277,35 +327,41 @@ bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
       buildMaskedFilter(lambda, support, floor);
     }
     for (int y = 0; y < grid_.height; ++y) {
-      cv::Vec2f* Y = y_hat.ptr<cv::Vec2f>(y);
-      for (size_t k = 0; k < z.size(); ++k) {
-        const cv::Vec2f* H = masked_[k].ptr<cv::Vec2f>(y);
-        const cv::Vec2f* Z = z[k].ptr<cv::Vec2f>(y);
-        for (int x = 0; x < grid_.width; ++x) Y[x] += mul(H[x], Z[x]);
-      }
+      addProducts(masked_, z, y, grid_.width, y_hat.ptr<cv::Vec2f>(y));
     }
   } else {
     for (int y = 0; y < grid_.height; ++y) {
       cv::Vec2f* Y = y_hat.ptr<cv::Vec2f>(y);
-      for (size_t k = 0; k < z.size(); ++k) {
-        const cv::Vec2f* A = numerator_[k].ptr<cv::Vec2f>(y);
-        const cv::Vec2f* Z = z[k].ptr<cv::Vec2f>(y);
-        for (int x = 0; x < grid_.width; ++x) Y[x] += mul(A[x], Z[x]);
-      }
+      addProducts(numerator_, z, y, grid_.width, Y);
       const float* B = denominator_.ptr<float>(y);
       for (int x = 0; x < grid_.width; ++x) Y[x] *= 1.0f / (B[x] + lambda);
     }
   }
-  cv::Mat wrapped;
+  return y_hat;
+}
+
+// The response in space, shifted so that cell (w/2, h/2) is no displacement.
+cv::Mat TranslationFilter::centredResponse(const cv::Mat& y_hat) const {
+  cv::Mat wrapped, map(grid_, CV_32F);
   cv::dft(y_hat, wrapped, cv::DFT_INVERSE | cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
-  // Shift so that cell (w/2, h/2) is no displacement.
   const int hx = grid_.width / 2, hy = grid_.height / 2;
-  res.map.create(grid_, CV_32F);
   for (int y = 0; y < grid_.height; ++y) {
     const float* src = wrapped.ptr<float>(y);
-    float* dst = res.map.ptr<float>((y + hy) % grid_.height);
+    float* dst = map.ptr<float>((y + hy) % grid_.height);
     for (int x = 0; x < grid_.width; ++x) dst[(x + hx) % grid_.width] = src[x];
   }
+  return map;
+}
+
+bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
+                               const cv::Size2d& size, const Params& params,
+                               TranslationResponse* out) {
+  TranslationResponse& res = out ? *out : last_;
+  res.map.release();
+  if (!initialised_ || !usable(bgr, centre, size)) return false;
+  std::vector<cv::Mat> z;
+  if (!spectra(bgr, centre, size, &z) || z.size() != numerator_.size()) return false;
+  res.map = centredResponse(responseSpectrum(z, params));
   // Staple's merge: the filter's response and the colour model's, linearly.
   const double alpha = params.translation_filter_colour_weight;
   if (alpha > 0.0 && !fg_hist_.empty()) {
@@ -321,40 +377,16 @@ bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
   double vmin = 0.0, vmax = 0.0;
   cv::Point best;
   cv::minMaxLoc(res.map, &vmin, &vmax, nullptr, &best);
-  // Sub-cell peak: a parabola through the peak and its two neighbours on each axis.
-  auto offset = [](double l, double c, double r) {
-    const double d = l - 2.0 * c + r;
-    return d < 0.0 ? std::max(-0.5, std::min(0.5, 0.5 * (l - r) / d)) : 0.0;
-  };
-  double px = best.x, py = best.y;
-  if (best.x > 0 && best.x + 1 < grid_.width) {
-    px += offset(res.map.at<float>(best.y, best.x - 1), vmax,
-                 res.map.at<float>(best.y, best.x + 1));
-  }
-  if (best.y > 0 && best.y + 1 < grid_.height) {
-    py += offset(res.map.at<float>(best.y - 1, best.x), vmax,
-                 res.map.at<float>(best.y + 1, best.x));
-  }
-  res.peak = cv::Point2d(centre.x + (px - hx) * res.cell_px_x, centre.y + (py - hy) * res.cell_px_y);
+  const cv::Point2d p = subCellPeak(res.map, best, vmax);
+  const int hx = grid_.width / 2, hy = grid_.height / 2;
+  res.peak = cv::Point2d(centre.x + (p.x - hx) * res.cell_px_x,
+                         centre.y + (p.y - hy) * res.cell_px_y);
   res.peak_value = vmax;
   res.min_value = vmin;
-  // Peak-to-sidelobe ratio, the sidelobe outside a radius of a fifth of the target's cells.
+  // The sidelobe outside a radius of a fifth of the target's cells.
   const int r = std::max(1, static_cast<int>(std::lround(0.2 * std::min(grid_.width, grid_.height) /
                                                           (1.0 + padding_) + 1.0)));
-  double sum = 0.0, sum2 = 0.0;
-  int n = 0;
-  for (int y = 0; y < grid_.height; ++y) {
-    const float* row = res.map.ptr<float>(y);
-    for (int x = 0; x < grid_.width; ++x) {
-      if (std::abs(x - best.x) <= r && std::abs(y - best.y) <= r) continue;
-      sum += row[x];
-      sum2 += static_cast<double>(row[x]) * row[x];
-      ++n;
-    }
-  }
-  const double mean = n > 0 ? sum / n : 0.0;
-  const double sd = n > 0 ? std::sqrt(std::max(0.0, sum2 / n - mean * mean)) : 0.0;
-  res.psr = sd > 1e-12 ? (vmax - mean) / sd : 0.0;
+  res.psr = peakToSidelobe(res.map, best, vmax, r);
   return true;
 }
 
