@@ -66,6 +66,14 @@ class ScaleFilter {
     cv::Point2f centre;
     std::vector<float> hog;
   };
+  // Every scale's sample, and per scale the HOG to use: the sample's own or one of `reuse`.
+  struct Samples {
+    std::vector<Sample> samples;
+    std::vector<const std::vector<float>*> hogs;
+  };
+  Samples sampleScales(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
+                       const std::vector<Sample>* reuse, detail::WorkPool* pool) const;
+  cv::Mat windowedFeatures(const std::vector<const std::vector<float>*>& hogs) const;
   // DFT over scales (row by row) of the HOG of every scale sample, one column per scale,
   // weighted by a Hann window over scale. Samples found in `reuse` (same rectangle, same frame)
   // are taken from it; `keep` receives every sample.

@@ -63,16 +63,15 @@ void ScaleFilter::reset() {
   response_.clear();
 }
 
-bool ScaleFilter::spectrum(const cv::Mat& grey8, const cv::Point2d& centre,
-                           const cv::Size2d& size, cv::Mat* out,
-                           const std::vector<Sample>* reuse, std::vector<Sample>* keep,
-                           detail::WorkPool* pool) {
-  out->release();
-  if (keep) keep->clear();
-  // Every scale's rectangle and HOG, each independent of the others: with a pool, chunks of
-  // scales run on its threads (HOGDescriptor::compute is const), the same values.
-  std::vector<Sample> samples(static_cast<size_t>(scales_));
-  std::vector<const std::vector<float>*> hogs(static_cast<size_t>(scales_), nullptr);
+// Every scale's rectangle and HOG, each independent of the others: with a pool, chunks of
+// scales run on its threads (HOGDescriptor::compute is const), the same values.
+ScaleFilter::Samples ScaleFilter::sampleScales(const cv::Mat& grey8, const cv::Point2d& centre,
+                                               const cv::Size2d& size,
+                                               const std::vector<Sample>* reuse,
+                                               detail::WorkPool* pool) const {
+  Samples out;
+  out.samples.resize(static_cast<size_t>(scales_));
+  out.hogs.assign(static_cast<size_t>(scales_), nullptr);
   auto sample = [&](int begin, int end) {
     cv::Mat patch, small;
     for (int k = begin; k < end; ++k) {
@@ -83,13 +82,13 @@ bool ScaleFilter::spectrum(const cv::Mat& grey8, const cv::Point2d& centre,
       const int w = std::max(4, static_cast<int>(std::lround(size.width * aw)));
       const int h = std::max(4, static_cast<int>(std::lround(size.height * ah)));
       const cv::Point2f c(static_cast<float>(centre.x), static_cast<float>(centre.y));
-      Sample& s = samples[static_cast<size_t>(k)];
+      Sample& s = out.samples[static_cast<size_t>(k)];
       s.width = w;
       s.height = h;
       s.centre = c;
       // A sample of the same frame with the same rectangle has the same HOG: update() after a
       // detect() that changed the scale finds most of its samples among detect()'s.
-      const std::vector<float>*& d = hogs[static_cast<size_t>(k)];
+      const std::vector<float>*& d = out.hogs[static_cast<size_t>(k)];
       if (reuse) {
         for (const Sample& r : *reuse) {
           if (r.width == w && r.height == h && r.centre == c) {
@@ -112,21 +111,39 @@ bool ScaleFilter::spectrum(const cv::Mat& grey8, const cv::Point2d& centre,
   } else {
     sample(0, scales_);
   }
+  return out;
+}
+
+// The HOGs side by side, one column per scale, times the Hann window over scales (empty when a
+// HOG is empty or the lengths differ).
+cv::Mat ScaleFilter::windowedFeatures(const std::vector<const std::vector<float>*>& hogs) const {
   cv::Mat f;
   for (int k = 0; k < scales_; ++k) {
     const std::vector<float>* d = hogs[static_cast<size_t>(k)];
-    if (d->empty()) return false;
+    if (d->empty()) return cv::Mat();
     if (f.empty()) f.create(static_cast<int>(d->size()), scales_, CV_32F);
-    if (static_cast<int>(d->size()) != f.rows) return false;
+    if (static_cast<int>(d->size()) != f.rows) return cv::Mat();
     const float wk = window_[static_cast<size_t>(k)];
     for (int i = 0; i < f.rows; ++i) f.at<float>(i, k) = (*d)[static_cast<size_t>(i)] * wk;
   }
+  return f;
+}
+
+bool ScaleFilter::spectrum(const cv::Mat& grey8, const cv::Point2d& centre,
+                           const cv::Size2d& size, cv::Mat* out,
+                           const std::vector<Sample>* reuse, std::vector<Sample>* keep,
+                           detail::WorkPool* pool) {
+  out->release();
+  if (keep) keep->clear();
+  Samples taken = sampleScales(grey8, centre, size, reuse, pool);
+  const cv::Mat f = windowedFeatures(taken.hogs);
+  if (f.empty()) return false;
   if (keep) {
     for (int k = 0; k < scales_; ++k) {
-      Sample& s = samples[static_cast<size_t>(k)];
-      if (hogs[static_cast<size_t>(k)] != &s.hog) s.hog = *hogs[static_cast<size_t>(k)];
+      Sample& s = taken.samples[static_cast<size_t>(k)];
+      if (taken.hogs[static_cast<size_t>(k)] != &s.hog) s.hog = *taken.hogs[static_cast<size_t>(k)];
     }
-    *keep = std::move(samples);
+    *keep = std::move(taken.samples);
   }
   // DFT_ROWS transforms every feature row on its own: with a pool, row chunks (same values).
   const int flags = cv::DFT_ROWS | cv::DFT_COMPLEX_OUTPUT;
