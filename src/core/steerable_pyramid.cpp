@@ -141,9 +141,8 @@ void embedSpectrum(const cv::Mat& src, cv::Mat* dst) {
   add(cv::Rect(px, py, qx, qy), cv::Rect(w - qx, h - qy, qx, qy));
 }
 
-}  // namespace
-
-void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
+// Throws std::invalid_argument for a pyramid build() cannot make.
+void checkBuildArguments(cv::Size size, int scales, int orientations) {
   if (scales < 1 || scales > 6) {
     std::ostringstream os;
     os << "steerable pyramid: scales = " << scales << " is outside [1, 6]";
@@ -162,18 +161,125 @@ void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
        << " scales";
     throw std::invalid_argument(os.str());
   }
+}
+
+// Scale j ≥ 1 lives in r < 2^−j, i.e. |frequency index| < n/2^(j+1): an even grid of
+// 2·ceil(n/2^(j+1)) samples holds it exactly (its own Nyquist row is zero).
+std::vector<cv::Size> levelSizes(cv::Size size, int scales) {
+  std::vector<cv::Size> sizes(static_cast<size_t>(scales), size);
+  for (int j = 1; j < scales; ++j) {
+    const int div = 1 << (j + 1);
+    sizes[static_cast<size_t>(j)] =
+        cv::Size(2 * ((size.width + div - 1) / div), 2 * ((size.height + div - 1) / div));
+  }
+  return sizes;
+}
+
+// Per grid level: log2 radius, angle and alignment phase of every frequency, shared by the
+// bands of that level (keeps build() at a few ms).
+struct LevelGeometry {
+  std::vector<double> log_radius, angle, phase_cos, phase_sin;
+};
+
+LevelGeometry levelGeometry(cv::Size size, cv::Size grid) {
+  // Centre alignment of the cropped grid (see header): sample k sits at image coordinate
+  // k·n/m + δ, δ = 0.5·n/m − 0.5, i.e. the spectrum is multiplied by e^{2πi·u·δ/n}.
+  const double dx = 0.5 * size.width / grid.width - 0.5;
+  const double dy = 0.5 * size.height / grid.height - 0.5;
+  LevelGeometry g;
+  const size_t count = static_cast<size_t>(grid.area());
+  g.log_radius.resize(count);
+  g.angle.resize(count);
+  g.phase_cos.resize(count);
+  g.phase_sin.resize(count);
+  for (int iy = 0; iy < grid.height; ++iy) {
+    const int v = signedIndex(iy, grid.height);
+    const double fy = 2.0 * v / size.height;  // 1 = Nyquist
+    for (int ix = 0; ix < grid.width; ++ix) {
+      const int u = signedIndex(ix, grid.width);
+      const double fx = 2.0 * u / size.width;
+      const double r = std::sqrt(fx * fx + fy * fy);
+      const size_t i = static_cast<size_t>(iy) * grid.width + ix;
+      g.log_radius[i] = r > 0.0 ? std::log2(r) : -1e9;
+      g.angle[i] = std::atan2(fy, fx);
+      const double phase = 2.0 * kPi * (u * dx / size.width + v * dy / size.height);
+      g.phase_cos[i] = std::cos(phase);
+      g.phase_sin[i] = std::sin(phase);
+    }
+  }
+  return g;
+}
+
+// What the masks of one pyramid share: the band layout, α of the angular masks
+// (Σ_k α² cos^(2(K−1))(θ − πk/K) = 1, Portilla & Simoncelli 2000), the rotation by (−i)^order
+// that makes each oriented filter real in space, and the 1/N of the inverse transform.
+struct MaskShape {
+  int scales, orientations, nbands, order;
+  double alpha, factor_cos, factor_sin, inv_n;
+};
+
+MaskShape maskShape(cv::Size size, int scales, int orientations) {
+  MaskShape s;
+  s.scales = scales;
+  s.orientations = orientations;
+  s.nbands = 2 + scales * orientations;
+  s.order = orientations - 1;
+  s.alpha = std::sqrt(std::pow(2.0, 2 * s.order) * factorial(s.order) * factorial(s.order) /
+                      (orientations * factorial(2 * s.order)));
+  const double order_phase = -0.5 * kPi * s.order;
+  s.factor_cos = std::cos(order_phase);
+  s.factor_sin = std::sin(order_phase);
+  s.inv_n = 1.0 / (static_cast<double>(size.width) * size.height);
+  return s;
+}
+
+// The complex frequency mask of band b (0: high-pass residual H0, last: low-pass residual, else
+// oriented) on the grid of its level, whose geometry is g.
+cv::Mat bandMask(const MaskShape& s, int b, cv::Size grid, const LevelGeometry& g) {
+  const bool oriented = b > 0 && b < s.nbands - 1;
+  const int scale = oriented ? (b - 1) / s.orientations : 0;
+  const int orientation = oriented ? (b - 1) % s.orientations : 0;
+  const double theta_k = kPi * orientation / s.orientations;
+  cv::Mat mask(grid, CV_32FC2);
+  for (int iy = 0; iy < grid.height; ++iy) {
+    cv::Vec2f* row = mask.ptr<cv::Vec2f>(iy);
+    for (int ix = 0; ix < grid.width; ++ix) {
+      const size_t i = static_cast<size_t>(iy) * grid.width + ix;
+      const double lr = g.log_radius[i];
+      double radial;
+      double angular = 1.0;
+      double pc = g.phase_cos[i], ps = g.phase_sin[i];
+      if (b == 0) {
+        radial = highTransition(lr);  // H0
+      } else if (b == s.nbands - 1) {
+        radial = lowTransition(lr);  // L0 · Π_{i<J} L_i
+        for (int j = 0; j < s.scales; ++j) radial *= lowTransition(lr + j + 1);
+      } else {
+        radial = lowTransition(lr);  // L0 · Π_{i<j} L_i · H_j
+        for (int j = 0; j < scale; ++j) radial *= lowTransition(lr + j + 1);
+        radial *= highTransition(lr + scale + 1);
+        const double c = radial == 0.0 ? 0.0 : std::cos(g.angle[i] - theta_k);
+        angular = s.alpha;
+        for (int k = 0; k < s.order; ++k) angular *= c;  // α·cos^(K−1)(θ − θ_k)
+        const double rotated_c = pc * s.factor_cos - ps * s.factor_sin;  // · (−i)^order
+        ps = pc * s.factor_sin + ps * s.factor_cos;
+        pc = rotated_c;
+      }
+      const double value = s.inv_n * radial * angular;
+      row[ix] = cv::Vec2f(static_cast<float>(value * pc), static_cast<float>(value * ps));
+    }
+  }
+  return mask;
+}
+
+}  // namespace
+
+void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
+  checkBuildArguments(size, scales, orientations);
   size_ = size;
   scales_ = scales;
   orientations_ = orientations;
-
-  // Scale j ≥ 1 lives in r < 2^−j, i.e. |frequency index| < n/2^(j+1): an even grid of
-  // 2·ceil(n/2^(j+1)) samples holds it exactly (its own Nyquist row is zero).
-  level_sizes_.assign(static_cast<size_t>(scales), size);
-  for (int j = 1; j < scales; ++j) {
-    const int div = 1 << (j + 1);
-    level_sizes_[static_cast<size_t>(j)] =
-        cv::Size(2 * ((size.width + div - 1) / div), 2 * ((size.height + div - 1) / div));
-  }
+  level_sizes_ = levelSizes(size, scales);
   const int nbands = numBands();
   band_level_.assign(static_cast<size_t>(nbands), 0);
   for (int j = 0; j < scales; ++j) {
@@ -181,90 +287,17 @@ void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
   }
   band_level_[static_cast<size_t>(nbands - 1)] = scales - 1;  // low-pass residual: last grid
 
-  // α of the angular masks: Σ_k α² cos^(2(K−1))(θ − πk/K) = 1 (Portilla & Simoncelli 2000).
-  const int order = orientations - 1;
-  const double alpha = std::sqrt(std::pow(2.0, 2 * order) * factorial(order) * factorial(order) /
-                                 (orientations * factorial(2 * order)));
-  // (−i)^order makes each oriented filter real in space.
-  const double order_phase = -0.5 * kPi * order;
-  const double inv_n = 1.0 / (static_cast<double>(size.width) * size.height);
-
+  const MaskShape shape = maskShape(size, scales, orientations);
+  std::vector<LevelGeometry> geometry;
+  for (const cv::Size& grid : level_sizes_) geometry.push_back(levelGeometry(size, grid));
   masks_.assign(static_cast<size_t>(nbands), cv::Mat());
   ccs_factors_.assign(static_cast<size_t>(nbands), cv::Mat());
   ccs_masks_.assign(static_cast<size_t>(nbands), cv::Mat());
   ccs_imaginary_.assign(static_cast<size_t>(nbands), false);
-  // Per grid level: log2 radius, angle and alignment phase of every frequency, shared by the
-  // bands of that level (keeps build() at a few ms).
-  struct LevelGeometry {
-    std::vector<double> log_radius, angle, phase_cos, phase_sin;
-  };
-  std::vector<LevelGeometry> geometry(static_cast<size_t>(scales));
-  for (int level = 0; level < scales; ++level) {
-    const cv::Size grid = level_sizes_[static_cast<size_t>(level)];
-    // Centre alignment of the cropped grid (see header): sample k sits at image coordinate
-    // k·n/m + δ, δ = 0.5·n/m − 0.5, i.e. the spectrum is multiplied by e^{2πi·u·δ/n}.
-    const double dx = 0.5 * size.width / grid.width - 0.5;
-    const double dy = 0.5 * size.height / grid.height - 0.5;
-    LevelGeometry& g = geometry[static_cast<size_t>(level)];
-    const size_t count = static_cast<size_t>(grid.area());
-    g.log_radius.resize(count);
-    g.angle.resize(count);
-    g.phase_cos.resize(count);
-    g.phase_sin.resize(count);
-    for (int iy = 0; iy < grid.height; ++iy) {
-      const int v = signedIndex(iy, grid.height);
-      const double fy = 2.0 * v / size.height;  // 1 = Nyquist
-      for (int ix = 0; ix < grid.width; ++ix) {
-        const int u = signedIndex(ix, grid.width);
-        const double fx = 2.0 * u / size.width;
-        const double r = std::sqrt(fx * fx + fy * fy);
-        const size_t i = static_cast<size_t>(iy) * grid.width + ix;
-        g.log_radius[i] = r > 0.0 ? std::log2(r) : -1e9;
-        g.angle[i] = std::atan2(fy, fx);
-        const double phase = 2.0 * kPi * (u * dx / size.width + v * dy / size.height);
-        g.phase_cos[i] = std::cos(phase);
-        g.phase_sin[i] = std::sin(phase);
-      }
-    }
-  }
-  const double factor_cos = std::cos(order_phase), factor_sin = std::sin(order_phase);
   for (int b = 0; b < nbands; ++b) {
     const int level = band_level_[static_cast<size_t>(b)];
-    const cv::Size grid = level_sizes_[static_cast<size_t>(level)];
-    const LevelGeometry& g = geometry[static_cast<size_t>(level)];
-    const bool oriented = b > 0 && b < nbands - 1;
-    const int scale = oriented ? (b - 1) / orientations : 0;
-    const int orientation = oriented ? (b - 1) % orientations : 0;
-    const double theta_k = kPi * orientation / orientations;
-    cv::Mat mask(grid, CV_32FC2);
-    for (int iy = 0; iy < grid.height; ++iy) {
-      cv::Vec2f* row = mask.ptr<cv::Vec2f>(iy);
-      for (int ix = 0; ix < grid.width; ++ix) {
-        const size_t i = static_cast<size_t>(iy) * grid.width + ix;
-        const double lr = g.log_radius[i];
-        double radial;
-        double angular = 1.0;
-        double pc = g.phase_cos[i], ps = g.phase_sin[i];
-        if (b == 0) {
-          radial = highTransition(lr);  // H0
-        } else if (b == nbands - 1) {
-          radial = lowTransition(lr);  // L0 · Π_{i<J} L_i
-          for (int j = 0; j < scales; ++j) radial *= lowTransition(lr + j + 1);
-        } else {
-          radial = lowTransition(lr);  // L0 · Π_{i<j} L_i · H_j
-          for (int j = 0; j < scale; ++j) radial *= lowTransition(lr + j + 1);
-          radial *= highTransition(lr + scale + 1);
-          const double c = radial == 0.0 ? 0.0 : std::cos(g.angle[i] - theta_k);
-          angular = alpha;
-          for (int k = 0; k < order; ++k) angular *= c;  // α·cos^(K−1)(θ − θ_k)
-          const double rotated_c = pc * factor_cos - ps * factor_sin;  // · (−i)^order
-          ps = pc * factor_sin + ps * factor_cos;
-          pc = rotated_c;
-        }
-        const double value = inv_n * radial * angular;
-        row[ix] = cv::Vec2f(static_cast<float>(value * pc), static_cast<float>(value * ps));
-      }
-    }
+    const cv::Mat mask = bandMask(shape, b, level_sizes_[static_cast<size_t>(level)],
+                                  geometry[static_cast<size_t>(level)]);
     masks_[static_cast<size_t>(b)] = mask;
     // The same mask in the packed CCS layout of real transforms: the mask is Hermitian (its
     // spatial filter is real), so it is the CCS transform of that filter. Real transforms
@@ -276,7 +309,7 @@ void SteerablePyramid::build(cv::Size size, int scales, int orientations) {
       // The full grid has no alignment phase, so the mask is real (high-pass residual, or an
       // even angular order) or purely imaginary ((−i)^order with the order odd): one real
       // factor per frequency, which makeCcsFactors spreads over both slots of a (Re, Im) pair.
-      const bool imaginary = oriented && order % 2 == 1;
+      const bool imaginary = b > 0 && b < nbands - 1 && shape.order % 2 == 1;
       ccs_imaginary_[static_cast<size_t>(b)] = imaginary;
       ccs_factors_[static_cast<size_t>(b)] = makeCcsFactors(ccs, imaginary);
     } else {
