@@ -67,6 +67,13 @@ class L2RlsModel {
   // Block sums Bᵀ·X of the columns of X (d × N) into (T/2)² × N.
   void blockSums(const Eigen::MatrixXf& x, Eigen::MatrixXf* out) const;
 
+  struct Workspace;
+  // evaluate()'s steps on one chunk of patches: the coefficients, then the AVX-512 scores.
+  void codeChunk(Workspace& w, const Eigen::MatrixXf& patches, int start, int m, float inv4,
+                 const Eigen::MatrixXf& sinv, const Eigen::MatrixXf& w_scaled) const;
+  int scoreLanes16(Workspace& w, int start, int m, const Params& params,
+                   L2RlsScores* scores) const;
+
   IncrementalPca pca_;
   int side_ = 0;
   int dim_ = 0;

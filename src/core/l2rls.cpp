@@ -103,6 +103,53 @@ void transposeLanes16(const float* a, const float* b, int stride, int count, flo
 }
 #endif
 
+// Patches are coded in chunks of kChunk columns: the scratch matrices stay a fixed size (no
+// per-frame allocation) and small enough for the cache.
+constexpr int kChunk = 64;
+
+// One patch's residual sums: ‖r‖² (r zeroed on occluded pixels), ‖e‖₁ and the occluded count.
+struct ResidualSums {
+  double r2 = 0.0, e1 = 0.0;
+  int occluded = 0;
+};
+
+// The sums of the patch with y − μ at y, U c at u and square coefficients a (per row in float,
+// rows in double); e = B a into occ when given.
+ResidualSums residualSums(const float* y, const float* u, const float* a, int side, float tau,
+                          float* occ) {
+  const int half = side / 2;
+  ResidualSums s;
+  for (int i = 0; i < side; ++i) {
+    const float* arow = a + (i / 2) * half;
+    const int row = i * side;
+    float r2_row = 0.0f, e1_row = 0.0f;
+    for (int j = 0; j < side; ++j) {
+      const float e = arow[j / 2];  // e = B a: the block's coefficient on each of its pixels
+      const float r = y[row + j] - u[row + j] - e;
+      const float ae = std::fabs(e);
+      // The residual is zeroed where the square templates claim the pixel (occluded).
+      const bool occluded_pixel = ae >= tau;
+      s.occluded += occluded_pixel;
+      r2_row += occluded_pixel ? 0.0f : r * r;
+      e1_row += ae;
+      if (occ) occ[row + j] = e;
+    }
+    s.r2 += r2_row;
+    s.e1 += e1_row;
+  }
+  return s;
+}
+
+// The scores of patch p from its sums (the one expression for both residual loops).
+void storeScores(int p, double r2, double e1, int occluded, const Params& params, double inv_d,
+                 L2RlsScores* scores) {
+  const double err = (r2 + params.occlusion_penalty * e1) * inv_d;
+  scores->error(p) = static_cast<float>(err);
+  scores->reconstruction(p) = static_cast<float>(r2 * inv_d);
+  scores->occlusion_ratio(p) = static_cast<float>(occluded * inv_d);
+  scores->confidence(p) = static_cast<float>(std::exp(-err / params.likelihood_scale));
+}
+
 }  // namespace
 
 void L2RlsModel::init(const Eigen::VectorXf& first_patch, int template_size,
@@ -161,12 +208,82 @@ Eigen::MatrixXf L2RlsModel::squareTemplates() const {
   return b;
 }
 
+// Normal equations [(1+λ)I  Wᵀ; W  (4+λe)I][c; a] = [Uᵀy; Bᵀy]; eliminate a (BᵀB = 4I):
+// c = S⁻¹(Uᵀy − WᵀBᵀy/(4+λe)),  a = (Bᵀy − W c)/(4+λe),  S = (1+λ)I − WᵀW/(4+λe).
+// Codes patches [start, start + m) into w: centred = y − μ, recon = U c, coef_a = a.
+void L2RlsModel::codeChunk(Workspace& w, const Eigen::MatrixXf& patches, int start, int m,
+                           float inv4, const Eigen::MatrixXf& sinv,
+                           const Eigen::MatrixXf& w_scaled) const {
+  const int k = static_cast<int>(basis_.cols());
+  if (w.centred.rows() != dim_ || w.centred.cols() != kChunk) {
+    w.centred.resize(dim_, kChunk);
+    w.recon.resize(dim_, kChunk);
+  }
+  auto centred = w.centred.leftCols(m);
+  centred.noalias() = patches.middleCols(start, m).colwise() - mean_;  // y − μ
+  blockSums(w.centred, &w.bty);  // Bᵀ(y − μ) (only the first m columns are used)
+  auto bty = w.bty.leftCols(m);
+  w.coef_a.resize(blocks_, kChunk);
+  auto coef_a = w.coef_a.leftCols(m);
+  coef_a.noalias() = bty * inv4;
+  auto recon = w.recon.leftCols(m);
+  if (k > 0) {
+    w.rhs.resize(k, kChunk);
+    w.coef_c.resize(k, kChunk);
+    auto rhs = w.rhs.leftCols(m);
+    auto c = w.coef_c.leftCols(m);
+    rhs.noalias() = basis_.transpose() * centred;
+    rhs.noalias() -= w_scaled.transpose() * bty;
+    c.noalias() = sinv * rhs;
+    coef_a.noalias() -= w_scaled * c;
+    recon.noalias() = basis_ * c;  // U c
+  } else {
+    recon.setZero();
+  }
+}
+
+// The AVX-512 residual loop over the first multiple of 16 of the chunk's m patches (no
+// occlusion output); returns how many it scored (0 without AVX-512).
+int L2RlsModel::scoreLanes16(Workspace& w, int start, int m, const Params& params,
+                             L2RlsScores* scores) const {
+  int q0 = 0;
+#if defined(__AVX512F__)
+  const int half = side_ / 2;
+  const float tau = static_cast<float>(params.occlusion_threshold);
+  const double inv_d = 1.0 / dim_;
+  if (static_cast<int>(w.block_of.size()) != dim_) {
+    w.block_of.resize(static_cast<size_t>(dim_));
+    for (int i = 0; i < side_; ++i) {
+      for (int j = 0; j < side_; ++j) w.block_of[static_cast<size_t>(i * side_ + j)] = (i / 2) * half + j / 2;
+    }
+  }
+  w.lanes.resize(16, dim_ + blocks_);
+  for (; q0 + 16 <= m; q0 += 16) {
+    // Patch-major copies (16 values of a pixel side by side) of the residual before the
+    // square templates and of their coefficients.
+    transposeLanes16(w.centred.col(q0).data(), w.recon.col(q0).data(),
+                     static_cast<int>(w.centred.outerStride()), dim_, w.lanes.data());
+    transposeLanes16(w.coef_a.col(q0).data(), nullptr, static_cast<int>(w.coef_a.outerStride()),
+                     blocks_, w.lanes.data() + 16 * static_cast<size_t>(dim_));
+    double r2[16], e1[16];
+    int occluded[16];
+    residualSums16(w.lanes.data(), w.lanes.data() + 16 * dim_, w.block_of.data(), side_,
+                   tau, r2, e1, occluded);
+    for (int q = 0; q < 16; ++q) {
+      storeScores(start + q0 + q, r2[q], e1[q], occluded[q], params, inv_d, scores);
+    }
+  }
+#else
+  (void)w, (void)start, (void)m, (void)params, (void)scores;
+#endif
+  return q0;
+}
+
 void L2RlsModel::evaluate(const Eigen::MatrixXf& patches, const Params& params,
                           L2RlsScores* scores, Eigen::MatrixXf* occlusion,
                           detail::WorkPool* pool) const {
   const int n = static_cast<int>(patches.cols());
   const int k = static_cast<int>(basis_.cols());
-  const int half = side_ / 2;
   const float inv4 = static_cast<float>(1.0 / (4.0 + params.square_lambda));
   const Eigen::MatrixXf sinv =
       k > 0 ? schurInverse(params.lambda, params.square_lambda) : Eigen::MatrixXf();
@@ -180,116 +297,31 @@ void L2RlsModel::evaluate(const Eigen::MatrixXf& patches, const Params& params,
   const float tau = static_cast<float>(params.occlusion_threshold);
   const double inv_d = 1.0 / dim_;
 
-  // Patches are coded in chunks of kChunk columns: the scratch matrices stay a fixed size (no
-  // per-frame allocation) and small enough for the cache.
   // With a pool, whole chunks go to its threads, each with a workspace of its own: chunk c is
   // columns [64c, 64c + 64) whatever the pool size, so every product has the same shape and
   // every score the same value (Eigen's GEMM blocking depends on the shape).
-  constexpr int kChunk = 64;
-  auto codeChunk = [&](Workspace& w, int start) {
-    if (w.centred.rows() != dim_ || w.centred.cols() != kChunk) {
-      w.centred.resize(dim_, kChunk);
-      w.recon.resize(dim_, kChunk);
-    }
+  auto codeAndScore = [&](Workspace& w, int start) {
     const int m = std::min(kChunk, n - start);
-    auto centred = w.centred.leftCols(m);
-    centred.noalias() = patches.middleCols(start, m).colwise() - mean_;  // y − μ
-    blockSums(w.centred, &w.bty);  // Bᵀ(y − μ) (only the first m columns are used)
-
-    // Normal equations [(1+λ)I  Wᵀ; W  (4+λe)I][c; a] = [Uᵀy; Bᵀy]; eliminate a (BᵀB = 4I):
-    // c = S⁻¹(Uᵀy − WᵀBᵀy/(4+λe)),  a = (Bᵀy − W c)/(4+λe),  S = (1+λ)I − WᵀW/(4+λe).
-    auto bty = w.bty.leftCols(m);
-    w.coef_a.resize(blocks_, kChunk);
-    auto coef_a = w.coef_a.leftCols(m);
-    coef_a.noalias() = bty * inv4;
-    auto recon = w.recon.leftCols(m);
-    if (k > 0) {
-      w.rhs.resize(k, kChunk);
-      w.coef_c.resize(k, kChunk);
-      auto rhs = w.rhs.leftCols(m);
-      auto c = w.coef_c.leftCols(m);
-      rhs.noalias() = basis_.transpose() * centred;
-      rhs.noalias() -= w_scaled.transpose() * bty;
-      c.noalias() = sinv * rhs;
-      coef_a.noalias() -= w_scaled * c;
-      recon.noalias() = basis_ * c;  // U c
-    } else {
-      recon.setZero();
-    }
-
-    // The scores of patch p from its sums (one expression for both loops below).
-    auto finish = [&](int p, double r2, double e1, int occluded) {
-      const double err = (r2 + params.occlusion_penalty * e1) * inv_d;
-      scores->error(p) = static_cast<float>(err);
-      scores->reconstruction(p) = static_cast<float>(r2 * inv_d);
-      scores->occlusion_ratio(p) = static_cast<float>(occluded * inv_d);
-      scores->confidence(p) = static_cast<float>(std::exp(-err / params.likelihood_scale));
-    };
-    int q0 = 0;
-#if defined(__AVX512F__)
-    if (!occlusion && m >= 16) {
-      if (static_cast<int>(w.block_of.size()) != dim_) {
-        w.block_of.resize(static_cast<size_t>(dim_));
-        for (int i = 0; i < side_; ++i) {
-          for (int j = 0; j < side_; ++j) w.block_of[static_cast<size_t>(i * side_ + j)] = (i / 2) * half + j / 2;
-        }
-      }
-      w.lanes.resize(16, dim_ + blocks_);
-      for (; q0 + 16 <= m; q0 += 16) {
-        // Patch-major copies (16 values of a pixel side by side) of the residual before the
-        // square templates and of their coefficients.
-        transposeLanes16(centred.col(q0).data(), recon.col(q0).data(),
-                         static_cast<int>(centred.outerStride()), dim_, w.lanes.data());
-        transposeLanes16(coef_a.col(q0).data(), nullptr, static_cast<int>(coef_a.outerStride()),
-                         blocks_, w.lanes.data() + 16 * static_cast<size_t>(dim_));
-        double r2[16], e1[16];
-        int occluded[16];
-        residualSums16(w.lanes.data(), w.lanes.data() + 16 * dim_, w.block_of.data(), side_,
-                       tau, r2, e1, occluded);
-        for (int q = 0; q < 16; ++q) finish(start + q0 + q, r2[q], e1[q], occluded[q]);
-      }
-    }
-#endif
+    codeChunk(w, patches, start, m, inv4, sinv, w_scaled);
+    const int q0 = !occlusion && m >= 16 ? scoreLanes16(w, start, m, params, scores) : 0;
     for (int q = q0; q < m; ++q) {
       const int p = start + q;
-      const float* y = centred.col(q).data();
-      const float* u = recon.col(q).data();
-      const float* a = coef_a.col(q).data();
-      float* occ = occlusion ? occlusion->col(p).data() : nullptr;
-      double r2 = 0.0;
-      double e1 = 0.0;
-      int occluded = 0;
-      for (int i = 0; i < side_; ++i) {
-        const float* arow = a + (i / 2) * half;
-        const int row = i * side_;
-        float r2_row = 0.0f, e1_row = 0.0f;
-        for (int j = 0; j < side_; ++j) {
-          const float e = arow[j / 2];  // e = B a: the block's coefficient on each of its pixels
-          const float r = y[row + j] - u[row + j] - e;
-          const float ae = std::fabs(e);
-          // The residual is zeroed where the square templates claim the pixel (occluded).
-          const bool occluded_pixel = ae >= tau;
-          occluded += occluded_pixel;
-          r2_row += occluded_pixel ? 0.0f : r * r;
-          e1_row += ae;
-          if (occ) occ[row + j] = e;
-        }
-        r2 += r2_row;
-        e1 += e1_row;
-      }
-      finish(p, r2, e1, occluded);
+      const ResidualSums s =
+          residualSums(w.centred.col(q).data(), w.recon.col(q).data(), w.coef_a.col(q).data(),
+                       side_, tau, occlusion ? occlusion->col(p).data() : nullptr);
+      storeScores(p, s.r2, s.e1, s.occluded, params, inv_d, scores);
     }
   };
   const int chunks = (n + kChunk - 1) / kChunk;
   const int parts = pool ? pool->parts(chunks) : 1;
   if (parts <= 1) {
-    for (int c = 0; c < chunks; ++c) codeChunk(ws_, c * kChunk);
+    for (int c = 0; c < chunks; ++c) codeAndScore(ws_, c * kChunk);
     return;
   }
   if (static_cast<int>(part_ws_.size()) < parts - 1) part_ws_.resize(static_cast<size_t>(parts - 1));
   pool->runParts(chunks, [&](int part, int begin, int end) {
     Workspace& w = part == 0 ? ws_ : part_ws_[static_cast<size_t>(part - 1)];
-    for (int c = begin; c < end; ++c) codeChunk(w, c * kChunk);
+    for (int c = begin; c < end; ++c) codeAndScore(w, c * kChunk);
   });
 }
 
