@@ -112,6 +112,16 @@ class SuperpixelMatcher {
   /// slicMatchesOpenCv() holds.
   static int slicLabels(const cv::Mat& lab, int region, float ruler, int iterations,
                         cv::Mat* labels, SlicScratch* scratch);
+  // Every patch's superpixel colours (BGR in [0, 1]), patch after patch: patch k's are
+  // colours[first[k]] up to colours[first[k + 1]].
+  struct PatchColours {
+    std::vector<cv::Vec3f> colours;
+    std::vector<int> first;
+  };
+  PatchColours segmentPatches(const std::vector<bool>& valid, int side, const Params& params,
+                              int parts, detail::WorkPool* pool);
+  static int segmentPatch(const cv::Mat& lab, int region, int iterations, bool by_hand,
+                          cv::Mat* labels, SlicScratch* scratch);
   void scoreUnion(const cv::Mat& bgr, const std::vector<AffineState>& states, const Params& params,
                   Eigen::MatrixXf* histograms);
 

@@ -120,15 +120,13 @@ static bool slicMatchesOpenCv(int rows, int cols, int region) {
          area * 255.0 < 16777216.0 && area * std::max(rows, cols) < 16777216.0;
 }
 
-// By hand since OpenCV has no SLIC object reusable on a new image (set-up ~16 of 26 µs a patch).
-int SuperpixelMatcher::slicLabels(const cv::Mat& lab, int region, float ruler, int iterations,
-                                  cv::Mat* labels, SlicScratch* scratch) {
+namespace {
+
+// DetectChEdges: squared gradient over the three channels (Sobel, ksize 1, reflect-101
+// border), exact in int.
+void slicEdges(const cv::Mat& lab, std::vector<int>* edge) {
   const int h = lab.rows, w = lab.cols;
-  labels->create(h, w, CV_32S);
-  labels->setTo(0);
-  // Squared gradient over the three channels (Sobel, ksize 1, reflect-101 border), exact in int.
-  std::vector<int>& edge = scratch->edge;
-  edge.assign(static_cast<size_t>(h) * w, 0);
+  edge->assign(static_cast<size_t>(h) * w, 0);
   auto reflect = [](int i, int n) {
     return n == 1 ? 0 : (i < 0 ? -i : (i >= n ? 2 * n - 2 - i : i));
   };
@@ -143,17 +141,21 @@ int SuperpixelMatcher::slicLabels(const cv::Mat& lab, int region, float ruler, i
         const int dx = row[r + c] - row[l + c], dy = down[3 * x + c] - up[3 * x + c];
         sum += dx * dx + dy * dy;
       }
-      edge[static_cast<size_t>(y) * w + x] = sum;
+      (*edge)[static_cast<size_t>(y) * w + x] = sum;
     }
   }
-  // Seeds on a regular grid (GetChSeedsS); seeds past the image stay at (0, 0) with colour 0.
+}
+
+// GetChSeedsS: seeds (L, a, b, x, y each) on a regular grid; seeds past the image stay at
+// (0, 0) with colour 0. Returns the number of seeds.
+int slicSeeds(const cv::Mat& lab, int region, std::vector<float>* seeds) {
+  const int h = lab.rows, w = lab.cols;
   const int xstrips = static_cast<int>(0.5f + float(w) / float(region));
   const int ystrips = static_cast<int>(0.5f + float(h) / float(region));
   const float xerrperstrip = float(w - region * xstrips) / float(xstrips);
   const float yerrperstrip = float(h - region * ystrips) / float(ystrips);
   const int num = xstrips * ystrips;
-  std::vector<float>& seeds = scratch->seeds;  // per seed: L, a, b, x, y
-  seeds.assign(static_cast<size_t>(num) * 5, 0.0f);
+  seeds->assign(static_cast<size_t>(num) * 5, 0.0f);
   int n = 0;
   for (int sy = 0; sy < ystrips; ++sy) {
     const int yy = sy * region + region / 2 + sy * static_cast<int>(yerrperstrip);
@@ -161,18 +163,25 @@ int SuperpixelMatcher::slicLabels(const cv::Mat& lab, int region, float ruler, i
     for (int sx = 0; sx < xstrips; ++sx) {
       const int xx = sx * region + region / 2 + sx * static_cast<int>(xerrperstrip);
       if (xx > w - 1) continue;
-      float* s = &seeds[static_cast<size_t>(n) * 5];
+      float* s = &(*seeds)[static_cast<size_t>(n) * 5];
       for (int c = 0; c < 3; ++c) s[c] = lab.ptr<uchar>(yy)[3 * xx + c];
       s[3] = static_cast<float>(xx);
       s[4] = static_cast<float>(yy);
       ++n;
     }
   }
-  // PerturbSeeds: move to the lowest-gradient 8-neighbour (OpenCV moves only diagonally).
+  return num;
+}
+
+// PerturbSeeds: each seed moves to its lowest-gradient 8-neighbour (OpenCV moves only
+// diagonally).
+void perturbSeeds(const cv::Mat& lab, const std::vector<int>& edge, int num,
+                  std::vector<float>* seeds) {
+  const int h = lab.rows, w = lab.cols;
   const int dx8[8] = {-1, -1, 0, 1, 1, 1, 0, -1};
   const int dy8[8] = {0, -1, -1, -1, 0, 1, 1, 1};
   for (int k = 0; k < num; ++k) {
-    float* s = &seeds[static_cast<size_t>(k) * 5];
+    float* s = &(*seeds)[static_cast<size_t>(k) * 5];
     const int ox = static_cast<int>(s[3]), oy = static_cast<int>(s[4]);
     int bx = ox, by = oy;
     for (int i = 0; i < 8; ++i) {
@@ -189,58 +198,81 @@ int SuperpixelMatcher::slicLabels(const cv::Mat& lab, int region, float ruler, i
       for (int c = 0; c < 3; ++c) s[c] = lab.ptr<uchar>(by)[3 * bx + c];
     }
   }
-  // PerformSLIC: each seed claims the pixels of its 2·region window that are closest to it.
-  const float xywt = (region / ruler) * (region / ruler);
-  std::vector<float>& dist = scratch->dist;
-  std::vector<double>& sums = scratch->sums;  // integer sums, exact in double as in float
-  for (int it = 0; it < iterations; ++it) {
-    dist.assign(static_cast<size_t>(h) * w, FLT_MAX);
-    for (int k = 0; k < num; ++k) {
-      const float* s = &seeds[static_cast<size_t>(k) * 5];
-      const int y1 = std::max(0, static_cast<int>(s[4]) - region);
-      const int y2 = std::min(h, static_cast<int>(s[4]) + region);
-      const int x1 = std::max(0, static_cast<int>(s[3]) - region);
-      const int x2 = std::min(w, static_cast<int>(s[3]) + region);
-      for (int y = y1; y < y2; ++y) {
-        const uchar* p = lab.ptr<uchar>(y);
-        int* l = labels->ptr<int>(y);
-        float* d = &dist[static_cast<size_t>(y) * w];
-        for (int x = x1; x < x2; ++x) {
-          float e = 0;
-          for (int c = 0; c < 3; ++c) {
-            const float diff = p[3 * x + c] - s[c];
-            e += diff * diff;
-          }
-          const float difx = x - s[3], dify = y - s[4];
-          const float distxy = difx * difx + dify * dify;
-          e += distxy / xywt;
-          if (e < d[x]) {
-            d[x] = e;
-            l[x] = k;
-          }
+}
+
+// PerformSLIC's assignment: each seed claims the pixels of its 2·region window that are
+// closer to it (colour distance + spatial distance / xywt) than to any seed before.
+void assignToSeeds(const cv::Mat& lab, const std::vector<float>& seeds, int num, int region,
+                   float xywt, cv::Mat* labels, std::vector<float>* dist) {
+  const int h = lab.rows, w = lab.cols;
+  dist->assign(static_cast<size_t>(h) * w, FLT_MAX);
+  for (int k = 0; k < num; ++k) {
+    const float* s = &seeds[static_cast<size_t>(k) * 5];
+    const int y1 = std::max(0, static_cast<int>(s[4]) - region);
+    const int y2 = std::min(h, static_cast<int>(s[4]) + region);
+    const int x1 = std::max(0, static_cast<int>(s[3]) - region);
+    const int x2 = std::min(w, static_cast<int>(s[3]) + region);
+    for (int y = y1; y < y2; ++y) {
+      const uchar* p = lab.ptr<uchar>(y);
+      int* l = labels->ptr<int>(y);
+      float* d = &(*dist)[static_cast<size_t>(y) * w];
+      for (int x = x1; x < x2; ++x) {
+        float e = 0;
+        for (int c = 0; c < 3; ++c) {
+          const float diff = p[3 * x + c] - s[c];
+          e += diff * diff;
+        }
+        const float difx = x - s[3], dify = y - s[4];
+        const float distxy = difx * difx + dify * dify;
+        e += distxy / xywt;
+        if (e < d[x]) {
+          d[x] = e;
+          l[x] = k;
         }
       }
     }
-    // Seeds move to their pixels' mean colour and position (SeedsCenters, SeedNormInvoker).
-    sums.assign(static_cast<size_t>(num) * 6, 0.0);
-    for (int y = 0; y < h; ++y) {
-      const uchar* p = lab.ptr<uchar>(y);
-      const int* l = labels->ptr<int>(y);
-      for (int x = 0; x < w; ++x) {
-        double* t = &sums[static_cast<size_t>(l[x]) * 6];
-        for (int c = 0; c < 3; ++c) t[c] += p[3 * x + c];
-        t[3] += x;
-        t[4] += y;
-        t[5] += 1;
-      }
+  }
+}
+
+// SeedsCenters, SeedNormInvoker: seeds move to their pixels' mean colour and position (the
+// sums are integers, exact in double as in OpenCV's float).
+void moveSeeds(const cv::Mat& lab, const cv::Mat& labels, int num, std::vector<double>* sums,
+               std::vector<float>* seeds) {
+  sums->assign(static_cast<size_t>(num) * 6, 0.0);
+  for (int y = 0; y < lab.rows; ++y) {
+    const uchar* p = lab.ptr<uchar>(y);
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < lab.cols; ++x) {
+      double* t = &(*sums)[static_cast<size_t>(l[x]) * 6];
+      for (int c = 0; c < 3; ++c) t[c] += p[3 * x + c];
+      t[3] += x;
+      t[4] += y;
+      t[5] += 1;
     }
-    for (int k = 0; k < num; ++k) {
-      const double* t = &sums[static_cast<size_t>(k) * 6];
-      const float count = static_cast<float>(std::max(1, static_cast<int>(t[5])));
-      for (int c = 0; c < 5; ++c) {
-        seeds[static_cast<size_t>(k) * 5 + c] = static_cast<float>(t[c]) / count;
-      }
+  }
+  for (int k = 0; k < num; ++k) {
+    const double* t = &(*sums)[static_cast<size_t>(k) * 6];
+    const float count = static_cast<float>(std::max(1, static_cast<int>(t[5])));
+    for (int c = 0; c < 5; ++c) {
+      (*seeds)[static_cast<size_t>(k) * 5 + c] = static_cast<float>(t[c]) / count;
     }
+  }
+}
+
+}  // namespace
+
+// By hand since OpenCV has no SLIC object reusable on a new image (set-up ~16 of 26 µs a patch).
+int SuperpixelMatcher::slicLabels(const cv::Mat& lab, int region, float ruler, int iterations,
+                                  cv::Mat* labels, SlicScratch* scratch) {
+  labels->create(lab.rows, lab.cols, CV_32S);
+  labels->setTo(0);
+  slicEdges(lab, &scratch->edge);
+  const int num = slicSeeds(lab, region, &scratch->seeds);
+  perturbSeeds(lab, scratch->edge, num, &scratch->seeds);
+  const float xywt = (region / ruler) * (region / ruler);
+  for (int it = 0; it < iterations; ++it) {
+    assignToSeeds(lab, scratch->seeds, num, region, xywt, labels, &scratch->dist);
+    moveSeeds(lab, *labels, num, &scratch->sums, &scratch->seeds);
   }
   return num;
 }
@@ -366,6 +398,78 @@ void SuperpixelMatcher::score(const cv::Mat& bgr, const std::vector<AffineState>
   }
 }
 
+// The superpixel labels of one Lab patch into `labels` (its rows of labels_): by hand where
+// that gives OpenCV's labels, else with OpenCV's SLIC. Returns the number of labels.
+int SuperpixelMatcher::segmentPatch(const cv::Mat& lab, int region, int iterations, bool by_hand,
+                                    cv::Mat* labels, SlicScratch* scratch) {
+  if (by_hand) return slicLabels(lab, region, kSlicRuler, iterations, labels, scratch);
+  cv::Ptr<cv::ximgproc::SuperpixelSLIC> slic =
+      cv::ximgproc::createSuperpixelSLIC(lab, cv::ximgproc::SLIC, region, kSlicRuler);
+  slic->iterate(iterations);
+  slic->getLabels(*labels);  // copies into the rows (no reallocation)
+  return slic->getNumberOfSuperpixels();
+}
+
+// Segments every valid patch of stack_ (side × side each, stacked) on its own rows of lab_ /
+// labels_, so chunks of candidates can go to a pool's threads (each with SLIC buffers and colour
+// list of its own); the lists are joined in candidate order, as the serial loop builds them.
+SuperpixelMatcher::PatchColours SuperpixelMatcher::segmentPatches(const std::vector<bool>& valid,
+                                                                  int side, const Params& params,
+                                                                  int parts,
+                                                                  detail::WorkPool* pool) {
+  const int n = static_cast<int>(valid.size());
+  if (parts <= 1) {
+    cv::cvtColor(stack_, lab_, cv::COLOR_BGR2Lab);  // SLIC segments in CIELAB
+  } else {
+    lab_.create(stack_.size(), CV_8UC3);  // converted by each part below, its own rows
+  }
+  labels_.create(side * n, side, CV_32S);
+  slic_.clear();
+  const int region = slicRegionSize(side, params.num_superpixels);
+  const int iterations = std::max(1, params.slic_iterations);
+  const bool by_hand = slicMatchesOpenCv(side, side, region);
+  if (static_cast<int>(part_scratch_.size()) < parts - 1) {
+    part_scratch_.resize(static_cast<size_t>(parts - 1));
+  }
+  std::vector<std::vector<cv::Vec3f>> part_colours(static_cast<size_t>(std::max(parts, 1)));
+  std::vector<int> appended(static_cast<size_t>(n), 0);
+  auto segment = [&](int part, int begin, int end) {
+    SlicScratch& scratch = part == 0 ? slic_scratch_ : part_scratch_[static_cast<size_t>(part - 1)];
+    std::vector<cv::Vec3d> sums;
+    std::vector<int> counts;
+    if (parts > 1) {  // the 8-bit Lab conversion is per pixel: its rows alone give the same
+      cv::Mat lab_rows = lab_.rowRange(begin * side, end * side);
+      cv::cvtColor(stack_.rowRange(begin * side, end * side), lab_rows, cv::COLOR_BGR2Lab);
+    }
+    for (int k = begin; k < end; ++k) {
+      if (!valid[static_cast<size_t>(k)]) continue;
+      const cv::Range rows(k * side, (k + 1) * side);
+      cv::Mat patch_labels = labels_.rowRange(rows);  // this patch's rows of labels_
+      const int num_labels =
+          segmentPatch(lab_.rowRange(rows), region, iterations, by_hand, &patch_labels, &scratch);
+      appended[static_cast<size_t>(k)] = appendLabelMeans(
+          stack_.rowRange(rows), patch_labels, cv::Rect(0, 0, side, side), num_labels, 1, 1.0,
+          &sums, &counts, &part_colours[static_cast<size_t>(part)], nullptr);
+    }
+  };
+  if (parts <= 1) {
+    segment(0, 0, n);
+  } else {
+    pool->runParts(n, segment);
+  }
+  PatchColours out;
+  out.colours.swap(part_colours[0]);
+  for (size_t p = 1; p < part_colours.size(); ++p) {
+    out.colours.insert(out.colours.end(), part_colours[p].begin(), part_colours[p].end());
+  }
+  out.first.assign(static_cast<size_t>(n) + 1, 0);
+  for (int k = 0; k < n; ++k) {
+    out.first[static_cast<size_t>(k) + 1] =
+        out.first[static_cast<size_t>(k)] + appended[static_cast<size_t>(k)];
+  }
+  return out;
+}
+
 void SuperpixelMatcher::scorePerPatch(const cv::Mat& bgr, const std::vector<AffineState>& states,
                                       const Params& params, Eigen::MatrixXf* histograms,
                                       detail::WorkPool* pool) {
@@ -380,71 +484,12 @@ void SuperpixelMatcher::scorePerPatch(const cv::Mat& bgr, const std::vector<Affi
   }
   sampleColourPatches(bgr, sampled, side, &stack_, pool);  // (side·n) × side, CV_8UC3
   const int parts = pool ? pool->parts(n) : 1;
-  if (parts <= 1) {
-    cv::cvtColor(stack_, lab_, cv::COLOR_BGR2Lab);  // SLIC segments in CIELAB
-  } else {
-    lab_.create(stack_.size(), CV_8UC3);  // converted by each part below, its own rows
-  }
-  labels_.create(side * n, side, CV_32S);
-  slic_.clear();
-  const int region = slicRegionSize(side, params.num_superpixels);
-  const int iterations = std::max(1, params.slic_iterations);
-  const bool by_hand = slicMatchesOpenCv(side, side, region);
-
-  // Each candidate is segmented on its own rows of lab_ / labels_, so chunks of candidates can
-  // go to a pool's threads (each with SLIC buffers and colour list of its own); the lists are
-  // joined in candidate order, as the serial loop builds them.
-  if (static_cast<int>(part_scratch_.size()) < parts - 1) {
-    part_scratch_.resize(static_cast<size_t>(parts - 1));
-  }
-  std::vector<std::vector<cv::Vec3f>> part_colours(static_cast<size_t>(std::max(parts, 1)));
-  std::vector<int> appended(static_cast<size_t>(n), 0);
-  auto segment = [&](int part, int begin, int end) {
-    SlicScratch& scratch = part == 0 ? slic_scratch_ : part_scratch_[static_cast<size_t>(part - 1)];
-    std::vector<cv::Vec3f>& colours = part_colours[static_cast<size_t>(part)];
-    std::vector<cv::Vec3d> sums;
-    std::vector<int> counts;
-    if (parts > 1) {  // the 8-bit Lab conversion is per pixel: its rows alone give the same
-      cv::Mat lab_rows = lab_.rowRange(begin * side, end * side);
-      cv::cvtColor(stack_.rowRange(begin * side, end * side), lab_rows, cv::COLOR_BGR2Lab);
-    }
-    for (int k = begin; k < end; ++k) {
-      if (!valid[static_cast<size_t>(k)]) continue;
-      const cv::Range rows(k * side, (k + 1) * side);
-      cv::Mat patch_labels = labels_.rowRange(rows);  // this patch's rows of labels_
-      int num_labels = 0;
-      if (by_hand) {
-        num_labels = slicLabels(lab_.rowRange(rows), region, kSlicRuler, iterations,
-                                &patch_labels, &scratch);
-      } else {
-        cv::Ptr<cv::ximgproc::SuperpixelSLIC> slic = cv::ximgproc::createSuperpixelSLIC(
-            lab_.rowRange(rows), cv::ximgproc::SLIC, region, kSlicRuler);
-        slic->iterate(iterations);
-        slic->getLabels(patch_labels);  // copies into the rows (no reallocation)
-        num_labels = slic->getNumberOfSuperpixels();
-      }
-      appended[static_cast<size_t>(k)] =
-          appendLabelMeans(stack_.rowRange(rows), patch_labels, cv::Rect(0, 0, side, side),
-                           num_labels, 1, 1.0, &sums, &counts, &colours, nullptr);
-    }
-  };
-  if (parts <= 1) {
-    segment(0, 0, n);
-  } else {
-    pool->runParts(n, segment);
-  }
-  std::vector<cv::Vec3f> colours;  // every patch's superpixel colours, patch after patch
-  colours.swap(part_colours[0]);
-  for (size_t p = 1; p < part_colours.size(); ++p) {
-    colours.insert(colours.end(), part_colours[p].begin(), part_colours[p].end());
-  }
-  std::vector<int> first(static_cast<size_t>(n) + 1, 0);
-  for (int k = 0; k < n; ++k) {
-    first[static_cast<size_t>(k) + 1] = first[static_cast<size_t>(k)] + appended[static_cast<size_t>(k)];
-  }
+  PatchColours patches = segmentPatches(valid, side, params, parts, pool);
+  const std::vector<cv::Vec3f>& colours = patches.colours;
+  const std::vector<int>& first = patches.first;
   // One conversion for all patches, on this thread (cvtColor's SIMD body and scalar tail are
   // not known to round alike, so the list is not cut differently from the serial call).
-  bgrToHsvUnit(&colours);
+  bgrToHsvUnit(&patches.colours);
   auto histogram = [&](int begin, int end) {
     std::vector<cv::Vec3f> one;
     for (int k = begin; k < end; ++k) {
@@ -460,54 +505,69 @@ void SuperpixelMatcher::scorePerPatch(const cv::Mat& bgr, const std::vector<Affi
   }
 }
 
-void SuperpixelMatcher::scoreUnion(const cv::Mat& bgr, const std::vector<AffineState>& states,
-                                   const Params& params, Eigen::MatrixXf* histograms) {
+namespace {
+
+// kUnion's image: the candidates' rotation-free boxes, the part of the frame their union
+// covers (clipped to it) and the size that part is resized to.
+struct UnionCrop {
+  std::vector<cv::Rect2d> boxes;  // per candidate, in the frame (empty for a non-finite state)
+  cv::Rect crop;                  // in the frame; empty: nothing to segment
+  cv::Size size;
+  double f = 1.0;                 // the scale before size's clamp (chooses the interpolation)
+};
+
+UnionCrop unionCrop(cv::Size frame, const std::vector<AffineState>& states, const Params& params,
+                    int side, int region) {
+  UnionCrop u;
   const int n = static_cast<int>(states.size());
-  const int side = std::max(8, params.superpixel_patch_size);
-  slic_.clear();
-  union_rects_.assign(static_cast<size_t>(n), cv::Rect());
-  // Rotation-free boxes of the candidates and their bounding rectangle, clipped to the image.
-  std::vector<cv::Rect2d> boxes(static_cast<size_t>(n));
+  u.boxes.assign(static_cast<size_t>(n), cv::Rect2d());
   cv::Rect2d bound;
   double area_sum = 0.0;
   int count = 0;
   for (int k = 0; k < n; ++k) {
     if (!finiteState(states[static_cast<size_t>(k)])) continue;
     const cv::Rect2d b = stateBox(states[static_cast<size_t>(k)], params.template_size);
-    boxes[static_cast<size_t>(k)] = b;
+    u.boxes[static_cast<size_t>(k)] = b;
     bound = count == 0 ? b : (bound | b);
     area_sum += b.area();
     ++count;
   }
-  if (count == 0) return;
-  const cv::Rect2d image_rect(0, 0, bgr.cols, bgr.rows);
-  const cv::Rect2d clipped = bound & image_rect;
+  if (count == 0) return u;
+  const cv::Rect2d clipped = bound & cv::Rect2d(0, 0, frame.width, frame.height);
   const cv::Rect crop(
       cv::Point(static_cast<int>(std::floor(clipped.x)), static_cast<int>(std::floor(clipped.y))),
       cv::Point(static_cast<int>(std::ceil(clipped.x + clipped.width)),
                 static_cast<int>(std::ceil(clipped.y + clipped.height))));
-  const cv::Rect crop_in = crop & cv::Rect(0, 0, bgr.cols, bgr.rows);
-  if (crop_in.width < 1 || crop_in.height < 1) return;
+  const cv::Rect crop_in = crop & cv::Rect(0, 0, frame.width, frame.height);
+  if (crop_in.width < 1 || crop_in.height < 1) return u;
+  u.crop = crop_in;
   // Scale so that a mean candidate box spans about side × side pixels, bounded for far spreads.
   double f = side / std::sqrt(std::max(area_sum / count, 1.0));
   const int max_side = kMaxUnionSideFactor * side;
   f = std::min(f, max_side / static_cast<double>(std::max(crop_in.width, crop_in.height)));
-  const int region = slicRegionSize(side, params.num_superpixels);
+  u.f = f;
   // At least one SLIC region a side: OpenCV 4.6's SLIC reads outside an image whose side is under
-  // region/2 (found by the fuzzer, docs/RELIABILITY.md bug 2). fx, fy below follow the clamped
+  // region/2 (found by the fuzzer, docs/RELIABILITY.md bug 2). The boxes follow the clamped
   // size, so a thin crop is stretched, not misplaced.
-  const cv::Size size(std::max(region, static_cast<int>(std::lround(crop_in.width * f))),
-                      std::max(region, static_cast<int>(std::lround(crop_in.height * f))));
-  const double fx = size.width / static_cast<double>(crop_in.width);
-  const double fy = size.height / static_cast<double>(crop_in.height);
-  cv::resize(bgr(crop_in), stack_, size, 0, 0, f < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
-  cv::cvtColor(stack_, lab_, cv::COLOR_BGR2Lab);
-  cv::Ptr<cv::ximgproc::SuperpixelSLIC> slic =
-      cv::ximgproc::createSuperpixelSLIC(lab_, cv::ximgproc::SLIC, region, kSlicRuler);
-  slic->iterate(std::max(1, params.slic_iterations));
-  slic->getLabels(labels_);
-  slic_.push_back(slic);
-  const int num_labels = slic->getNumberOfSuperpixels();
+  u.size = cv::Size(std::max(region, static_cast<int>(std::lround(crop_in.width * f))),
+                    std::max(region, static_cast<int>(std::lround(crop_in.height * f))));
+  return u;
+}
+
+// Superpixel colours and weights per candidate (appendLabelMeans on the candidate's box in the
+// resized crop), candidate after candidate: candidate k's from first[k]; the boxes into rects.
+struct UnionColours {
+  std::vector<cv::Vec3f> colours;
+  std::vector<float> weights;
+  std::vector<int> first;
+};
+
+UnionColours unionColours(const cv::Mat& resized, const cv::Mat& labels, int num_labels,
+                          const UnionCrop& u, const std::vector<AffineState>& states, int region,
+                          std::vector<cv::Rect>* rects) {
+  const int n = static_cast<int>(states.size());
+  const double fx = u.size.width / static_cast<double>(u.crop.width);
+  const double fy = u.size.height / static_cast<double>(u.crop.height);
   // A candidate's box clips the superpixels at its edges: each enters the histogram with the
   // mean colour of its pixels inside the box, weighted by their count relative to a nominal
   // superpixel (region²), capped at 1, so slivers weigh little (whole superpixels weigh 1, as in
@@ -516,37 +576,58 @@ void SuperpixelMatcher::scoreUnion(const cv::Mat& bgr, const std::vector<AffineS
   // correlation of e_h with IoU 0.33 vs 0.21 (candidates σ = 4 px), 0.60 vs 0.53 (σ = 12 px).
   const double nominal_area = static_cast<double>(region) * region;
   const int min_count = std::max(1, static_cast<int>(std::lround(kUnionMinShare * nominal_area)));
-
-  std::vector<cv::Vec3f> colours;
-  std::vector<float> weights;
-  std::vector<int> first(static_cast<size_t>(n) + 1, 0);
+  UnionColours out;
+  out.first.assign(static_cast<size_t>(n) + 1, 0);
   std::vector<cv::Vec3d> sums;
   std::vector<int> counts;
-  const cv::Rect all(0, 0, size.width, size.height);
+  const cv::Rect all(0, 0, u.size.width, u.size.height);
   for (int k = 0; k < n; ++k) {
-    first[static_cast<size_t>(k)] = static_cast<int>(colours.size());
+    out.first[static_cast<size_t>(k)] = static_cast<int>(out.colours.size());
     if (!finiteState(states[static_cast<size_t>(k)])) continue;
-    const cv::Rect2d& b = boxes[static_cast<size_t>(k)];
+    const cv::Rect2d& b = u.boxes[static_cast<size_t>(k)];
     const cv::Rect r =
-        cv::Rect(cv::Point(static_cast<int>(std::lround((b.x - crop_in.x) * fx)),
-                           static_cast<int>(std::lround((b.y - crop_in.y) * fy))),
-                 cv::Point(static_cast<int>(std::lround((b.x + b.width - crop_in.x) * fx)),
-                           static_cast<int>(std::lround((b.y + b.height - crop_in.y) * fy)))) &
+        cv::Rect(cv::Point(static_cast<int>(std::lround((b.x - u.crop.x) * fx)),
+                           static_cast<int>(std::lround((b.y - u.crop.y) * fy))),
+                 cv::Point(static_cast<int>(std::lround((b.x + b.width - u.crop.x) * fx)),
+                           static_cast<int>(std::lround((b.y + b.height - u.crop.y) * fy)))) &
         all;
-    union_rects_[static_cast<size_t>(k)] = r;
+    (*rects)[static_cast<size_t>(k)] = r;
     if (r.area() <= 0) continue;
-    appendLabelMeans(stack_, labels_, r, num_labels, min_count, nominal_area, &sums, &counts,
-                     &colours, &weights);
+    appendLabelMeans(resized, labels, r, num_labels, min_count, nominal_area, &sums, &counts,
+                     &out.colours, &out.weights);
   }
-  first[static_cast<size_t>(n)] = static_cast<int>(colours.size());
-  bgrToHsvUnit(&colours);
+  out.first[static_cast<size_t>(n)] = static_cast<int>(out.colours.size());
+  return out;
+}
+
+}  // namespace
+
+void SuperpixelMatcher::scoreUnion(const cv::Mat& bgr, const std::vector<AffineState>& states,
+                                   const Params& params, Eigen::MatrixXf* histograms) {
+  const int n = static_cast<int>(states.size());
+  const int side = std::max(8, params.superpixel_patch_size);
+  slic_.clear();
+  union_rects_.assign(static_cast<size_t>(n), cv::Rect());
+  const int region = slicRegionSize(side, params.num_superpixels);
+  const UnionCrop u = unionCrop(bgr.size(), states, params, side, region);
+  if (u.crop.empty()) return;
+  cv::resize(bgr(u.crop), stack_, u.size, 0, 0, u.f < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  cv::cvtColor(stack_, lab_, cv::COLOR_BGR2Lab);
+  cv::Ptr<cv::ximgproc::SuperpixelSLIC> slic =
+      cv::ximgproc::createSuperpixelSLIC(lab_, cv::ximgproc::SLIC, region, kSlicRuler);
+  slic->iterate(std::max(1, params.slic_iterations));
+  slic->getLabels(labels_);
+  slic_.push_back(slic);
+  UnionColours c = unionColours(stack_, labels_, slic->getNumberOfSuperpixels(), u, states,
+                                region, &union_rects_);
+  bgrToHsvUnit(&c.colours);
   std::vector<cv::Vec3f> one;
   std::vector<float> one_weights;
   for (int k = 0; k < n; ++k) {
-    const auto b = static_cast<size_t>(first[static_cast<size_t>(k)]);
-    const auto e = static_cast<size_t>(first[static_cast<size_t>(k) + 1]);
-    one.assign(colours.begin() + b, colours.begin() + e);
-    one_weights.assign(weights.begin() + b, weights.begin() + e);
+    const auto b = static_cast<size_t>(c.first[static_cast<size_t>(k)]);
+    const auto e = static_cast<size_t>(c.first[static_cast<size_t>(k) + 1]);
+    one.assign(c.colours.begin() + b, c.colours.begin() + e);
+    one_weights.assign(c.weights.begin() + b, c.weights.begin() + e);
     histograms->col(k) =
         softHsvHistogram(one, params.histogram_sharpness, kCircularHue, &one_weights);
   }
