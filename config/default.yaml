@@ -70,6 +70,7 @@ refine_max_iterations: 20
 refine_tolerance: 1.0e-06
 refine_mask_occlusion: true
 refine_guard: true
+# ---- translation_filter
 use_translation_filter: true
 translation_filter_weight: 3.0
 translation_filter_centre: true

@@ -14,7 +14,8 @@ import sys
 
 # Level bits of the dynamic_reconfigure callback: one per stage, plus REINIT for values that only
 # take effect at the next init (the nodelet says so when they change). Listed in the table's
-# order; a bit, once given, is kept (general and shape_filters came after REINIT).
+# order; a bit, once given, is kept (general, shape_filters and translation_filter came after
+# REINIT).
 STAGE_BITS = [
     ("general", 128),
     ("particle_filter", 1),
@@ -22,6 +23,7 @@ STAGE_BITS = [
     ("global_search", 4),
     ("superpixel", 8),
     ("refinement", 16),
+    ("translation_filter", 512),
     ("shape_filters", 256),
     ("status", 32),
 ]

@@ -52,8 +52,8 @@ struct ParamInfo {
   ParamType type;
   double min_value;
   double max_value;
-  /// general, particle_filter, l2rls, global_search, superpixel, refinement, shape_filters,
-  /// status
+  /// general, particle_filter, l2rls, global_search, superpixel, refinement,
+  /// translation_filter, shape_filters, status
   std::string stage;
   bool needs_reinit;        ///< true: a change applies at the next init only
   std::string description;

@@ -54,6 +54,7 @@ uint32_t stageLevel(const std::string& stage) {
   if (stage == "global_search") return 4;
   if (stage == "superpixel") return 8;
   if (stage == "refinement") return 16;
+  if (stage == "translation_filter") return 512;
   if (stage == "shape_filters") return 256;
   if (stage == "status") return 32;
   return 0;

@@ -84,9 +84,9 @@ sht::ParamType typeOf() {
 // writes that member and no other; and there is one row per entry.
 TEST(Params, TableAndStructFollowParamsDef) {
   const std::vector<sht::ParamInfo>& table = sht::paramTable();
-  const std::set<std::string> stages = {"general",    "particle_filter", "l2rls",
-                                        "global_search", "superpixel", "refinement",
-                                        "shape_filters", "status"};
+  const std::set<std::string> stages = {"general",       "particle_filter",    "l2rls",
+                                        "global_search", "superpixel",         "refinement",
+                                        "translation_filter", "shape_filters", "status"};
   const sht::Params defaults;
   constexpr bool live = false;
   constexpr bool reinit = true;
