@@ -15,6 +15,17 @@ namespace {
 
 namespace enc = sensor_msgs::image_encodings;
 
+// True when both sides are at least 2; else false with the error "WHAT WxH is smaller than the
+// minimum 2x2" (the sides as given: integers for a RegionOfInterest).
+template <class T>
+bool atLeast2x2(T width, T height, const char* what, std::string* error) {
+  if (!(width < 2 || height < 2)) return true;
+  std::ostringstream os;
+  os << what << " " << width << "x" << height << " is smaller than the minimum 2x2";
+  *error = os.str();
+  return false;
+}
+
 // How a supported encoding becomes the core's 8-bit BGR or grey frame.
 struct EncodingRule {
   const char* name;
@@ -187,12 +198,7 @@ bool polygonToInit(const geometry_msgs::Polygon& polygon, int template_size, Ini
   if (pts.size() == 2) {
     const double x0 = std::min(pts[0].x, pts[1].x), x1 = std::max(pts[0].x, pts[1].x);
     const double y0 = std::min(pts[0].y, pts[1].y), y1 = std::max(pts[0].y, pts[1].y);
-    if (x1 - x0 < 2.0 || y1 - y0 < 2.0) {
-      std::ostringstream os;
-      os << "init box " << x1 - x0 << "x" << y1 - y0 << " is smaller than the minimum 2x2";
-      *error = os.str();
-      return false;
-    }
+    if (!atLeast2x2(x1 - x0, y1 - y0, "init box", error)) return false;
     target->has_state = false;
     target->box = cv::Rect2d(x0, y0, x1 - x0, y1 - y0);
     return true;
@@ -234,13 +240,7 @@ bool polygonToInit(const geometry_msgs::Polygon& polygon, int template_size, Ini
     return false;
   }
   const cv::Rect2d box = sht::stateBox(state, template_size);
-  if (box.width < 2.0 || box.height < 2.0) {
-    std::ostringstream os;
-    os << "init quadrilateral " << box.width << "x" << box.height
-       << " is smaller than the minimum 2x2";
-    *error = os.str();
-    return false;
-  }
+  if (!atLeast2x2(box.width, box.height, "init quadrilateral", error)) return false;
   target->has_state = true;
   target->state = state;
   target->box = box;
@@ -248,13 +248,7 @@ bool polygonToInit(const geometry_msgs::Polygon& polygon, int template_size, Ini
 }
 
 bool roiToInit(const sensor_msgs::RegionOfInterest& roi, InitTarget* target, std::string* error) {
-  if (roi.width < 2 || roi.height < 2) {
-    std::ostringstream os;
-    os << "init region of interest " << roi.width << "x" << roi.height
-       << " is smaller than the minimum 2x2";
-    *error = os.str();
-    return false;
-  }
+  if (!atLeast2x2(roi.width, roi.height, "init region of interest", error)) return false;
   target->has_state = false;
   target->box = cv::Rect2d(roi.x_offset, roi.y_offset, roi.width, roi.height);
   return true;
@@ -272,12 +266,7 @@ bool initBoxToPolygon(const std::vector<double>& box, geometry_msgs::Polygon* po
       return false;
     }
   }
-  if (box[2] < 2.0 || box[3] < 2.0) {
-    std::ostringstream os;
-    os << "~init_box size " << box[2] << "x" << box[3] << " is smaller than the minimum 2x2";
-    *error = os.str();
-    return false;
-  }
+  if (!atLeast2x2(box[2], box[3], "~init_box size", error)) return false;
   polygon->points.resize(2);
   polygon->points[0].x = float(box[0]);
   polygon->points[0].y = float(box[1]);

@@ -79,6 +79,13 @@ namespace {
 constexpr double kThrottle = 2.0;   // seconds between repeats of a per-frame message
 constexpr uint32_t kQueueSize = 5;  // callbacks only store pointers, so this never fills
 
+// The problems of a validate() call in one line, "; " between them.
+std::string joined(const std::vector<std::string>& problems) {
+  std::ostringstream os;
+  for (size_t i = 0; i < problems.size(); ++i) os << (i ? "; " : "") << problems[i];
+  return os.str();
+}
+
 // An init request as received; decoded against the template size in force at init time.
 struct InitRequest {
   ros::Time stamp;  // zero: the next frame
@@ -319,10 +326,8 @@ void TrackerNodelet::readDiagnosticParams() {
   pnh_.param("diagnostics_max_delay", t.max_delay, t.max_delay);
   const std::vector<std::string> problems = t.validate();
   if (!problems.empty()) {
-    std::ostringstream os;
-    for (size_t i = 0; i < problems.size(); ++i) os << (i ? "; " : "") << problems[i];
     NODELET_ERROR("diagnostics parameters rejected, the defaults stay in force: %s",
-                  os.str().c_str());
+                  joined(problems).c_str());
     t = DiagnosticThresholds();
   }
   thresholds_ = t;
@@ -508,10 +513,8 @@ void TrackerNodelet::reconfigureCallback(TrackerConfig& config, uint32_t level) 
   if (!configToParams(config, &next, &error)) NODELET_ERROR("%s", error.c_str());
   const std::vector<std::string> problems = next.validate();
   if (!problems.empty()) {
-    std::ostringstream os;
-    for (size_t i = 0; i < problems.size(); ++i) os << (i ? "; " : "") << problems[i];
     NODELET_ERROR("parameter change rejected, the previous values stay in force: %s",
-                  os.str().c_str());
+                  joined(problems).c_str());
     paramsToConfig(previous, &config, &error);  // clients see the values in force
     return;
   }
