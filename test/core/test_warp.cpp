@@ -150,6 +150,19 @@ bool sameBits(const cv::Mat& a, const cv::Mat& b) {
   }
   return true;
 }
+// n random states of a 320x240 frame: patches inside, across and outside it.
+std::vector<AffineState> randomStates(int n, cv::RNG* rng) {
+  std::vector<AffineState> states(static_cast<size_t>(n));
+  for (AffineState& s : states) {
+    s.cx = rng->uniform(-40.0, 360.0);
+    s.cy = rng->uniform(-40.0, 280.0);
+    s.scale = rng->uniform(0.3, 3.0);
+    s.aspect = rng->uniform(0.5, 2.0);
+    s.rotation = rng->uniform(-0.5, 0.5);
+    s.skew = rng->uniform(-0.2, 0.2);
+  }
+  return states;
+}
 }  // namespace
 
 TEST(Warp, RemapLinearEqualsCvRemapBitForBit) {
@@ -244,15 +257,7 @@ TEST(Warp, SamplePatchesWithAPoolEqualTheSerialCallBitForBit) {
   sht::detail::WorkPool pools[] = {sht::detail::WorkPool(1), sht::detail::WorkPool(2),
                                    sht::detail::WorkPool(3)};
   for (int n : {1, 2, 5, 64, 301, 600}) {
-    std::vector<AffineState> states(static_cast<size_t>(n));
-    for (AffineState& s : states) {
-      s.cx = rng.uniform(-40.0, 360.0);
-      s.cy = rng.uniform(-40.0, 280.0);
-      s.scale = rng.uniform(0.3, 3.0);
-      s.aspect = rng.uniform(0.5, 2.0);
-      s.rotation = rng.uniform(-0.5, 0.5);
-      s.skew = rng.uniform(-0.2, 0.2);
-    }
+    const std::vector<AffineState> states = randomStates(n, &rng);
     for (int side : {32, 13}) {
       Eigen::MatrixXf serial;
       sht::samplePatches(img, states, side, &serial);
@@ -276,15 +281,7 @@ TEST(Warp, SampleColourPatchesWithAPoolEqualTheSerialCallBitForBit) {
   sht::detail::WorkPool pools[] = {sht::detail::WorkPool(1), sht::detail::WorkPool(2),
                                    sht::detail::WorkPool(3)};
   for (int n : {1, 2, 5, 70, 301}) {
-    std::vector<AffineState> states(static_cast<size_t>(n));
-    for (AffineState& s : states) {
-      s.cx = rng.uniform(-40.0, 360.0);
-      s.cy = rng.uniform(-40.0, 280.0);
-      s.scale = rng.uniform(0.3, 3.0);
-      s.aspect = rng.uniform(0.5, 2.0);
-      s.rotation = rng.uniform(-0.5, 0.5);
-      s.skew = rng.uniform(-0.2, 0.2);
-    }
+    const std::vector<AffineState> states = randomStates(n, &rng);
     for (int side : {16, 11}) {
       cv::Mat serial;
       sht::sampleColourPatches(img, states, side, &serial);
