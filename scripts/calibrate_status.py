@@ -12,7 +12,6 @@ the benchmark.
 
   scripts/calibrate_status.py --params config/default.yaml --seeds 1,2,3 --out out/calibrate
 """
-import argparse
 import concurrent.futures
 import csv
 import os
@@ -21,7 +20,7 @@ import sys
 
 HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(HERE, "scripts"))
-from sweep import DEV, VAL  # noqa: E402  (the same two sets)
+from sweep import DEV, VAL, built, set_parser  # noqa: E402  (the same sets and options)
 
 
 def run(track, seq_dir, gt, params, seed, log):
@@ -50,14 +49,9 @@ def shares(rows, conf_low, psr_low):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap = set_parser(__doc__, "calibrate")
     ap.add_argument("--params", default=os.path.join(HERE, "config", "default.yaml"))
-    ap.add_argument("--seeds", default="1,2,3")
-    ap.add_argument("--out", default=os.path.join(HERE, "out", "calibrate"))
-    ap.add_argument("--dev", default=os.path.join(HERE, "..", "shared", "datasets", "otb"))
-    ap.add_argument("--val", default=os.path.join(HERE, "..", "shared", "datasets", "val"))
-    ap.add_argument("--track", default=os.path.join(HERE, "build", "devel", "lib", "sht_tracker",
-                                                     "sht_track"))
+    ap.add_argument("--track", default=built("sht_track"))
     ap.add_argument("--max-false", type=float, default=0.05)
     ap.add_argument("--jobs", type=int, default=2)
     a = ap.parse_args()

@@ -28,15 +28,25 @@ def seq_name(arg):
     return base + ("-" + target if target else "")
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    ap.add_argument("--out", default=os.path.join(HERE, "out", "sweep"))
+def built(tool):
+    """The path of a program of the default build (build/devel/lib/sht_tracker)."""
+    return os.path.join(HERE, "build", "devel", "lib", "sht_tracker", tool)
+
+
+def set_parser(doc, out):
+    """The options calibrate_status.py shares: --out (default out/OUT), --seeds, --dev, --val."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--out", default=os.path.join(HERE, "out", out))
     ap.add_argument("--seeds", default="1,2,3")
-    ap.add_argument("--base", default=os.path.join(HERE, "config", "default.yaml"))
     ap.add_argument("--dev", default=os.path.join(HERE, "..", "shared", "datasets", "otb"))
     ap.add_argument("--val", default=os.path.join(HERE, "..", "shared", "datasets", "val"))
-    ap.add_argument("--bench", default=os.path.join(HERE, "build", "devel", "lib", "sht_tracker",
-                                                     "sht_bench"))
+    return ap
+
+
+def main():
+    ap = set_parser(__doc__, "sweep")
+    ap.add_argument("--base", default=os.path.join(HERE, "config", "default.yaml"))
+    ap.add_argument("--bench", default=built("sht_bench"))
     ap.add_argument("--jobs", default="2")
     ap.add_argument("--groups", default="dev,val")
     ap.add_argument("--csrt", action="store_true", help="also run OpenCV's CSRT once")
