@@ -109,23 +109,17 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch/play_bag.launch)
 
   set(SHT_ROSTEST_DEPENDS sht_tracker_nodelet sht_tracker_node sht_track sht_track_portable)
-  add_rostest(test/ros/tracking.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
-  add_rostest(test/ros/debug_topics.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
-  add_rostest(test/ros/reconfigure_reinit.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
-  add_rostest(test/ros/bad_input.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
-  # ~track_box, /diagnostics, ~init_box, the counters after a stamped init, the buffer's bytes.
-  add_rostest(test/ros/track_box.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
-  add_rostest(test/ros/diagnostics.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
-  add_rostest(test/ros/counters.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
-  # Node faults (docs/RELIABILITY.md): playback at 5x/10x, unload/reload in a running manager,
-  # dynamic_reconfigure on every frame.
-  add_rostest(test/ros/fast_playback.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
-  add_rostest(test/ros/nodelet_reload.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
-  add_rostest(test/ros/reconfigure_stress.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
-  # The selection window under Xvfb, driven by xdotool; rosbag play --clock at 1x.
-  add_rostest(test/ros/select_target.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
-  add_rostest(test/ros/rosbag_play.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
-  add_rostest(test/ros/rosbag_play_init_box.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
+  # test/ros/NAME.test, in this order: tracking, debug topics, reconfigure and re-init, bad
+  # input; ~track_box, /diagnostics, ~init_box, the counters after a stamped init, the buffer's
+  # bytes; node faults (docs/RELIABILITY.md): playback at 5x/10x, unload/reload in a running
+  # manager, dynamic_reconfigure on every frame; the selection window under Xvfb, driven by
+  # xdotool; rosbag play --clock at 1x.
+  foreach(name tracking debug_topics reconfigure_reinit bad_input
+               track_box diagnostics counters
+               fast_playback nodelet_reload reconfigure_stress
+               select_target rosbag_play rosbag_play_init_box)
+    add_rostest(test/ros/${name}.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
+  endforeach()
   # scripts/test.sh runs the rostest target only: let it run the launch checks first.
   add_dependencies(run_tests_sht_tracker_rostest run_tests_sht_tracker_roslaunch-check)
 endif()

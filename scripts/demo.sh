@@ -22,18 +22,11 @@ rm -f "$out_dir/track.txt" "$out_dir/track.csv" "$out_dir/timing.txt" "$out_dir/
 source "$here/scripts/ros_env.sh"
 sht_ros_env "$here" "$build_dir"
 
-# A master of our own on a free port, so that other ROS users of the machine are not touched.
-port="$(sht_free_port)"
-export ROS_MASTER_URI="http://localhost:$port"
-roscore -p "$port" >"$out_dir/roscore.log" 2>&1 &
+sht_own_master
+roscore -p "$SHT_MASTER_PORT" >"$out_dir/roscore.log" 2>&1 &
 roscore_pid=$!
-stop_roscore() {
-  # SIGTERM: a background job of a script ignores SIGINT.
-  kill -TERM "$roscore_pid" 2>/dev/null || true
-  wait "$roscore_pid" 2>/dev/null || true
-}
-trap stop_roscore EXIT
-sht_wait_for_master || { echo "$(basename "$0"): no ROS master on port $port"; exit 1; }
+trap 'sht_stop "$roscore_pid" TERM' EXIT  # TERM: a background job of a script ignores SIGINT
+sht_wait_for_master
 
 bag="$here/test/data/bags/bird2.bag"
 truth="$here/test/data/bags/bird2_groundtruth.txt"

@@ -12,11 +12,9 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="$(realpath -m "${BUILD_DIR:-$here/build}")"
 out_dir="$(realpath -m "${OUT:-$here/out/latency}")"
 threads="${THREADS:-2}"
-[ -f "$build_dir/devel/setup.bash" ] || BUILD_DIR="$build_dir" "$here/scripts/setup.sh"
-mkdir -p "$out_dir"
 # shellcheck source=scripts/ros_env.sh
 source "$here/scripts/ros_env.sh"
-sht_ros_env "$here" "$build_dir"
+sht_nodelet_setup "$here" "$build_dir" "$out_dir"
 runner="$build_dir/devel/lib/sht_tracker/sht_track_portable"
 [ -x "$runner" ] || { echo "latency: $runner not found"; exit 1; }
 
@@ -31,18 +29,16 @@ for seq in "$@"; do
   cases+=("$name|$seq|$bag")
 done
 
-port="$(sht_free_port)"
-export ROS_MASTER_URI="http://localhost:$port"
-roscore -p "$port" >"$out_dir/roscore.log" 2>&1 &
+sht_own_master
+roscore -p "$SHT_MASTER_PORT" >"$out_dir/roscore.log" 2>&1 &
 core_pid=$!
 launch_pid=""
 cleanup() {
-  [ -n "$launch_pid" ] && { kill -INT "$launch_pid" 2>/dev/null || true; wait "$launch_pid" 2>/dev/null || true; }
-  kill -TERM "$core_pid" 2>/dev/null || true  # a background job of a script ignores SIGINT
-  wait "$core_pid" 2>/dev/null || true
+  [ -n "$launch_pid" ] && sht_stop "$launch_pid" INT
+  sht_stop "$core_pid" TERM  # a background job of a script ignores SIGINT
 }
 trap cleanup EXIT
-sht_wait_for_master || { echo "$(basename "$0"): no ROS master on port $port"; exit 1; }
+sht_wait_for_master
 
 # The runner's wall-clock ms a frame with threads 1 (frames after the first).
 run_runner() {
@@ -62,8 +58,7 @@ run_nodelet() {
   done
   rosrun sht_tracker bag_player.py _bag:="$bag" _output_summary:="$log.summary.txt" \
     >"$log.player.log" 2>&1 || { echo "latency: player failed (see $log.player.log)"; exit 1; }
-  kill -INT "$launch_pid" 2>/dev/null || true
-  wait "$launch_pid" 2>/dev/null || true
+  sht_stop "$launch_pid" INT
   launch_pid=""
   tail -n 1 "$log.summary.txt"
 }

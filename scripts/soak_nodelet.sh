@@ -12,23 +12,17 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${BUILD_DIR:-$here/build}"
 out_dir="${SOAK_OUT:-$here/out/soak_nodelet}"
-[ -f "$build_dir/devel/setup.bash" ] || BUILD_DIR="$build_dir" "$here/scripts/setup.sh"
-mkdir -p "$out_dir"
 # shellcheck source=scripts/ros_env.sh
 source "$here/scripts/ros_env.sh"
-sht_ros_env "$here" "$build_dir"
+sht_nodelet_setup "$here" "$build_dir" "$out_dir"
 
-port="$(sht_free_port)"
-export ROS_MASTER_URI="http://localhost:$port"
+sht_own_master
 # roslaunch starts the master on that port and stops it with the tracker.
-roslaunch -p "$port" sht_tracker tracker.launch compressed:=true >"$out_dir/roslaunch.log" 2>&1 &
+roslaunch -p "$SHT_MASTER_PORT" sht_tracker tracker.launch compressed:=true \
+  >"$out_dir/roslaunch.log" 2>&1 &
 launch_pid=$!
-stop_launch() {
-  kill -INT "$launch_pid" 2>/dev/null || true
-  wait "$launch_pid" 2>/dev/null || true
-}
-trap stop_launch EXIT
-sht_wait_for_master || { echo "$(basename "$0"): no ROS master on port $port"; exit 1; }
+trap 'sht_stop "$launch_pid" INT' EXIT
+sht_wait_for_master
 
 /usr/bin/python3 "$here/scripts/soak_nodelet.py" --bag "$here/test/data/bags/bird2.bag" \
   --frames "${SOAK_FRAMES:-20000}" --warmup "${SOAK_WARMUP:-2000}" --out "$out_dir" "$@"
