@@ -61,6 +61,7 @@ set(SHT_CORE_SOURCES
   src/core/global_search.cpp
   src/core/local_search.cpp
   src/core/tracker.cpp
+  src/core/multi_tracker.cpp
   src/core/work_pool.cpp)
 # The exported core (installed, linked by the nodelet): compiled for any CPU of the architecture.
 add_library(sht_tracker_core ${SHT_CORE_SOURCES})

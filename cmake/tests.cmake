@@ -25,5 +25,6 @@ sht_core_test(test_metrics test/core/test_metrics.cpp)
 sht_core_test(test_integration test/core/test_integration.cpp)
 sht_core_test(test_tracker_api test/core/test_tracker_api.cpp)
 sht_core_test(test_sequence_tracking test/core/test_sequence_tracking.cpp)
+sht_core_test(test_multi_tracker test/core/test_multi_tracker.cpp)
 # Fault behaviour on real frames: full occlusion and the target leaving the frame.
 sht_core_test(test_occlusion test/reliability/test_occlusion.cpp)

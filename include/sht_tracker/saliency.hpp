@@ -65,6 +65,10 @@ class SaliencySearch {
   /// std::invalid_argument when the target length does not match the maps or λ < 0.
   void learnWeightsFromTarget(const Eigen::VectorXf& target, double lambda);
   bool hasWeights() const { return has_weights_; }
+  /// Reads `source`'s maps (its last computeFeatures) instead of its own, until computeFeatures,
+  /// setFeatures, reset() or a call with nullptr: several targets of one frame share one computation (MultiTracker).
+  /// The step timings of computeFeatures read 0 meanwhile. `source` must outlive the use.
+  void borrowFeatures(const SaliencySearch* source);
   /// Forgets the weights and the last maps (a new target), keeping the pyramid's masks and the
   /// workspaces, so a re-initialisation does not rebuild them (~16 ms for 200²).
   void reset();
@@ -88,7 +92,7 @@ class SaliencySearch {
   cv::Point2d mapToImage(cv::Point2d p, cv::Size frame_size) const;
 
   /// Feature matrix F (side² × 19, one normalised map per column) of the last computeFeatures.
-  const Eigen::MatrixXf& features() const { return features_; }
+  const Eigen::MatrixXf& features() const { return maps(); }
   /// Learnt weights w_S (19).
   const Eigen::VectorXf& weights() const { return weights_; }
   /// Direct access for tests and tools: set the maps (side² × 19, used as given) and the side.
@@ -100,7 +104,7 @@ class SaliencySearch {
   void setNormalisation(MapNormalisation normalisation) { normalisation_ = normalisation; }
   MapNormalisation normalisation() const { return normalisation_; }
   /// Side of the maps (0 before the first computeFeatures / setFeatures).
-  int side() const { return side_; }
+  int side() const { return mapSide(); }
   /// The penalised saliency map S^c (CV_32F, side²) and its binarisation (CV_8U 0/255) of the
   /// last findCandidates.
   const cv::Mat& saliencyMap() const { return saliency_map_; }
@@ -110,6 +114,9 @@ class SaliencySearch {
 
  private:
   void prepare(int side);
+  // The maps read by the regression and the candidates: borrowed_'s when set.
+  const Eigen::MatrixXf& maps() const { return borrowed_ ? borrowed_->features_ : features_; }
+  int mapSide() const { return borrowed_ ? borrowed_->side_ : side_; }
   void computeColourMaps(const cv::Mat& small, bool colour);
   void computeSubbandMaps(detail::WorkPool* pool);
   void subbandMaps(int begin, int end);  // bands [begin, end) of computeSubbandMaps
@@ -123,6 +130,7 @@ class SaliencySearch {
                    std::chrono::steady_clock::time_point* t);
 
   int side_ = 0;
+  const SaliencySearch* borrowed_ = nullptr;
   MapNormalisation normalisation_ = MapNormalisation::kZScore;
   SteerablePyramid pyramid_;
   Eigen::MatrixXf features_;  // side²×19, row-major pixel order in each column

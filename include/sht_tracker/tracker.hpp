@@ -74,7 +74,8 @@ class Tracker {
   std::vector<float> histogramTemplate() const;
 
  private:
-  class Impl;  // src/core/tracker_impl.hpp
+  friend class MultiTracker;  // passes the frame's shared work to Impl::update
+  class Impl;                 // src/core/tracker_impl.hpp
   std::unique_ptr<Impl> impl_;
 };
 

@@ -44,7 +44,11 @@ detail::SearchPlan Tracker::Impl::globalSearch(TrackResult* result) {
 // The salient regions' centres X_c (paper §III) at the last frame's shape, clamped to the frame.
 std::vector<AffineState> Tracker::Impl::findCandidates(TrackResult* result) {
   const Params& p = active_;
-  saliency_.computeFeatures(frame_.colour ? frame_.bgr : frame_.grey8, p, pool());
+  if (shared_maps_ && shared_maps_->side() == p.saliency_size) {
+    saliency_.borrowFeatures(shared_maps_);  // a MultiTracker computed them for every target
+  } else {
+    saliency_.computeFeatures(frame_->colour ? frame_->bgr : frame_->grey8, p, pool());
+  }
   for (const cv::Point2d& c : saliency_.findCandidates(state_, frame_size_, p)) {
     AffineState s = state_;
     s.cx = c.x;

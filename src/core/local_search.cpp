@@ -136,7 +136,7 @@ detail::ParticleCloud Tracker::Impl::drawCloud(const AffineState& centre,
 // Each cloud in its orientation: around the centre centre_mirrored, around the second one the
 // model's present one (they differ only when a mirrored candidate moved the search).
 void Tracker::Impl::sampleCloud(const detail::ParticleCloud& cloud, bool centre_mirrored) {
-  samplePatches(frame_.grey, cloud.particles, active_.template_size, &patches_, &map_buffer_,
+  samplePatches(frame_->grey, cloud.particles, active_.template_size, &patches_, &map_buffer_,
                 pool());
   for (size_t i = 0; i < cloud.particles.size(); ++i) {
     if (cloud.origin[i] == 0 ? centre_mirrored : mirrored_) {
@@ -219,7 +219,7 @@ detail::Ranking Tracker::Impl::rankParticles(const detail::ParticleCloud& cloud,
   }
   Eigen::MatrixXf histograms;
   Eigen::VectorXf e2;
-  matcher_.score(frame_.bgr, chosen, p, &histograms, &e2, pool());
+  matcher_.score(frame_->bgr, chosen, p, &histograms, &e2, pool());
   Eigen::VectorXf joint = jointLikelihood(e1, e2, p.appearance_weight);
   if (p.joint_motion_prior) {
     // MAP of eq. (2) with the joint likelihood of eq. (condce): p(y|x)·p(x|x_{t−1}). Inside e_v1

@@ -117,6 +117,7 @@ void SaliencySearch::computeFeatures(const cv::Mat& frame, const Params& params,
        << " is not supported (8- or 16-bit, 1, 3 or 4 channels)";
     throw std::invalid_argument(os.str());
   }
+  borrowed_ = nullptr;
   prepare(params.saliency_size);
   const cv::Size map_size(side_, side_);
   const bool colour = channels != 1;
@@ -243,13 +244,13 @@ void SaliencySearch::normaliseMap(int k) {
 }
 
 cv::Point2d SaliencySearch::imageToMap(cv::Point2d p, cv::Size frame_size) const {
-  return cv::Point2d((p.x + 0.5) * side_ / frame_size.width - 0.5,
-                     (p.y + 0.5) * side_ / frame_size.height - 0.5);
+  return cv::Point2d((p.x + 0.5) * mapSide() / frame_size.width - 0.5,
+                     (p.y + 0.5) * mapSide() / frame_size.height - 0.5);
 }
 
 cv::Point2d SaliencySearch::mapToImage(cv::Point2d p, cv::Size frame_size) const {
-  return cv::Point2d((p.x + 0.5) * frame_size.width / side_ - 0.5,
-                     (p.y + 0.5) * frame_size.height / side_ - 0.5);
+  return cv::Point2d((p.x + 0.5) * frame_size.width / mapSide() - 0.5,
+                     (p.y + 0.5) * frame_size.height / mapSide() - 0.5);
 }
 
 void SaliencySearch::learnWeights(const AffineState& target, int template_size, cv::Size frame_size,
@@ -260,7 +261,7 @@ void SaliencySearch::learnWeights(const AffineState& target, int template_size, 
        << template_size << " and " << frame_size.width << "x" << frame_size.height;
     throw std::invalid_argument(os.str());
   }
-  if (side_ <= 0 || features_.rows() != static_cast<Eigen::Index>(side_) * side_) return;
+  if (mapSide() <= 0 || maps().rows() != static_cast<Eigen::Index>(mapSide()) * mapSide()) return;
 
   // X_b* (paper eq. before (wS)): 1 at the map pixels whose centre lies in the warped template
   // quadrilateral, mapped into map coordinates (an affine map of the image), 0 elsewhere.
@@ -288,10 +289,10 @@ void SaliencySearch::learnWeights(const AffineState& target, int template_size, 
   if (area2 == 0.0) return;
   const double sign = area2 > 0.0 ? 1.0 : -1.0;
   const int x0 = std::max(0, static_cast<int>(std::ceil(min_x)));
-  const int x1 = std::min(side_ - 1, static_cast<int>(std::floor(max_x)));
+  const int x1 = std::min(mapSide() - 1, static_cast<int>(std::floor(max_x)));
   const int y0 = std::max(0, static_cast<int>(std::ceil(min_y)));
-  const int y1 = std::min(side_ - 1, static_cast<int>(std::floor(max_y)));
-  Eigen::VectorXf x_target = Eigen::VectorXf::Zero(features_.rows());
+  const int y1 = std::min(mapSide() - 1, static_cast<int>(std::floor(max_y)));
+  Eigen::VectorXf x_target = Eigen::VectorXf::Zero(maps().rows());
   int inside = 0;
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
@@ -303,7 +304,7 @@ void SaliencySearch::learnWeights(const AffineState& target, int template_size, 
         in = sign * cross >= 0.0;
       }
       if (in) {
-        x_target(y * side_ + x) = 1.0f;
+        x_target(y * mapSide() + x) = 1.0f;
         ++inside;
       }
     }
@@ -313,10 +314,10 @@ void SaliencySearch::learnWeights(const AffineState& target, int template_size, 
 }
 
 void SaliencySearch::learnWeightsFromTarget(const Eigen::VectorXf& target, double lambda) {
-  if (target.size() != features_.rows() || features_.rows() == 0) {
+  if (target.size() != maps().rows() || maps().rows() == 0) {
     std::ostringstream os;
     os << "saliency: regression target has " << target.size() << " values, the maps have "
-       << features_.rows() << " pixels";
+       << maps().rows() << " pixels";
     throw std::invalid_argument(os.str());
   }
   if (!(lambda >= 0.0)) {
@@ -327,14 +328,14 @@ void SaliencySearch::learnWeightsFromTarget(const Eigen::VectorXf& target, doubl
   // eq. (wsupdate): w_S = (FᵀF + λS I)⁻¹ FᵀX_b*. The Gram matrix is accumulated in double
   // (chunk by chunk): F_R + F_G + F_B ≡ 0 makes FᵀF singular, and in float the rounding of
   // 40000-term sums (~0.1) would compete with λS = 0.05 along that direction.
-  const int cols = static_cast<int>(features_.cols());
-  const Eigen::Index rows = features_.rows();
+  const int cols = static_cast<int>(maps().cols());
+  const Eigen::Index rows = maps().rows();
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(cols, cols);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(cols);
   Eigen::MatrixXd chunk(kGramChunk, cols);
   for (Eigen::Index start = 0; start < rows; start += kGramChunk) {
     const Eigen::Index len = std::min<Eigen::Index>(kGramChunk, rows - start);
-    chunk.topRows(len) = features_.middleRows(start, len).cast<double>();
+    chunk.topRows(len) = maps().middleRows(start, len).cast<double>();
     gram.selfadjointView<Eigen::Lower>().rankUpdate(chunk.topRows(len).transpose());
     rhs.noalias() += chunk.topRows(len).transpose() * target.segment(start, len).cast<double>();
   }
@@ -383,11 +384,11 @@ cv::Mat SaliencySearch::distancePrior(cv::Size map_size, cv::Point2d centre, dou
 
 int SaliencySearch::labelRegions(cv::Point2d centre, const Params& params, cv::Mat* saliency,
                                  cv::Mat* binary, std::chrono::steady_clock::time_point* t) {
-  const cv::Size map_size(side_, side_);
-  const Eigen::Index n = static_cast<Eigen::Index>(side_) * side_;
+  const cv::Size map_size(mapSide(), mapSide());
+  const Eigen::Index n = static_cast<Eigen::Index>(mapSide()) * mapSide();
   saliency->create(map_size, CV_32F);
   // eq. (salp): S' = Σ_i w_Si F_i.
-  Eigen::Map<Eigen::VectorXf>(saliency->ptr<float>(), n).noalias() = features_ * weights_;
+  Eigen::Map<Eigen::VectorXf>(saliency->ptr<float>(), n).noalias() = maps() * weights_;
   // S^c = C(p_c) ⊙ S'.
   prior_.create(map_size, CV_32F);
   fillDistancePrior(&prior_, centre, params.distance_penalty);
@@ -409,8 +410,8 @@ int SaliencySearch::labelRegions(cv::Point2d centre, const Params& params, cv::M
 std::vector<cv::Point2d> SaliencySearch::findCandidates(const AffineState& last,
                                                         cv::Size frame_size, const Params& params) {
   std::vector<cv::Point2d> centres;
-  const Eigen::Index n = static_cast<Eigen::Index>(side_) * side_;
-  if (!has_weights_ || side_ <= 0 || features_.rows() != n || frame_size.width <= 0 ||
+  const Eigen::Index n = static_cast<Eigen::Index>(mapSide()) * mapSide();
+  if (!has_weights_ || mapSide() <= 0 || maps().rows() != n || frame_size.width <= 0 ||
       frame_size.height <= 0) {
     saliency_map_.release();
     binary_map_.release();
@@ -446,11 +447,18 @@ void SaliencySearch::setFeatures(const Eigen::MatrixXf& features, int side) {
        << " do not match side " << side << " (expected side² x " << kNumMaps << ")";
     throw std::invalid_argument(os.str());
   }
+  borrowed_ = nullptr;
   features_ = features;
   side_ = side;
 }
 
+void SaliencySearch::borrowFeatures(const SaliencySearch* source) {
+  borrowed_ = source;
+  if (source) timings_.resize = timings_.pyramid = timings_.band_maps = timings_.colour = 0.0;
+}
+
 void SaliencySearch::reset() {
+  borrowed_ = nullptr;
   weights_.setZero(kNumMaps);
   has_weights_ = false;
   if (features_.size() > 0) features_.setZero();

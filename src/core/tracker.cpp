@@ -307,7 +307,7 @@ void Tracker::Impl::fillResult(const AffineState& estimate, TrackResult* result)
 
 void Tracker::Impl::orientedPatches(const std::vector<AffineState>& states, bool mirrored,
                                     Eigen::MatrixXf* patches, cv::Mat* map_buffer) const {
-  samplePatches(frame_.grey, states, active_.template_size, patches, map_buffer, pool());
+  samplePatches(frame_->grey, states, active_.template_size, patches, map_buffer, pool());
   if (mirrored) mirrorPatches(*patches, active_.template_size);
 }
 
@@ -322,7 +322,8 @@ L2RlsScores Tracker::Impl::scoreState(const AffineState& s, bool mirrored) const
 TrackResult Tracker::Impl::init(const cv::Mat& image, const AffineState& state) {
   TrackResult result;
   StageTimer t0;
-  if (!detail::convertFrame(image, &frame_, &result.error)) return result;
+  frame_ = &own_frame_;
+  if (!detail::convertFrame(image, &own_frame_, &result.error)) return result;
   result.error = invalidStateFields(state);
   if (result.error.empty()) result.error = badInitBox(state, image.size(), pending_.template_size);
   if (!result.error.empty()) return result;
@@ -335,10 +336,10 @@ TrackResult Tracker::Impl::init(const cv::Mat& image, const AffineState& state) 
   verdict_ = detail::FilterVerdict();
 
   Eigen::MatrixXf patch;
-  samplePatches(frame_.grey, {state_}, active_.template_size, &patch);
+  samplePatches(frame_->grey, {state_}, active_.template_size, &patch);
   model_.init(patch.col(0), active_.template_size, active_);
   matcher_ = SuperpixelMatcher();
-  if (active_.use_superpixel_matching) matcher_.init(frame_.bgr, state_, active_);
+  if (active_.use_superpixel_matching) matcher_.init(frame_->bgr, state_, active_);
   scale_filter_.reset();
   if (active_.use_scale_filter) initShapeFilter(&scale_filter_, state_);
   aspect_filter_.reset();
@@ -346,12 +347,12 @@ TrackResult Tracker::Impl::init(const cv::Mat& image, const AffineState& state) 
   translation_filter_.reset();
   if (active_.use_translation_filter) {
     const CentreSize b = centreSize(state_, active_.template_size);
-    translation_filter_.init(frame_.bgr, b.centre, b.size, active_);
+    translation_filter_.init(frame_->bgr, b.centre, b.size, active_);
   }
   saliency_.reset();  // keeps the pyramid masks (about 16 ms to rebuild)
   if (active_.use_global_search) {
     StageTimer ts;
-    saliency_.computeFeatures(frame_.colour ? frame_.bgr : frame_.grey8, active_);
+    saliency_.computeFeatures(frame_->colour ? frame_->bgr : frame_->grey8, active_);
     saliency_.learnWeights(state_, active_.template_size, frame_size_, active_);
     ts.setIn(&result, "saliency_update");
     result.saliency_weights_updated = true;
@@ -374,15 +375,24 @@ TrackResult Tracker::Impl::init(const cv::Mat& image, const AffineState& state) 
 
 void Tracker::Impl::initShapeFilter(ScaleFilter* filter, const AffineState& at) {
   const CentreSize b = centreSize(at, active_.template_size);
-  filter->init(frame_.grey8, b.centre, b.size, active_);
+  filter->init(frame_->grey8, b.centre, b.size, active_);
 }
 
 // One frame: paper Fig. 1 — global search, integration, local search, refinement (inside the
 // local search), then this package's shape filters, the status and the model updates.
-TrackResult Tracker::Impl::update(const cv::Mat& image) {
+TrackResult Tracker::Impl::update(const cv::Mat& image, const detail::SharedFrame* shared) {
   TrackResult result;
   StageTimer t_start;
-  if (!acceptFrame(image, &result)) return result;
+  // A MultiTracker's frame and maps are read during this call only.
+  struct Unshare {
+    Impl* impl;
+    ~Unshare() {
+      impl->frame_ = &impl->own_frame_;
+      impl->shared_maps_ = nullptr;
+      impl->saliency_.borrowFeatures(nullptr);
+    }
+  } unshare{this};
+  if (!acceptFrame(image, shared, &result)) return result;
   pool_.resize(active_.threads);
   result.timings_ms["l2rls"] = 0.0;
   result.cpu_timings_ms["l2rls"] = 0.0;
@@ -395,7 +405,7 @@ TrackResult Tracker::Impl::update(const cv::Mat& image) {
   // use_superpixel_matching is a live parameter: switched on after an init made without it, the
   // HSV template H_t starts from the last estimate (as init starts it from the init box).
   if (active_.use_superpixel_matching && !matcher_.initialised()) {
-    matcher_.init(frame_.bgr, state_, active_);
+    matcher_.init(frame_->bgr, state_, active_);
   }
   detail::LocalEstimate local = searchLocally(plan, check, &result);
   const AffineState estimate = fitShape(clampToFrame(local.state), &result);
@@ -408,13 +418,23 @@ TrackResult Tracker::Impl::update(const cv::Mat& image) {
   return result;
 }
 
-bool Tracker::Impl::acceptFrame(const cv::Mat& image, TrackResult* result) {
+bool Tracker::Impl::acceptFrame(const cv::Mat& image, const detail::SharedFrame* shared,
+                                TrackResult* result) {
   if (!initialised_) {
     result->error = "not tracking: call init first";
     result->status = TrackStatus::kNoTarget;
     return false;
   }
-  if (!detail::convertFrame(image, &frame_, &result->error)) {
+  bool converted = false;
+  if (shared) {
+    frame_ = &shared->frame;
+    shared_maps_ = shared->maps;
+    converted = shared->ok;
+    if (!converted) result->error = shared->error;
+  } else {
+    converted = detail::convertFrame(image, &own_frame_, &result->error);
+  }
+  if (!converted) {
     result->status = reported_status_;
     fillResult(state_, result);
     return false;
@@ -440,8 +460,8 @@ bool Tracker::Impl::detectTranslation(TrackResult* result) {
   StageTimer t;
   const CentreSize b = centreSize(state_, p.template_size);
   // Switched on after an init made without it: trained from the last estimate.
-  if (!translation_filter_.initialised()) translation_filter_.init(frame_.bgr, b.centre, b.size, p);
-  const bool ok = translation_filter_.detect(frame_.bgr, b.centre, b.size, p);
+  if (!translation_filter_.initialised()) translation_filter_.init(frame_->bgr, b.centre, b.size, p);
+  const bool ok = translation_filter_.detect(frame_->bgr, b.centre, b.size, p);
   t.addTo(result, "translation");
   return ok;
 }
@@ -493,7 +513,7 @@ detail::TranslationCheck Tracker::Impl::checkTranslation(const detail::FilterAns
     StageTimer tc;
     const CentreSize c = centreSize(plan->best_candidate, p.template_size);
     TranslationResponse at_candidate;
-    if (translation_filter_.detect(frame_.bgr, c.centre, c.size, p, &at_candidate)) {
+    if (translation_filter_.detect(frame_->bgr, c.centre, c.size, p, &at_candidate)) {
       candidate_peak = at_candidate.peak_value;
       v.candidate = at_candidate;
     }
@@ -527,7 +547,7 @@ AffineState Tracker::Impl::fitShape(AffineState estimate, TrackResult* result) {
     // template in update().
     if (!scale_filter_.initialised()) initShapeFilter(&scale_filter_, state_);
     const CentreSize b = centreSize(estimate, p.template_size);
-    estimate.scale *= scale_filter_.detect(frame_.grey8, b.centre, b.size, p, pool());
+    estimate.scale *= scale_filter_.detect(frame_->grey8, b.centre, b.size, p, pool());
     estimate = clampToFrame(estimate);
     ts.addTo(result, "scale");
   } else {
@@ -539,7 +559,7 @@ AffineState Tracker::Impl::fitShape(AffineState estimate, TrackResult* result) {
     StageTimer ts;
     if (!aspect_filter_.initialised()) initShapeFilter(&aspect_filter_, state_);
     const CentreSize b = centreSize(estimate, p.template_size);
-    const double factor = aspect_filter_.detect(frame_.grey8, b.centre, b.size, p, pool());
+    const double factor = aspect_filter_.detect(frame_->grey8, b.centre, b.size, p, pool());
     estimate.aspect *= factor;  // height × √factor, width / √factor: the area is kept
     estimate.scale /= std::sqrt(factor);
     estimate = clampToFrame(estimate);
@@ -608,7 +628,7 @@ void Tracker::Impl::updateModels(const AffineState& estimate,
     if (learn && (scale_filter_.initialised() || aspect_filter_.initialised())) {
       t0.restart();
       for (ScaleFilter* f : {&scale_filter_, &aspect_filter_}) {
-        if (f->initialised()) f->update(frame_.grey8, b.centre, b.size, p, pool());
+        if (f->initialised()) f->update(frame_->grey8, b.centre, b.size, p, pool());
       }
       t0.addTo(&first, "scale");
     }
@@ -617,7 +637,7 @@ void Tracker::Impl::updateModels(const AffineState& estimate,
       if (histogram.size() != kHistogramLength) {  // the local search did not rank by colour
         Eigen::MatrixXf h;
         Eigen::VectorXf e;
-        matcher_.score(frame_.bgr, {estimate}, p, &h, &e, pool());
+        matcher_.score(frame_->bgr, {estimate}, p, &h, &e, pool());
         histogram = h.col(0);
       }
       matcher_.updateTemplate(histogram, p);
@@ -627,7 +647,7 @@ void Tracker::Impl::updateModels(const AffineState& estimate,
   auto surroundings = [&] {
     StageTimer t0;
     if (have_translation && learn && result->translation_psr >= p.translation_filter_update_psr) {
-      translation_filter_.update(frame_.bgr, b.centre, b.size, p);
+      translation_filter_.update(frame_->bgr, b.centre, b.size, p);
       t0.addTo(&second, "translation");
     }
     if (p.use_global_search && theta_star > p.tau_weight) {

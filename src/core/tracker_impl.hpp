@@ -61,6 +61,16 @@ struct ConvertedFrame {
 // Checks an input frame and converts it into *out; false with *error naming the problem.
 bool convertFrame(const cv::Mat& image, ConvertedFrame* out, std::string* error);
 
+// What a MultiTracker computes once per frame for all its targets: the converted frame (or
+// why it could not be converted) and the saliency maps, when a target searches globally
+// (used by the targets whose saliency_size is maps->side()).
+struct SharedFrame {
+  ConvertedFrame frame;
+  bool ok = false;
+  std::string error;
+  const SaliencySearch* maps = nullptr;
+};
+
 // What the global search and the integration mechanism decide (paper §III-IV).
 struct SearchPlan {
   AffineState centre;               // where the local search is centred
@@ -139,7 +149,8 @@ class Tracker::Impl {
 
   bool setParams(const Params& params, std::string* error);
   TrackResult init(const cv::Mat& image, const AffineState& state);
-  TrackResult update(const cv::Mat& image);
+  // `shared` (MultiTracker): the frame already converted, and maybe its saliency maps.
+  TrackResult update(const cv::Mat& image, const detail::SharedFrame* shared = nullptr);
   void stop();
   double confidenceAt(const cv::Mat& image, const AffineState& state, std::string* error) const;
 
@@ -154,7 +165,7 @@ class Tracker::Impl {
  private:
   // ---- the steps of update(), in order ----
   // Checks and converts the frame; false with result->error (and the state to report) set.
-  bool acceptFrame(const cv::Mat& image, TrackResult* result);
+  bool acceptFrame(const cv::Mat& image, const detail::SharedFrame* shared, TrackResult* result);
   // Global search and integration (paper §III-IV, global_search.cpp).
   detail::SearchPlan globalSearch(TrackResult* result);
   // The global search and the translation filter around the last estimate, side by side on
@@ -236,8 +247,11 @@ class Tracker::Impl {
   TrackStatus reported_status_ = TrackStatus::kNoTarget;  // with the filter's PSR as well
   AffineState last_confident_;      // the last estimate with status tracking (recovery_share)
   int frames_since_confident_ = 0;  // frames since last_confident_
-  // The current frame; its buffers are reused from frame to frame.
-  detail::ConvertedFrame frame_;
+  // The current frame: own_frame_ (its buffers reused from frame to frame) or, during a
+  // MultiTracker's update, the shared one; shared_maps_ likewise the shared saliency maps.
+  detail::ConvertedFrame own_frame_;
+  const detail::ConvertedFrame* frame_ = &own_frame_;
+  const SaliencySearch* shared_maps_ = nullptr;
   // The model's orientation: true once the target matched it flipped (use_mirror); every patch
   // is then flipped before it is scored or learnt.
   bool mirrored_ = false;

@@ -1,0 +1,156 @@
+// sht::MultiTracker: one Tracker per target over one shared frame conversion and one set of
+// saliency feature maps per frame.
+#include "sht_tracker/multi_tracker.hpp"
+
+#include <algorithm>
+#include <sstream>
+#include <utility>
+
+#include "stage_timer.hpp"
+#include "tracker_impl.hpp"
+
+namespace sht {
+
+using detail::StageTimer;
+
+const TrackResult* MultiTrackResult::find(int id) const {
+  for (const TargetResult& t : targets) {
+    if (t.id == id) return &t.result;
+  }
+  return nullptr;
+}
+
+class MultiTracker::Impl {
+ public:
+  explicit Impl(const Params& params) : params_(params) {}
+
+  MultiTrackResult update(const cv::Mat& image, std::vector<int> ids);
+  // `where`: a box or an affine state. An existing target is re-initialised in place (a
+  // rejected init leaves it as it was); a new one is added only when its init succeeds.
+  template <class Where>
+  TrackResult init(int id, const cv::Mat& image, const Where& where) {
+    if (id < 1) {
+      TrackResult r;
+      r.error = "target id " + std::to_string(id) + " is not valid (ids start at 1)";
+      return r;
+    }
+    const auto it = targets_.find(id);
+    if (it != targets_.end()) return it->second.init(image, where);
+    Tracker fresh(params_);
+    TrackResult r = fresh.init(image, where);
+    if (r.ok) targets_.emplace(id, std::move(fresh));
+    return r;
+  }
+
+  Params params_;
+  std::map<int, Tracker> targets_;
+
+ private:
+  // The saliency maps of this frame at the size of the first target (in `ids`) that searches
+  // globally; nullptr when none does.
+  const SaliencySearch* sharedMaps(const std::vector<int>& ids, cv::Size size);
+
+  detail::SharedFrame shared_;
+  SaliencySearch maps_;
+  detail::PoolHandle pool_;
+};
+
+const SaliencySearch* MultiTracker::Impl::sharedMaps(const std::vector<int>& ids, cv::Size size) {
+  for (int id : ids) {
+    const auto it = targets_.find(id);
+    if (it == targets_.end()) continue;
+    const Tracker& t = it->second;
+    if (!t.tracking() || !t.params().use_global_search || t.frameSize() != size) continue;
+    pool_.resize(t.params().threads);
+    const detail::ConvertedFrame& f = shared_.frame;
+    maps_.computeFeatures(f.colour ? f.bgr : f.grey8, t.params(), pool_.get());
+    return &maps_;
+  }
+  return nullptr;
+}
+
+MultiTrackResult MultiTracker::Impl::update(const cv::Mat& image, std::vector<int> ids) {
+  MultiTrackResult out;
+  StageTimer total;
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+
+  StageTimer t;
+  shared_.error.clear();
+  shared_.ok = detail::convertFrame(image, &shared_.frame, &shared_.error);
+  out.shared_timings_ms["frame"] = t.wallMs();
+  out.shared_cpu_timings_ms["frame"] = t.cpuMs();
+  t.restart();
+  shared_.maps = shared_.ok ? sharedMaps(ids, image.size()) : nullptr;
+  out.shared_timings_ms["saliency_maps"] = t.wallMs();
+  out.shared_cpu_timings_ms["saliency_maps"] = t.cpuMs();
+
+  for (int id : ids) {
+    TargetResult r;
+    r.id = id;
+    const auto it = targets_.find(id);
+    if (it == targets_.end()) {
+      r.result.error = "no target with id " + std::to_string(id);
+    } else {
+      r.result = it->second.impl_->update(image, &shared_);
+    }
+    out.targets.push_back(std::move(r));
+  }
+  shared_.maps = nullptr;
+  out.shared_timings_ms["total"] = total.wallMs();
+  out.shared_cpu_timings_ms["total"] = total.cpuMs();
+  return out;
+}
+
+MultiTracker::MultiTracker(const Params& params) : impl_(std::make_unique<Impl>(params)) {}
+MultiTracker::~MultiTracker() = default;
+MultiTracker::MultiTracker(MultiTracker&& other)
+    : impl_(std::exchange(other.impl_, std::make_unique<Impl>(Params()))) {}
+MultiTracker& MultiTracker::operator=(MultiTracker&& other) {
+  if (this != &other) impl_ = std::exchange(other.impl_, std::make_unique<Impl>(Params()));
+  return *this;
+}
+
+bool MultiTracker::setParams(const Params& params, std::string* error) {
+  // Validated once (a Tracker with no target accepts exactly the valid sets), so that either
+  // every target takes the set or none does.
+  Tracker probe;
+  if (!probe.setParams(params, error)) return false;
+  for (auto& t : impl_->targets_) t.second.setParams(params);
+  impl_->params_ = params;
+  return true;
+}
+
+const Params& MultiTracker::params() const { return impl_->params_; }
+
+TrackResult MultiTracker::init(int id, const cv::Mat& image, const cv::Rect2d& box) {
+  return impl_->init(id, image, box);
+}
+TrackResult MultiTracker::init(int id, const cv::Mat& image, const AffineState& state) {
+  return impl_->init(id, image, state);
+}
+
+bool MultiTracker::remove(int id) { return impl_->targets_.erase(id) > 0; }
+void MultiTracker::clear() { impl_->targets_.clear(); }
+
+MultiTrackResult MultiTracker::update(const cv::Mat& image) { return impl_->update(image, ids()); }
+MultiTrackResult MultiTracker::update(const cv::Mat& image, const std::vector<int>& ids) {
+  return impl_->update(image, ids);
+}
+
+bool MultiTracker::has(int id) const { return impl_->targets_.count(id) > 0; }
+
+std::vector<int> MultiTracker::ids() const {
+  std::vector<int> out;
+  for (const auto& t : impl_->targets_) out.push_back(t.first);
+  return out;
+}
+
+size_t MultiTracker::size() const { return impl_->targets_.size(); }
+
+const Tracker* MultiTracker::target(int id) const {
+  const auto it = impl_->targets_.find(id);
+  return it == impl_->targets_.end() ? nullptr : &it->second;
+}
+
+}  // namespace sht
