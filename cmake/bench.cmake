@@ -8,6 +8,7 @@ add_library(sht_bench_common STATIC
 target_link_libraries(sht_bench_common PUBLIC sht_tools_common ${OpenCV_LIBS})
 
 add_executable(sht_bench src/tools/sht_bench.cpp src/tools/bench_run.cpp src/tools/bench_csv.cpp
+  src/tools/bench_multi.cpp
   src/tools/bench_report.cpp)
 target_link_libraries(sht_bench sht_bench_common)
 if(SHT_NATIVE)

@@ -27,8 +27,8 @@ struct TargetResult {
 struct MultiTrackResult {
   std::vector<TargetResult> targets;
   /// Wall and CPU (calling thread) milliseconds of the shared work: "frame" (conversion),
-  /// "saliency_maps" (the 19 maps, when a target searches globally), "total" (the whole call,
-  /// every target included).
+  /// "saliency_maps" (the 19 maps, when a target searches globally), both 0 with one target
+  /// (it does them itself), and "total" (the whole call, every target included).
   std::map<std::string, double> shared_timings_ms;
   std::map<std::string, double> shared_cpu_timings_ms;
   /// The result of target `id` in this answer, nullptr when it was not tracked.
@@ -67,8 +67,10 @@ class MultiTracker {
   /// Removes every target.
   void clear();
 
-  /// Tracks every target on `image`. A frame that cannot be used gives each target the answer
-  /// its own Tracker would give (ok = false, the error, its last estimate).
+  /// Tracks every target on `image`. With two or more, the frame's conversion and the saliency
+  /// maps are computed once for all; a single target works exactly as a Tracker alone. A frame
+  /// that cannot be used gives each target the answer its own Tracker would give (ok = false,
+  /// the error, its last estimate).
   MultiTrackResult update(const cv::Mat& image);
   /// Tracks only the targets in `ids` (each once, in increasing order); an unknown id is
   /// answered with ok = false and an error naming it. The others are left as they are, which

@@ -117,6 +117,8 @@ class SaliencySearch {
   // The maps read by the regression and the candidates: borrowed_'s when set.
   const Eigen::MatrixXf& maps() const { return borrowed_ ? borrowed_->features_ : features_; }
   int mapSide() const { return borrowed_ ? borrowed_->side_ : side_; }
+  // FᵀF of the own maps (double), computed at the first regression on them.
+  const Eigen::MatrixXd& gram() const;
   void computeColourMaps(const cv::Mat& small, bool colour);
   void computeSubbandMaps(detail::WorkPool* pool);
   void subbandMaps(int begin, int end);  // bands [begin, end) of computeSubbandMaps
@@ -131,6 +133,8 @@ class SaliencySearch {
 
   int side_ = 0;
   const SaliencySearch* borrowed_ = nullptr;
+  mutable Eigen::MatrixXd gram_;
+  mutable bool gram_valid_ = false;
   MapNormalisation normalisation_ = MapNormalisation::kZScore;
   SteerablePyramid pyramid_;
   Eigen::MatrixXf features_;  // side²×19, row-major pixel order in each column

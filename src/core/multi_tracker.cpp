@@ -49,6 +49,8 @@ class MultiTracker::Impl {
   // The saliency maps of this frame at the size of the first target (in `ids`) that searches
   // globally; nullptr when none does.
   const SaliencySearch* sharedMaps(const std::vector<int>& ids, cv::Size size);
+  // Target `id` on this frame, with the shared work or (shared null) alone.
+  TrackResult trackOne(int id, const cv::Mat& image, const detail::SharedFrame* shared);
 
   detail::SharedFrame shared_;
   SaliencySearch maps_;
@@ -69,33 +71,36 @@ const SaliencySearch* MultiTracker::Impl::sharedMaps(const std::vector<int>& ids
   return nullptr;
 }
 
+TrackResult MultiTracker::Impl::trackOne(int id, const cv::Mat& image,
+                                         const detail::SharedFrame* shared) {
+  const auto it = targets_.find(id);
+  if (it == targets_.end()) {
+    TrackResult r;
+    r.error = "no target with id " + std::to_string(id);
+    return r;
+  }
+  return shared ? it->second.impl_->update(image, shared) : it->second.update(image);
+}
+
 MultiTrackResult MultiTracker::Impl::update(const cv::Mat& image, std::vector<int> ids) {
   MultiTrackResult out;
   StageTimer total;
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-
+  // One target does the work itself, exactly as a Tracker alone (its stage times included).
+  const bool share = ids.size() > 1;
   StageTimer t;
-  shared_.error.clear();
-  shared_.ok = detail::convertFrame(image, &shared_.frame, &shared_.error);
+  if (share) {
+    shared_.error.clear();
+    shared_.ok = detail::convertFrame(image, &shared_.frame, &shared_.error);
+  }
   out.shared_timings_ms["frame"] = t.wallMs();
   out.shared_cpu_timings_ms["frame"] = t.cpuMs();
   t.restart();
-  shared_.maps = shared_.ok ? sharedMaps(ids, image.size()) : nullptr;
+  shared_.maps = share && shared_.ok ? sharedMaps(ids, image.size()) : nullptr;
   out.shared_timings_ms["saliency_maps"] = t.wallMs();
   out.shared_cpu_timings_ms["saliency_maps"] = t.cpuMs();
-
-  for (int id : ids) {
-    TargetResult r;
-    r.id = id;
-    const auto it = targets_.find(id);
-    if (it == targets_.end()) {
-      r.result.error = "no target with id " + std::to_string(id);
-    } else {
-      r.result = it->second.impl_->update(image, &shared_);
-    }
-    out.targets.push_back(std::move(r));
-  }
+  for (int id : ids) out.targets.push_back({id, trackOne(id, image, share ? &shared_ : nullptr)});
   shared_.maps = nullptr;
   out.shared_timings_ms["total"] = total.wallMs();
   out.shared_cpu_timings_ms["total"] = total.cpuMs();

@@ -118,6 +118,7 @@ void SaliencySearch::computeFeatures(const cv::Mat& frame, const Params& params,
     throw std::invalid_argument(os.str());
   }
   borrowed_ = nullptr;
+  gram_valid_ = false;
   prepare(params.saliency_size);
   const cv::Size map_size(side_, side_);
   const bool colour = channels != 1;
@@ -330,16 +331,14 @@ void SaliencySearch::learnWeightsFromTarget(const Eigen::VectorXf& target, doubl
   // 40000-term sums (~0.1) would compete with λS = 0.05 along that direction.
   const int cols = static_cast<int>(maps().cols());
   const Eigen::Index rows = maps().rows();
-  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(cols, cols);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(cols);
   Eigen::MatrixXd chunk(kGramChunk, cols);
   for (Eigen::Index start = 0; start < rows; start += kGramChunk) {
     const Eigen::Index len = std::min<Eigen::Index>(kGramChunk, rows - start);
     chunk.topRows(len) = maps().middleRows(start, len).cast<double>();
-    gram.selfadjointView<Eigen::Lower>().rankUpdate(chunk.topRows(len).transpose());
     rhs.noalias() += chunk.topRows(len).transpose() * target.segment(start, len).cast<double>();
   }
-  gram = gram.selfadjointView<Eigen::Lower>();
+  Eigen::MatrixXd gram = borrowed_ ? borrowed_->gram() : this->gram();
   gram.diagonal().array() += lambda;
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(gram);
   if (ldlt.info() != Eigen::Success) return;
@@ -448,8 +447,27 @@ void SaliencySearch::setFeatures(const Eigen::MatrixXf& features, int side) {
     throw std::invalid_argument(os.str());
   }
   borrowed_ = nullptr;
+  gram_valid_ = false;
   features_ = features;
   side_ = side;
+}
+
+const Eigen::MatrixXd& SaliencySearch::gram() const {
+  if (gram_valid_) return gram_;
+  // FᵀF does not depend on the target: computed once per frame's maps (shared by the targets
+  // that borrow them), in the same double-precision chunks as before it was cached.
+  const int cols = static_cast<int>(features_.cols());
+  const Eigen::Index rows = features_.rows();
+  gram_ = Eigen::MatrixXd::Zero(cols, cols);
+  Eigen::MatrixXd chunk(kGramChunk, cols);
+  for (Eigen::Index start = 0; start < rows; start += kGramChunk) {
+    const Eigen::Index len = std::min<Eigen::Index>(kGramChunk, rows - start);
+    chunk.topRows(len) = features_.middleRows(start, len).cast<double>();
+    gram_.selfadjointView<Eigen::Lower>().rankUpdate(chunk.topRows(len).transpose());
+  }
+  gram_ = gram_.selfadjointView<Eigen::Lower>();
+  gram_valid_ = true;
+  return gram_;
 }
 
 void SaliencySearch::borrowFeatures(const SaliencySearch* source) {
@@ -459,6 +477,7 @@ void SaliencySearch::borrowFeatures(const SaliencySearch* source) {
 
 void SaliencySearch::reset() {
   borrowed_ = nullptr;
+  gram_valid_ = false;
   weights_.setZero(kNumMaps);
   has_weights_ = false;
   if (features_.size() > 0) features_.setZero();

@@ -4,7 +4,7 @@
 //   sht_bench --output DIR [--params NAME=FILE.yaml ...] [--trackers LIST] [--max-frames N]
 //             [--jobs N] [--repeat N] [--note TEXT] [--quiet]
 //             [--seed-group BASE=NAME,NAME...] [--group NAME] SEQ_DIR[:TARGET]...
-//             [--group NAME SEQ_DIR[:TARGET]...]...
+//             [--group NAME SEQ_DIR[:TARGET]...]... [--multi-target SEQ_DIR ...]
 //
 // OTB one-pass evaluation: every tracker starts from the first ground-truth box and is never
 // re-initialised. Every tracker gets the same decoded frames, is timed the same way (init and
@@ -27,6 +27,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "bench_csv.hpp"
+#include "bench_multi.hpp"
 #include "bench_plot.hpp"
 #include "bench_report.hpp"
 #include "bench_results.hpp"
@@ -69,6 +70,10 @@ const char* kUsage =
     "                  time, and the boxes of the N runs must be identical (reported)\n"
     "  --note TEXT     a line for the report header (e.g. the generating script and commit)\n"
     "  --quiet         no progress bar\n"
+    "  --multi-target SEQ_DIR  (may be repeated) the cost of 2 and 4 targets in one\n"
+    "                  sht::MultiTracker (the first SHT entry's parameters) against each alone:\n"
+    "                  the folder's ground-truth targets, or its one target duplicated\n"
+    "                  (report section, benchmark/multi_target.csv)\n"
     "All frames of a sequence are decoded before any tracker runs; decoding is not timed.\n";
 
 struct Options {
@@ -84,6 +89,7 @@ struct Options {
   std::vector<std::string> input_groups;  // --group in force for inputs[i] ("" before any)
   std::vector<std::string> group_order;   // --group names in command-line order
   std::vector<std::string> seed_groups;   // BASE=NAME,NAME...
+  std::vector<std::string> multi_target;  // --multi-target folders
 };
 
 bool isDirectory(const std::string& p) {
@@ -145,6 +151,12 @@ Options parseArgs(int argc, char** argv) {
       o.quiet = true;
     else if (a == "--seed-group")
       o.seed_groups.push_back(next());
+    else if (a == "--multi-target") {
+      o.multi_target.push_back(next());
+      if (!isDirectory(o.multi_target.back())) {
+        fail("--multi-target '" + o.multi_target.back() + "' is not a folder", 1);
+      }
+    }
     else if (a == "--group") {
       const std::string name = next();
       if (!validName(name)) {
@@ -380,8 +392,34 @@ void runAll(const Options& opt, BenchResults* r) {
   r->load_at_end = loadAverage();
 }
 
+// --multi-target: 2 and 4 targets on each folder with the first SHT entry's parameters.
+std::vector<MultiCost> runMultiTarget(const Options& opt, const std::vector<TrackerSpec>& specs) {
+  std::vector<MultiCost> costs;
+  if (opt.multi_target.empty()) return costs;
+  const auto sht_spec = std::find_if(specs.begin(), specs.end(),
+                                     [](const TrackerSpec& t) { return t.kind == TrackerKind::kSht; });
+  if (sht_spec == specs.end()) fail("--multi-target needs an SHT entry");
+  for (const std::string& dir : opt.multi_target) {
+    std::vector<sht::Sequence> seqs;
+    std::string error;
+    if (!sht::loadSequences(dir, "", &seqs, &error)) fail(error, 1);
+    for (sht::Sequence& s : seqs) {
+      if (s.groundtruth.empty()) fail("'" + dir + "' has no groundtruth_rect*.txt", 1);
+      if (opt.max_frames > 0 && s.frames.size() > size_t(opt.max_frames)) {
+        s.frames.resize(size_t(opt.max_frames));
+      }
+    }
+    if (!opt.quiet) std::cerr << "sht_bench: several targets on " << dir << "\n";
+    if (!measureMultiTarget(sht_spec->params, seqs, {2, 4}, opt.repeat, &costs, &error)) {
+      fail("--multi-target " + dir + ": " + error, 1);
+    }
+  }
+  return costs;
+}
+
 // results.csv, seeds.csv, the plots and BENCHMARK.md.
-void writeOutputs(const Options& opt, const BenchResults& r, const Summary& s) {
+void writeOutputs(const Options& opt, const BenchResults& r, const Summary& s,
+                  const std::vector<MultiCost>& multi) {
   const fs::path out_dir(opt.output);
   const fs::path plot_dir = out_dir / "benchmark";
   const fs::path results = plot_dir / "results.csv";
@@ -395,8 +433,12 @@ void writeOutputs(const Options& opt, const BenchResults& r, const Summary& s) {
   const fs::path report = out_dir / "BENCHMARK.md";
   {
     std::ofstream out(report);
-    out << markdownReport(r, s);
+    out << markdownReport(r, s) << multiTargetSection(multi);
     if (!out) fail("cannot write '" + report.string() + "'", 1);
+  }
+  if (!multi.empty()) {
+    const fs::path csv = plot_dir / "multi_target.csv";
+    if (!writeMultiTargetCsv(csv.string(), multi)) fail("cannot write '" + csv.string() + "'", 1);
   }
   std::cerr << "sht_bench: wrote " << report.string() << " in " << formatDuration(r.wall_s)
             << "\n";
@@ -419,6 +461,7 @@ int main(int argc, char** argv) {
   // image sizes, and one core per tracker keeps the comparison fair.
   cv::setNumThreads(0);
   runAll(opt, &r);
-  writeOutputs(opt, r, summarise(r));
+  const std::vector<MultiCost> multi = runMultiTarget(opt, r.specs);
+  writeOutputs(opt, r, summarise(r), multi);
   return 0;
 }

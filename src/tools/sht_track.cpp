@@ -9,6 +9,13 @@
 // key=value pairs (frames, miou, auc, prec20, center_error, iou_true_size, size_ratio (see
 // metrics.hpp), ms_per_frame, ms_<stage>, then the same times in CPU time of the tracking
 // thread: cpu_ms_per_frame, cpu_ms_<stage>).
+//
+// A sequence with several ground-truth files (OTB's Jogging: groundtruth_rect.1.txt and .2.txt)
+// and no --groundtruth or --init is tracked with every target at once (sht::MultiTracker): each
+// target's boxes and log go to the --output and --log paths with ".ID" before the extension
+// (out.1.txt, out.2.txt), a "target=ID name=NAME ..." line gives each one's scores and stage
+// times, and the last line the whole frame's: targets=N frames miou auc (means over targets)
+// ms_per_frame cpu_ms_per_frame cpu_ms_frame cpu_ms_saliency_maps (the work done once).
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -28,7 +35,7 @@
 #include "overlay.hpp"
 #include "params_io.hpp"
 #include "sequence.hpp"
-#include "sht_tracker/tracker.hpp"
+#include "sht_tracker/multi_tracker.hpp"
 
 namespace {
 
@@ -36,6 +43,7 @@ const char* kUsage =
     "usage: sht_track --sequence DIR [--groundtruth FILE] --output FILE [--params FILE.yaml]\n"
     "                 [--set name=value ...] [--video-out FILE.avi] [--log FILE.csv] [--quiet]\n"
     "       sht_track --video FILE --init x,y,w,h --output FILE [same options]\n"
+    "A sequence with several ground-truth files is tracked with all its targets at once.\n"
     "Stage switches: --set use_global_search=false (NSGS), use_superpixel_matching=false (NSM),\n"
     "use_refinement=false (NLRS). --list-params prints every parameter with its range.\n";
 
@@ -46,13 +54,20 @@ struct Options {
   bool quiet = false;
 };
 
-/// The frames to track: a sequence's files or a video, with the ground truth if any.
+/// One target of the run: its id, name, ground truth and init box (input convention).
+struct TargetInput {
+  int id = 1;
+  std::string name;
+  std::vector<cv::Rect2d> truth;
+  cv::Rect2d init_box;
+};
+
+/// The frames to track: a sequence's files or a video, with the targets.
 struct Input {
   std::vector<std::string> frames;  // empty: read `capture`
   cv::VideoCapture capture;
-  std::vector<cv::Rect2d> truth;  // in the input convention
-  double offset = 0.0;            // input convention minus 0-based
-  cv::Rect2d init_box;            // in the input convention
+  std::vector<TargetInput> targets;
+  double offset = 0.0;  // input convention minus 0-based
   std::string name;
   int total() { return frames.empty() ? int(capture.get(cv::CAP_PROP_FRAME_COUNT)) : int(frames.size()); }
   bool read(int f, cv::Mat* frame) {
@@ -63,7 +78,7 @@ struct Input {
   }
 };
 
-/// What the run adds up over the frames, for the summary line.
+/// What the run adds up over the frames for one target, for its summary line.
 struct Totals {
   std::vector<cv::Rect2d> track;  // in the input convention, one per frame
   std::map<std::string, double> stage_sum, cpu_stage_sum;
@@ -72,6 +87,22 @@ struct Totals {
   int status_counts[4] = {0, 0, 0, 0};
   int rejected = 0;
 };
+
+/// The whole frame's time with several targets (the MultiTracker's call, shared work included).
+struct FrameTotals {
+  double wall_ms = 0.0, cpu_ms = 0.0, frame_cpu_ms = 0.0, maps_cpu_ms = 0.0;
+  int timed = 0;
+};
+
+// `path` with ".ID" before its extension when the run has several targets.
+std::string targetPath(const std::string& path, int id, bool several) {
+  if (!several || path.empty()) return path;
+  const size_t slash = path.find_last_of('/');
+  const size_t dot = path.find_last_of('.');
+  const bool has_ext = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  const std::string tag = "." + std::to_string(id);
+  return has_ext ? path.substr(0, dot) + tag + path.substr(dot) : path + tag;
+}
 
 bool parseBox(const std::string& text, cv::Rect2d* box) {
   const std::vector<cv::Rect2d> boxes = sht::parseGroundTruth(text);
@@ -162,21 +193,29 @@ int openInput(const Options& o, Input* in) {
     const sht::Sequence& seq = seqs.front();
     in->name = seq.name;
     in->frames = seq.frames;
-    in->truth = seq.groundtruth;
     in->offset = 1.0;
-    if (!o.init_text.empty()) {
-      if (!parseBox(o.init_text, &in->init_box)) {
+    if (!o.init_text.empty()) {  // one target from the given box
+      TargetInput t;
+      t.name = seq.name;
+      t.truth = seq.groundtruth;
+      if (!parseBox(o.init_text, &t.init_box)) {
         std::cerr << "sht_track: --init '" << o.init_text << "' is not x,y,w,h\n";
         return 2;
       }
-    } else if (!in->truth.empty()) {
-      in->init_box = in->truth.front();
-    } else {
-      std::cerr << "sht_track: no ground truth in " << o.sequence_dir << "; give --init x,y,w,h\n";
-      return 2;
+      in->targets.push_back(t);
+      return 0;
     }
-    if (seqs.size() > 1 && !o.quiet) {
-      std::cerr << "sht_track: " << seqs.size() << " targets; tracking " << seq.name << "\n";
+    for (size_t k = 0; k < seqs.size(); ++k) {
+      if (seqs[k].groundtruth.empty()) {
+        std::cerr << "sht_track: no ground truth in " << o.sequence_dir << "; give --init x,y,w,h\n";
+        return 2;
+      }
+      TargetInput t;
+      t.id = int(k) + 1;  // groundtruth_rect.K.txt is target K
+      t.name = seqs[k].name;
+      t.truth = seqs[k].groundtruth;
+      t.init_box = t.truth.front();
+      in->targets.push_back(t);
     }
     return 0;
   }
@@ -184,15 +223,17 @@ int openInput(const Options& o, Input* in) {
     std::cerr << "sht_track: cannot open video '" << o.video_path << "'\n";
     return 1;
   }
-  if (!parseBox(o.init_text, &in->init_box)) {
+  TargetInput t;
+  if (!parseBox(o.init_text, &t.init_box)) {
     std::cerr << "sht_track: --video needs --init x,y,w,h\n";
     return 2;
   }
-  if (!o.groundtruth_path.empty() && !sht::readGroundTruth(o.groundtruth_path, &in->truth, &error)) {
+  if (!o.groundtruth_path.empty() && !sht::readGroundTruth(o.groundtruth_path, &t.truth, &error)) {
     std::cerr << "sht_track: " << error << "\n";
     return 1;
   }
-  in->name = o.video_path;
+  in->name = t.name = o.video_path;
+  in->targets.push_back(t);
   return 0;
 }
 
@@ -254,18 +295,80 @@ void showProgress(const std::string& name, int f, int total) {
             << std::flush;
 }
 
-// Tracks every frame of `in`, writing the log and the video as it goes; 0 or the exit code.
-int trackFrames(const Options& o, const sht::Params& params, Input* in, Totals* t) {
-  std::ofstream log;
-  if (!o.log_path.empty()) {
-    log.open(o.log_path);
-    if (!log) {
-      std::cerr << "sht_track: cannot write '" << o.log_path << "'\n";
-      return 1;
+// A target's ground truth on frame f: the given box (input convention) and 0-based, for the log
+// and the overlay only. usable: a box (OTB marks frames without the target by NaN or 0 sizes).
+struct FrameTruth {
+  const cv::Rect2d* given = nullptr;
+  cv::Rect2d zero_based;
+  bool usable = false;
+};
+FrameTruth truthAt(const TargetInput& t, int f, double offset) {
+  FrameTruth out;
+  if (size_t(f) >= t.truth.size()) return out;
+  out.given = &t.truth[size_t(f)];
+  const cv::Rect2d& g = *out.given;
+  out.zero_based = cv::Rect2d(g.x - offset, g.y - offset, g.width, g.height);
+  out.usable = std::isfinite(g.x) && g.width > 0.0 && g.height > 0.0;
+  return out;
+}
+
+// Opens one log per target; false (said on stderr) when one cannot be written.
+bool openLogs(const Options& o, const Input& in, std::vector<std::ofstream>* logs) {
+  logs->resize(in.targets.size());
+  if (o.log_path.empty()) return true;
+  for (size_t k = 0; k < in.targets.size(); ++k) {
+    const std::string path = targetPath(o.log_path, in.targets[k].id, in.targets.size() > 1);
+    (*logs)[k].open(path);
+    if (!(*logs)[k]) {
+      std::cerr << "sht_track: cannot write '" << path << "'\n";
+      return false;
     }
-    log << kLogHeader;
+    (*logs)[k] << kLogHeader;
   }
-  sht::Tracker tracker(params);
+  return true;
+}
+
+// Adds target k's answer on frame f (not the init frame) to its totals.
+void recordUpdate(const Options& o, int f, const std::string& name, sht::TrackResult& r,
+                  double offset, Totals* t) {
+  if (!r.ok) {
+    ++t->rejected;
+    if (!o.quiet) std::cerr << "\nsht_track: " << name << " frame " << f + 1 << ": " << r.error << "\n";
+  }
+  const cv::Rect2d b = r.ok || r.status != sht::TrackStatus::kNoTarget ? r.box : cv::Rect2d(0, 0, 0, 0);
+  t->track.emplace_back(b.x + offset, b.y + offset, b.width, b.height);
+  if (r.ok) addTimes(r, t);
+}
+
+// Writes the frame with every target's overlay into the video (opened on the first frame).
+void writeVideoFrame(const cv::Mat& frame, const std::vector<sht::TrackResult>& results,
+                     const std::vector<FrameTruth>& truths, cv::VideoWriter* writer,
+                     std::string* video_out) {
+  if (video_out->empty() || frame.empty()) return;
+  cv::Mat canvas = frame;
+  for (size_t k = 0; k < results.size(); ++k) {
+    canvas = annotated(canvas, results[k], truths[k].given ? &truths[k].zero_based : nullptr);
+  }
+  if (!writer->isOpened()) {
+    writer->open(*video_out, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0, canvas.size());
+    if (!writer->isOpened()) {
+      std::cerr << "sht_track: cannot write video '" << *video_out << "'\n";
+      video_out->clear();
+      return;
+    }
+  }
+  writer->write(canvas);
+}
+
+// Tracks every frame of `in` with all its targets, writing the logs and the video as it goes;
+// 0 or the exit code.
+int trackFrames(const Options& o, const sht::Params& params, Input* in, std::vector<Totals>* totals,
+                FrameTotals* frame_totals) {
+  std::vector<std::ofstream> logs;
+  if (!openLogs(o, *in, &logs)) return 1;
+  const size_t n = in->targets.size();
+  totals->assign(n, Totals());
+  sht::MultiTracker multi(params);
   cv::VideoWriter writer;
   std::string video_out = o.video_out;
   const int total = in->total();
@@ -273,55 +376,49 @@ int trackFrames(const Options& o, const sht::Params& params, Input* in, Totals* 
   for (int f = 0;; ++f) {
     cv::Mat frame;
     if (!in->read(f, &frame)) break;
-    // The ground truth of this frame, 0-based, when there is one: for the log and the overlay
-    // only. has_truth: a usable box (OTB marks frames without the target by NaN or 0 sizes).
-    const bool in_truth = size_t(f) < in->truth.size();
-    const cv::Rect2d* given = in_truth ? &in->truth[size_t(f)] : nullptr;
-    const cv::Rect2d truth0 =
-        in_truth ? cv::Rect2d(given->x - offset, given->y - offset, given->width, given->height)
-                 : cv::Rect2d();
-    const bool has_truth = in_truth && std::isfinite(truth0.x) && truth0.width > 0.0 &&
-                           truth0.height > 0.0;
-    double truth_confidence = std::numeric_limits<double>::quiet_NaN();
-    if (log.is_open() && has_truth && f > 0 && tracker.tracking()) {
-      truth_confidence = tracker.confidenceAt(frame, truth0);
+    std::vector<FrameTruth> truths(n);
+    std::vector<double> truth_confidence(n, std::numeric_limits<double>::quiet_NaN());
+    for (size_t k = 0; k < n; ++k) {
+      const TargetInput& target = in->targets[k];
+      truths[k] = truthAt(target, f, offset);
+      const sht::Tracker* tracker = multi.target(target.id);
+      if (logs[k].is_open() && truths[k].usable && f > 0 && tracker && tracker->tracking()) {
+        truth_confidence[k] = tracker->confidenceAt(frame, truths[k].zero_based);
+      }
     }
-    sht::TrackResult r;
+    std::vector<sht::TrackResult> results(n);
     if (f == 0) {
-      const cv::Rect2d& b = in->init_box;
-      r = tracker.init(frame, cv::Rect2d(b.x - offset, b.y - offset, b.width, b.height));
-      if (!r.ok) {
-        std::cerr << "sht_track: init failed: " << r.error << "\n";
-        return 1;
-      }
-      t->track.push_back(in->init_box);  // frame 0 reports the init box itself
-    } else {
-      r = tracker.update(frame);
-      if (!r.ok) {
-        ++t->rejected;
-        if (!o.quiet) std::cerr << "\nsht_track: frame " << f + 1 << ": " << r.error << "\n";
-      }
-      const cv::Rect2d b = r.ok || r.status != sht::TrackStatus::kNoTarget
-                               ? r.box
-                               : cv::Rect2d(0, 0, 0, 0);
-      t->track.emplace_back(b.x + offset, b.y + offset, b.width, b.height);
-      if (r.ok) addTimes(r, t);
-    }
-    t->status_counts[static_cast<int>(r.status)]++;
-    if (log.is_open()) {
-      writeLogLine(log, f, r, truth_confidence, has_truth ? given : nullptr, t->track.back());
-    }
-    if (!video_out.empty() && !frame.empty()) {
-      const cv::Mat canvas = annotated(frame, r, in_truth ? &truth0 : nullptr);
-      if (!writer.isOpened()) {
-        writer.open(video_out, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0, canvas.size());
-        if (!writer.isOpened()) {
-          std::cerr << "sht_track: cannot write video '" << video_out << "'\n";
-          video_out.clear();
+      for (size_t k = 0; k < n; ++k) {
+        const cv::Rect2d& b = in->targets[k].init_box;
+        results[k] = multi.init(in->targets[k].id, frame,
+                                cv::Rect2d(b.x - offset, b.y - offset, b.width, b.height));
+        if (!results[k].ok) {
+          std::cerr << "sht_track: " << in->targets[k].name << " init failed: " << results[k].error << "\n";
+          return 1;
         }
+        (*totals)[k].track.push_back(b);  // frame 0 reports the init box itself
       }
-      if (writer.isOpened()) writer.write(canvas);
+    } else {
+      sht::MultiTrackResult m = multi.update(frame);
+      for (size_t k = 0; k < n; ++k) {
+        results[k] = *m.find(in->targets[k].id);
+        recordUpdate(o, f, in->targets[k].name, results[k], offset, &(*totals)[k]);
+      }
+      frame_totals->wall_ms += m.shared_timings_ms["total"];
+      frame_totals->cpu_ms += m.shared_cpu_timings_ms["total"];
+      frame_totals->frame_cpu_ms += m.shared_cpu_timings_ms["frame"];
+      frame_totals->maps_cpu_ms += m.shared_cpu_timings_ms["saliency_maps"];
+      ++frame_totals->timed;
     }
+    for (size_t k = 0; k < n; ++k) {
+      Totals& t = (*totals)[k];
+      t.status_counts[static_cast<int>(results[k].status)]++;
+      if (logs[k].is_open()) {
+        writeLogLine(logs[k], f, results[k], truth_confidence[k],
+                     truths[k].usable ? truths[k].given : nullptr, t.track.back());
+      }
+    }
+    writeVideoFrame(frame, results, truths, &writer, &video_out);
     if (!o.quiet) showProgress(in->name, f, total);
   }
   if (!o.quiet) std::cerr << "\n";
@@ -367,22 +464,52 @@ int main(int argc, char** argv) {
 
   Input in;
   if (const int code = openInput(opt, &in)) return code;
-  Totals totals;
-  if (const int code = trackFrames(opt, params, &in, &totals)) return code;
-  if (totals.track.empty()) {
+  std::vector<Totals> totals;
+  FrameTotals frame_totals;
+  if (const int code = trackFrames(opt, params, &in, &totals, &frame_totals)) return code;
+  if (totals.empty() || totals[0].track.empty()) {
     std::cerr << "sht_track: no frames read\n";
     return 1;
   }
-  if (!sht::writeBoxes(opt.output_path, totals.track)) {
-    std::cerr << "sht_track: cannot write '" << opt.output_path << "'\n";
-    return 1;
+  const bool several = totals.size() > 1;
+  double miou_sum = 0.0, auc_sum = 0.0;
+  for (size_t k = 0; k < totals.size(); ++k) {
+    const TargetInput& target = in.targets[k];
+    const std::string path = targetPath(opt.output_path, target.id, several);
+    if (!sht::writeBoxes(path, totals[k].track)) {
+      std::cerr << "sht_track: cannot write '" << path << "'\n";
+      return 1;
+    }
+    const Totals& t = totals[k];
+    if (!opt.quiet) {
+      std::cout << (several ? target.name + " " : std::string()) << "status counts: tracking="
+                << t.status_counts[1] << " low_confidence=" << t.status_counts[2]
+                << " lost=" << t.status_counts[3] << " rejected_frames=" << t.rejected << "\n";
+    }
+    if (several) {
+      std::cout << "target=" << target.id << " name=" << target.name << " "
+                << summaryLine(t, target.truth) << "\n";
+      if (!target.truth.empty()) {
+        const sht::Scores sc = sht::scoreTrack(t.track, target.truth);
+        miou_sum += sc.mean_iou;
+        auc_sum += sc.auc;
+      }
+    }
   }
-  if (!opt.quiet) {
-    std::cout << "status counts: tracking=" << totals.status_counts[1]
-              << " low_confidence=" << totals.status_counts[2]
-              << " lost=" << totals.status_counts[3] << " rejected_frames=" << totals.rejected
-              << "\n";
+  if (!several) {
+    std::cout << summaryLine(totals[0], in.targets[0].truth) << std::endl;
+    return 0;
   }
-  std::cout << summaryLine(totals, in.truth) << std::endl;
+  const double n = frame_totals.timed > 0 ? frame_totals.timed : 1;
+  std::ostringstream line;
+  line.setf(std::ios::fixed);
+  line.precision(4);
+  line << "targets=" << totals.size() << " frames=" << totals[0].track.size()
+       << " miou=" << miou_sum / totals.size() << " auc=" << auc_sum / totals.size()
+       << " ms_per_frame=" << frame_totals.wall_ms / n
+       << " cpu_ms_per_frame=" << frame_totals.cpu_ms / n
+       << " cpu_ms_frame=" << frame_totals.frame_cpu_ms / n
+       << " cpu_ms_saliency_maps=" << frame_totals.maps_cpu_ms / n;
+  std::cout << line.str() << std::endl;
   return 0;
 }

@@ -677,3 +677,94 @@ TEST(TrackLog, TruthConfidenceAndIouAreLoggedWithoutChangingTheTrack) {
   EXPECT_NEAR(iou_sum / 99.0, std::stod(out.substr(at + 5)), 1e-4);
   fs::remove_all(tempRoot());
 }
+
+namespace {
+
+// A folder with the bundled Jogging excerpt's first `frames` frames and both runners as OTB's
+// two-target layout (groundtruth_rect.1.txt and .2.txt).
+fs::path twoJoggers(int frames) {
+  const fs::path seq = tempRoot() / "multi" / "Joggers";
+  fs::remove_all(seq);
+  fs::create_directories(seq / "img");
+  for (int k = 1; k <= 2; ++k) {
+    const std::vector<std::string> lines =
+        readLines(kJogging / (k == 1 ? "groundtruth_rect.txt" : "groundtruth_rect.2.txt"));
+    std::ofstream gt(seq / ("groundtruth_rect." + std::to_string(k) + ".txt"));
+    for (int f = 0; f < frames; ++f) gt << lines.at(size_t(f)) << "\n";
+  }
+  for (int f = 1; f <= frames; ++f) {
+    char name[16];
+    std::snprintf(name, sizeof(name), "%04d.jpg", f);
+    fs::copy_file(kJogging / "img" / name, seq / "img" / name);
+  }
+  return seq;
+}
+
+}  // namespace
+
+// sht_track on a two-target folder tracks both at once: each target's boxes are those a run on
+// its own ground-truth file gives, and the last line is the whole frame's.
+TEST(TrackMulti, EveryTargetOfAFolderAtOnceGivesTheBoxesOfEachAlone) {
+  const fs::path seq = twoJoggers(15);
+  const fs::path out = tempRoot() / "multi" / "boxes.txt", stdout_file = tempRoot() / "multi" / "stdout.txt";
+  const std::string track = std::string("'") + SHT_TRACK_BIN + "' --quiet --sequence '" + seq.string() + "'";
+  ASSERT_EQ(std::system((track + " --output '" + out.string() + "' --log '" +
+                         (tempRoot() / "multi" / "log.csv").string() + "' >'" +
+                         stdout_file.string() + "'").c_str()), 0);
+  for (int k = 1; k <= 2; ++k) {
+    const fs::path alone = tempRoot() / "multi" / ("alone." + std::to_string(k) + ".txt");
+    ASSERT_EQ(std::system((track + " --groundtruth '" +
+                           (seq / ("groundtruth_rect." + std::to_string(k) + ".txt")).string() +
+                           "' --output '" + alone.string() + "' >/dev/null").c_str()), 0);
+    const fs::path together = tempRoot() / "multi" / ("boxes." + std::to_string(k) + ".txt");
+    ASSERT_TRUE(fs::exists(together));
+    EXPECT_EQ(readLines(together).size(), 15u);
+    EXPECT_EQ(readText(together), readText(alone)) << "target " << k;
+    EXPECT_EQ(readLines(tempRoot() / "multi" / ("log." + std::to_string(k) + ".csv")).size(), 16u);
+  }
+  const std::vector<std::string> lines = readLines(stdout_file);
+  ASSERT_GE(lines.size(), 3u);
+  EXPECT_EQ(lines[lines.size() - 3].rfind("target=1 name=Joggers-1 frames=15 miou=", 0), 0u);
+  EXPECT_EQ(lines[lines.size() - 2].rfind("target=2 name=Joggers-2 frames=15 miou=", 0), 0u);
+  EXPECT_EQ(lines.back().rfind("targets=2 frames=15 miou=", 0), 0u) << lines.back();
+  fs::remove_all(tempRoot());
+}
+
+// --multi-target: the report's section and multi_target.csv give 2 and 4 targets on the
+// two-target folder and on a one-target folder (its target duplicated), with the boxes of
+// every target equal to its boxes alone.
+TEST(BenchMultiTarget, TwoAndFourTargetsAreTimedAgainstOneWithTheSameBoxes) {
+  const fs::path seq = twoJoggers(8);
+  const fs::path out = tempRoot() / "multi_out";
+  std::string err;
+  ASSERT_EQ(runBench("--quiet --trackers SHT --max-frames 8 --output '" + out.string() +
+                         "' --multi-target '" + seq.string() + "' --multi-target '" +
+                         kBird2.string() + "' '" + kBird2.string() + "'",
+                     &err),
+            0)
+      << err;
+  const std::vector<std::string> csv = readLines(out / "benchmark" / "multi_target.csv");
+  ASSERT_EQ(csv.size(), 5u);  // header + (Joggers, Bird2) × (2, 4)
+  const std::vector<std::string> header = split(csv[0], ',');
+  EXPECT_EQ(header.front(), "sequence");
+  EXPECT_EQ(header.back(), "same_boxes");
+  const std::vector<std::string> expect = {"Joggers,352,288,\"Joggers-1,Joggers-2\",2,8,",
+                                           "Joggers,352,288,\"Joggers-1,Joggers-2\",4,8,",
+                                           "Bird2,720,400,\"Bird2\",2,8,", "Bird2,720,400,\"Bird2\",4,8,"};
+  for (size_t i = 1; i < csv.size(); ++i) {
+    EXPECT_EQ(csv[i].rfind(expect[i - 1], 0), 0u) << csv[i];
+    EXPECT_EQ(csv[i].back(), '1') << "same boxes: " << csv[i];
+    const std::vector<std::string> f = split(csv[i].substr(csv[i].find("\",") + 2), ',');
+    ASSERT_EQ(f.size(), 7u) << csv[i];
+    const double alone = std::stod(f[2]), multi = std::stod(f[3]), ratio = std::stod(f[4]);
+    EXPECT_GT(alone, 0.0);
+    EXPECT_GT(multi, alone) << "k targets cost more than one";  // k ≥ 2 trackers' own work
+    EXPECT_NEAR(ratio, multi / alone, 1e-3 * ratio);
+  }
+  const std::string report = readText(out / "BENCHMARK.md");
+  EXPECT_NE(report.find("## Several targets in one tracker"), std::string::npos);
+  EXPECT_NE(report.find("- 2 targets: "), std::string::npos);
+  EXPECT_NE(report.find("- 4 targets: "), std::string::npos);
+  EXPECT_EQ(report.find("**no**"), std::string::npos);
+  fs::remove_all(tempRoot());
+}

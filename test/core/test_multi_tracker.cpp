@@ -181,7 +181,9 @@ TEST(MultiTracker, AddRemoveAndReinitLeaveTheOthersAsAlone) {
     if (f == 0) r[1] = multi.init(1, j.frames[f], j.truth1[f]);
     if (f == 10) r[2] = multi.init(2, j.frames[f], j.truth2[f]);
     if (f == 20) r[3] = multi.init(3, j.frames[f], j.truth1[f]);
-    if (f == 30) EXPECT_TRUE(multi.remove(2));
+    if (f == 30) {
+      EXPECT_TRUE(multi.remove(2));
+    }
     if (f == 40) r[1] = multi.init(1, j.frames[f], j.truth1[f]);
     return r;
   });
@@ -246,7 +248,9 @@ TEST(MultiTracker, BadFramesAreRejectedForEveryTargetAndTrackingGoesOn) {
       for (const sht::TargetResult& t : empty.targets) {
         EXPECT_FALSE(t.result.ok);
         EXPECT_EQ(t.result.error, "empty image");
-        if (t.id == 1) EXPECT_EQ(t.result.box, one[4].box);  // the last estimate
+        if (t.id == 1) {
+          EXPECT_EQ(t.result.box, one[4].box);  // the last estimate
+        }
       }
       const sht::MultiTrackResult floats = multi.update(cv::Mat(288, 352, CV_32FC1, 0.5f));
       for (const sht::TargetResult& t : floats.targets) {
