@@ -9,7 +9,9 @@
 # -nocheck), SHT-paper (config/paper.yaml: the paper's
 # stages and updates alone), SHT-noscale, L2-RLS alone and OpenCV's CSRT, KCF and MOSSE. ALL_ENTRIES=1 adds the NSGS/NSM/NLRS ablations, L2-RLS +
 # global search, the seeds 2 and 3 of L2-RLS and of L2-RLS + global search, and OpenCV's
-# KCF-noloss, MIL and MedianFlow. Writes everything to ${OUT:-out/bench} and copies the report,
+# KCF-noloss, MIL and MedianFlow. Also the cost of 2 and 4 targets in one MultiTracker against
+# one alone (sht_bench --multi-target on Jogging, Boy, Toy, DTB-Surfing06, UAV-building5;
+# MULTI=0 leaves it out). Writes everything to ${OUT:-out/bench} and copies the report,
 # the plots and the CSV files into docs/ (docs/BENCHMARK.md, docs/benchmark/). Every tracker runs
 # ${REPEAT:-1} times on every sequence (sht_bench --repeat: times from the fastest run, boxes
 # checked identical; REPEAT=3 for the timing figures). Extra arguments go to sht_bench, e.g.
@@ -47,6 +49,15 @@ for dir in "$val_data"/*/; do
   [ -d "$dir/img" ] && val+=("${dir%/}")
 done
 [ "${#val[@]}" -gt 0 ] || { echo "bench: no sequence folders in $val_data"; exit 1; }
+# The cost of 2 and 4 targets in one MultiTracker: Jogging's two runners, and one target
+# duplicated on frames of 352x288 to 1280x720 (MULTI=0 leaves it out).
+multi=()
+if [ "${MULTI:-1}" = 1 ]; then
+  for dir in "$data/Jogging" "$data/Boy" "$val_data/Toy" "$val_data/DTB-Surfing06" \
+             "$val_data/UAV-building5"; do
+    [ -d "$dir" ] && multi+=(--multi-target "$dir")
+  done
+fi
 
 entries=(
   --params "SHT-seed2=config/seeds/sht_seed2.yaml"
@@ -98,7 +109,7 @@ rm -rf "$out_dir"
 start=$(date +%s)
 cd "$here"  # the report names the parameter files relative to the repository
 "$bench" --output "$out_dir" --trackers "$trackers" "${entries[@]}" \
-  --repeat "${REPEAT:-1}" --note "$note" "$@" \
+  --repeat "${REPEAT:-1}" --note "$note" "${multi[@]}" "$@" \
   --group dev "${dev[@]}" --group val "${val[@]}"
 echo "bench: sht_bench took $(( $(date +%s) - start )) s"
 
