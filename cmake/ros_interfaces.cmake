@@ -2,7 +2,9 @@
 add_message_files(DIRECTORY msg FILES
   AffineState.msg
   BoundingBox.msg
-  TrackedObject.msg)
+  TargetInit.msg
+  TrackedObject.msg
+  TrackedObjectArray.msg)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs)
 
 # cfg/Tracker.cfg is generated from sht::paramTable() by scripts/gen_tracker_cfg.py.

@@ -1,7 +1,11 @@
-# One result of sht_tracker/TrackerNodelet for each processed frame (topic ~track).
+# One target's result of sht_tracker/TrackerNodelet on one frame: on ~track (target 1, one
+# per processed frame) and in ~tracks (sht_tracker/TrackedObjectArray, every target).
 std_msgs/Header header          # the image's header (stamp and frame_id)
+uint32 target_id                # the target: 1 for ~init's (always 1 on ~track), else the id
+                                # given to ~add_target
 
-uint8 STATUS_NO_TARGET=0        # not initialised, stopped (~stop), or stopped by a frame of a new size
+uint8 STATUS_NO_TARGET=0        # not initialised, removed (~stop, ~remove_target), or stopped by a
+                                # frame of a new size
 uint8 STATUS_TRACKING=1         # confident
 uint8 STATUS_LOW_CONFIDENCE=2   # estimate published but doubtful (confidence < low_confidence_threshold)
 uint8 STATUS_LOST=3             # confidence < lost_threshold; the models are not updated
@@ -14,14 +18,16 @@ uint8 SEARCH_LOCAL_AT_LAST=3      # local search centred on the last estimate
 uint8 SEARCH_NONE=255             # no search ran: init frame, no target or rejected frame
 uint8 search_case
 
-uint32 track_id                 # 1 at the first init, +1 at every re-init; 0 before any
+uint32 track_id                 # this target's inits: 1 at the first, +1 at every re-init (also
+                                # after ~remove_target or ~stop); 0 before any
 bool init_frame                 # true: this frame initialised track_id (state = the init box)
 bool retracked                  # true: a second answer for this stamp: a stamped init started on
                                 # an older buffered frame and the frames after it were tracked
                                 # again with the new target (counted in frames_retracked)
 string error                    # empty when the frame was tracked; else why it was rejected
                                 # (status and state then hold the last estimate)
-string init_error               # non-empty: an init request was rejected (why); tracking went on as before
+string init_error               # non-empty: an init request for this target was rejected (why);
+                                # tracking went on as before
 
 float64 confidence              # calibrated L2-RLS confidence of the estimate, in [0, 1]
 float64 best_candidate_confidence  # θ* of the saliency candidates (0 if none)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include <sensor_msgs/image_encodings.h>
@@ -245,6 +246,22 @@ bool polygonToInit(const geometry_msgs::Polygon& polygon, int template_size, Ini
   target->state = state;
   target->box = box;
   return true;
+}
+
+bool targetIdFromMsg(uint32_t id, int* out, std::string* error) {
+  if (id == 0 || id > uint32_t(std::numeric_limits<int>::max())) {
+    *error = "target id " + std::to_string(id) + " is not valid (ids are 1 .. " +
+             std::to_string(std::numeric_limits<int>::max()) + ")";
+    return false;
+  }
+  *out = int(id);
+  return true;
+}
+
+bool targetInitToInit(const TargetInit& msg, int template_size, int* id, InitTarget* target,
+                      std::string* error) {
+  if (!targetIdFromMsg(msg.id, id, error)) return false;
+  return polygonToInit(msg.polygon, template_size, target, error);
 }
 
 bool roiToInit(const sensor_msgs::RegionOfInterest& roi, InitTarget* target, std::string* error) {

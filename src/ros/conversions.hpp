@@ -13,6 +13,7 @@
 #include <sensor_msgs/RegionOfInterest.h>
 #include <opencv2/core.hpp>
 
+#include "sht_tracker/TargetInit.h"
 #include "sht_tracker/TrackedObject.h"
 #include "sht_tracker/types.hpp"
 
@@ -51,6 +52,15 @@ struct InitTarget {
 /// quadrilateral.
 bool polygonToInit(const geometry_msgs::Polygon& polygon, int template_size, InitTarget* target,
                    std::string* error);
+
+/// A target id from a message (uint32) as the core takes it (int): 1 .. INT_MAX. False and
+/// *error naming the value otherwise (0 is no target; ids start at 1).
+bool targetIdFromMsg(uint32_t id, int* out, std::string* error);
+
+/// Decodes an ~add_target request: its id (targetIdFromMsg) and its polygon (polygonToInit,
+/// against `template_size`). False and *error, naming the id when it is valid, otherwise.
+bool targetInitToInit(const TargetInit& msg, int template_size, int* id, InitTarget* target,
+                      std::string* error);
 
 /// Decodes an init RegionOfInterest (x_offset, y_offset, width, height). False and *error for a
 /// width or height below 2 px.

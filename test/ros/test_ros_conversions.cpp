@@ -277,6 +277,45 @@ TEST(PolygonToInit, RejectsBadPolygonsWithTheReason) {
       sht_tracker::polygonToInit(polygon({{0, 0}, {5, 5}, {10, 10}, {15, 15}}), 32, &t, &error));
 }
 
+TEST(TargetInit, IdsStartAtOneAndFitAnInt) {
+  int id = 0;
+  std::string error;
+  EXPECT_TRUE(sht_tracker::targetIdFromMsg(1, &id, &error));
+  EXPECT_EQ(id, 1);
+  EXPECT_TRUE(sht_tracker::targetIdFromMsg(2147483647u, &id, &error));
+  EXPECT_EQ(id, 2147483647);
+  id = 5;
+  EXPECT_FALSE(sht_tracker::targetIdFromMsg(0, &id, &error));
+  EXPECT_EQ(error, "target id 0 is not valid (ids are 1 .. 2147483647)");
+  EXPECT_EQ(id, 5);  // unchanged
+  EXPECT_FALSE(sht_tracker::targetIdFromMsg(2147483648u, &id, &error));
+  EXPECT_EQ(error, "target id 2147483648 is not valid (ids are 1 .. 2147483647)");
+}
+
+TEST(TargetInit, DecodesTheIdAndThePolygonLikeInit) {
+  sht_tracker::TargetInit msg;
+  msg.id = 2;
+  msg.polygon = polygon({{150, 290}, {81, 217}});
+  int id = 0;
+  sht_tracker::InitTarget t;
+  std::string error;
+  ASSERT_TRUE(sht_tracker::targetInitToInit(msg, 32, &id, &t, &error)) << error;
+  EXPECT_EQ(id, 2);
+  EXPECT_FALSE(t.has_state);
+  EXPECT_EQ(t.box, cv::Rect2d(81, 217, 69, 73));
+  // Every polygon rejection of ~init, the id checked first.
+  msg.polygon = polygon({{1, 1}, {5, 5}, {9, 1}});
+  EXPECT_FALSE(sht_tracker::targetInitToInit(msg, 32, &id, &t, &error));
+  EXPECT_NE(error.find("init polygon has 3 points"), std::string::npos) << error;
+  const double inf = std::numeric_limits<double>::infinity();
+  msg.polygon = polygon({{1, 1}, {inf, 5}});
+  EXPECT_FALSE(sht_tracker::targetInitToInit(msg, 32, &id, &t, &error));
+  EXPECT_EQ(error, "init polygon point 1 has a non-finite coordinate");
+  msg.id = 0;
+  EXPECT_FALSE(sht_tracker::targetInitToInit(msg, 32, &id, &t, &error));
+  EXPECT_EQ(error, "target id 0 is not valid (ids are 1 .. 2147483647)");
+}
+
 TEST(RoiToInit, TakesTheBoxAndRejectsZeroSize) {
   sensor_msgs::RegionOfInterest roi;
   roi.x_offset = 81;
