@@ -33,32 +33,32 @@ bool finiteState(const sht::AffineState& s) {
          std::isfinite(s.scale) && std::isfinite(s.aspect) && std::isfinite(s.skew);
 }
 
-}  // namespace
+// Tracking red, low confidence orange, lost grey.
+cv::Scalar statusColour(sht::TrackStatus status) {
+  return status == sht::TrackStatus::kTracking        ? cv::Scalar(0, 0, 255)
+         : status == sht::TrackStatus::kLowConfidence ? cv::Scalar(0, 200, 255)
+                                                      : cv::Scalar(128, 128, 128);
+}
 
-cv::Mat drawOverlay(const cv::Mat& frame, const sht::TrackResult& result, bool has_estimate,
-                    const cv::Rect2d* truth) {
+cv::Mat bgrCopy(const cv::Mat& frame) {
   cv::Mat canvas;
   if (frame.channels() == 1) {
     cv::cvtColor(frame, canvas, cv::COLOR_GRAY2BGR);
   } else {
     canvas = frame.clone();
   }
-  if (truth && std::isfinite(truth->x)) {
-    cv::rectangle(canvas, cv::Rect(cv::Point(int(truth->x), int(truth->y)),
-                                   cv::Size(int(truth->width), int(truth->height))),
-                  cv::Scalar(0, 255, 0), 1);
+  return canvas;
+}
+
+void drawCandidates(cv::Mat* canvas, const sht::TrackResult& result) {
+  for (const sht::AffineState& c : result.candidates) {
+    cv::circle(*canvas, cv::Point(int(std::lround(c.cx)), int(std::lround(c.cy))), 3,
+               cv::Scalar(255, 0, 255), -1);
   }
-  if (has_estimate) {
-    for (const sht::AffineState& c : result.candidates) {
-      cv::circle(canvas, cv::Point(int(std::lround(c.cx)), int(std::lround(c.cy))), 3,
-                 cv::Scalar(255, 0, 255), -1);
-    }
-    const cv::Scalar colour = result.status == sht::TrackStatus::kTracking ? cv::Scalar(0, 0, 255)
-                              : result.status == sht::TrackStatus::kLowConfidence
-                                  ? cv::Scalar(0, 200, 255)
-                                  : cv::Scalar(128, 128, 128);
-    cv::polylines(canvas, quadPoints(result.corners), true, colour, 2);
-  }
+}
+
+// "<status> conf <c> <search case>", or the status alone without an estimate.
+std::string statusText(const sht::TrackResult& result, bool has_estimate) {
   char text[160];
   if (has_estimate) {
     std::snprintf(text, sizeof(text), "%s conf %.2f %s", sht::toString(result.status),
@@ -66,7 +66,50 @@ cv::Mat drawOverlay(const cv::Mat& frame, const sht::TrackResult& result, bool h
   } else {
     std::snprintf(text, sizeof(text), "%s", sht::toString(result.status));
   }
-  label(&canvas, text, cv::Point(5, 15));
+  return text;
+}
+
+}  // namespace
+
+cv::Mat drawOverlay(const cv::Mat& frame, const sht::TrackResult& result, bool has_estimate,
+                    const cv::Rect2d* truth) {
+  cv::Mat canvas = bgrCopy(frame);
+  if (truth && std::isfinite(truth->x)) {
+    cv::rectangle(canvas, cv::Rect(cv::Point(int(truth->x), int(truth->y)),
+                                   cv::Size(int(truth->width), int(truth->height))),
+                  cv::Scalar(0, 255, 0), 1);
+  }
+  if (has_estimate) {
+    drawCandidates(&canvas, result);
+    cv::polylines(canvas, quadPoints(result.corners), true, statusColour(result.status), 2);
+  }
+  label(&canvas, statusText(result, has_estimate), cv::Point(5, 15));
+  return canvas;
+}
+
+cv::Mat drawTargetsOverlay(const cv::Mat& frame, const std::vector<OverlayTarget>& targets,
+                           int candidates_of) {
+  cv::Mat canvas = bgrCopy(frame);
+  for (const OverlayTarget& t : targets) {
+    if (t.has_estimate && t.id == candidates_of) drawCandidates(&canvas, t.result);
+  }
+  for (const OverlayTarget& t : targets) {
+    if (!t.has_estimate) continue;
+    const std::vector<cv::Point> quad = quadPoints(t.result.corners);
+    cv::polylines(canvas, quad, true, statusColour(t.result.status), 2);
+    // The id just above the top-left corner (below it when that is off the frame).
+    const cv::Point corner = quad[0];
+    label(&canvas, std::to_string(t.id),
+          cv::Point(corner.x, corner.y - 5 >= 12 ? corner.y - 5 : corner.y + 16));
+  }
+  // One line per target, 18 px apart, as far down as the frame allows.
+  int y = 15;
+  for (const OverlayTarget& t : targets) {
+    if (y > canvas.rows - 3) break;
+    label(&canvas, std::to_string(t.id) + ": " + statusText(t.result, t.has_estimate),
+          cv::Point(5, y));
+    y += 18;
+  }
   return canvas;
 }
 

@@ -3,6 +3,8 @@
 // (Namespace sht_tracker, the package's, as the nodelet that publishes them.)
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
@@ -17,6 +19,21 @@ namespace sht_tracker {
 /// is drawn first as a green rectangle.
 cv::Mat drawOverlay(const cv::Mat& frame, const sht::TrackResult& result, bool has_estimate,
                     const cv::Rect2d* truth = nullptr);
+
+/// One target of drawTargetsOverlay.
+struct OverlayTarget {
+  int id = 0;
+  sht::TrackResult result;
+  bool has_estimate = false;
+};
+
+/// The overlay of several targets (the nodelet's ~debug/overlay): a BGR copy of `frame` with
+/// each target's quadrilateral in drawOverlay's status colours and its id just above the
+/// quadrilateral's top-left corner (inside, below it, near the frame's top), and one status line per target ("<id>: <status> conf .."), in the order
+/// given (lines that do not fit the frame are left out). The saliency candidates (magenta dots)
+/// only of the target `candidates_of` (0: none): each target has its own.
+cv::Mat drawTargetsOverlay(const cv::Mat& frame, const std::vector<OverlayTarget>& targets,
+                           int candidates_of);
 
 /// The core's saliency map (CV_32F, any range) as mono8 scaled by its maximum and resized to
 /// `frame_size` so that it lies over the image; empty if the map is empty.

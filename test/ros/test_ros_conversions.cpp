@@ -437,6 +437,56 @@ TEST(Overlay, DrawsOnAColourCopyOfAnyFrame) {
   EXPECT_EQ(cv::countNonZero(grey), 0);                        // input untouched
 }
 
+TEST(Overlay, SeveralTargetsInTheirStatusColoursWithTheirIds) {
+  cv::Mat grey(100, 120, CV_8UC1, cv::Scalar(0));
+  // 16x16 boxes centred at (cx, 65): 57..73 high; a candidate below each.
+  auto target = [](int id, double cx, sht::TrackStatus status) {
+    sht_tracker::OverlayTarget t;
+    t.id = id;
+    t.has_estimate = true;
+    t.result.status = status;
+    t.result.state.cx = cx;
+    t.result.state.cy = 65;
+    t.result.state.scale = 0.5;
+    t.result.corners = sht::stateCorners(t.result.state, 32);
+    sht::AffineState c;
+    c.cx = cx;
+    c.cy = 88;
+    t.result.candidates = {c};
+    return t;
+  };
+  std::vector<sht_tracker::OverlayTarget> targets = {
+      target(1, 30, sht::TrackStatus::kTracking), target(2, 90, sht::TrackStatus::kLost)};
+  const cv::Mat out = sht_tracker::drawTargetsOverlay(grey, targets, 2);
+  ASSERT_EQ(out.type(), CV_8UC3);
+  ASSERT_EQ(out.size(), grey.size());
+  EXPECT_EQ(out.at<cv::Vec3b>(73, 30), cv::Vec3b(0, 0, 255));      // target 1: red
+  EXPECT_EQ(out.at<cv::Vec3b>(73, 90), cv::Vec3b(128, 128, 128));  // target 2: grey (lost)
+  EXPECT_EQ(out.at<cv::Vec3b>(88, 90), cv::Vec3b(255, 0, 255));    // target 2's candidate
+  EXPECT_EQ(out.at<cv::Vec3b>(88, 30), cv::Vec3b(0, 0, 0));        // not target 1's
+  // Each id just above its box's top-left corner (22, 57): the single-target overlay leaves
+  // that black.
+  const cv::Rect above1(22, 44, 10, 8), above2(82, 44, 10, 8);
+  EXPECT_GT(cv::countNonZero(out(above1).reshape(1)), 0);
+  EXPECT_GT(cv::countNonZero(out(above2).reshape(1)), 0);
+  EXPECT_EQ(cv::countNonZero(
+                sht_tracker::drawOverlay(grey, targets[0].result, true)(above1).reshape(1)),
+            0);
+  // A status line per target: the second one's row is drawn; with one target it is not.
+  const cv::Rect second_line(5, 26, 60, 8);
+  EXPECT_GT(cv::countNonZero(out(second_line).reshape(1)), 0);
+  targets.resize(1);
+  const cv::Mat one = sht_tracker::drawTargetsOverlay(grey, targets, 0);
+  EXPECT_EQ(cv::countNonZero(one(second_line).reshape(1)), 0);
+  EXPECT_EQ(one.at<cv::Vec3b>(88, 30), cv::Vec3b(0, 0, 0));  // candidates of no target
+  // Without an estimate, only the status line.
+  targets[0].has_estimate = false;
+  const cv::Mat none = sht_tracker::drawTargetsOverlay(grey, targets, 1);
+  EXPECT_EQ(cv::countNonZero(none(cv::Rect(0, 30, 120, 70)).reshape(1)), 0);
+  EXPECT_GT(cv::countNonZero(none(cv::Rect(0, 0, 120, 20)).reshape(1)), 0);
+  EXPECT_EQ(cv::countNonZero(grey), 0);  // input untouched
+}
+
 TEST(Overlay, SaliencyIsScaledByItsMaximumAndResized) {
   cv::Mat map(2, 2, CV_32F);
   map.at<float>(0, 0) = 0.0f;
