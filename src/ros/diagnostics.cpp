@@ -1,5 +1,6 @@
 #include "diagnostics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -56,10 +57,27 @@ DiagnosticSummary summarizeDiagnostics(const DiagnosticSnapshot& s, const Diagno
        << " rejected since the last report: " << s.last_error;
     errors.push_back(os.str());
   }
-  if (s.status == sht::TrackStatus::kLost) {
-    warnings.push_back(format("target lost (confidence %.2f)", s.confidence));
-  } else if (s.status == sht::TrackStatus::kLowConfidence) {
-    warnings.push_back(format("low confidence (%.2f)", s.confidence));
+  // One target: the messages of the single-target nodelet; several: each names its id.
+  const bool several = std::any_of(s.targets.begin(), s.targets.end(),
+                                   [](const TargetDiagnostic& t) { return t.id != 1; });
+  if (!several) {
+    if (s.status == sht::TrackStatus::kLost) {
+      warnings.push_back(format("target lost (confidence %.2f)", s.confidence));
+    } else if (s.status == sht::TrackStatus::kLowConfidence) {
+      warnings.push_back(format("low confidence (%.2f)", s.confidence));
+    }
+  }
+  std::string tracked;  // the ids with status tracking
+  for (const TargetDiagnostic& t : s.targets) {
+    const std::string id = std::to_string(t.id);
+    if (several && t.status == sht::TrackStatus::kLost) {
+      warnings.push_back(format(("target " + id + " lost (confidence %.2f)").c_str(), t.confidence));
+    } else if (several && t.status == sht::TrackStatus::kLowConfidence) {
+      warnings.push_back(
+          format(("target " + id + " low confidence (%.2f)").c_str(), t.confidence));
+    } else if (t.status == sht::TrackStatus::kTracking) {
+      tracked += (tracked.empty() ? "" : ", ") + id;
+    }
   }
   if (s.received_since_report > 0) {
     const double rate = double(s.dropped_since_report) / double(s.received_since_report);
@@ -80,8 +98,13 @@ DiagnosticSummary summarizeDiagnostics(const DiagnosticSnapshot& s, const Diagno
     reasons = &warnings;
   } else {
     out.level = DiagnosticStatus::OK;
-    out.message = s.status == sht::TrackStatus::kTracking ? "tracking"
-                                                          : "no target (waiting for an init)";
+    if (several && !tracked.empty()) {
+      out.message = (tracked.find(',') == std::string::npos ? "tracking target " : "tracking targets ") + tracked;
+    } else if (!several && s.status == sht::TrackStatus::kTracking) {
+      out.message = "tracking";
+    } else {
+      out.message = "no target (waiting for an init)";
+    }
     return out;
   }
   for (size_t i = 0; i < reasons->size(); ++i) out.message += (i ? "; " : "") + (*reasons)[i];
@@ -95,6 +118,13 @@ void fillDiagnostics(const DiagnosticSnapshot& s, const DiagnosticThresholds& t,
   status->add("status", sht::toString(s.status));
   status->addf("confidence", "%.3f", s.confidence);
   status->add("track id", s.track_id);
+  status->add("targets", s.targets.size());
+  for (const TargetDiagnostic& t : s.targets) {
+    char text[120];
+    std::snprintf(text, sizeof(text), "%s, confidence %.3f, track %u", sht::toString(t.status),
+                  t.confidence, unsigned(t.track_id));
+    status->add("target " + std::to_string(t.id), text);
+  }
   status->addf("seconds since last frame", "%.2f", s.seconds_since_frame);
   status->add("frames received", s.received);
   status->add("frames processed", s.processed);
@@ -109,6 +139,7 @@ void fillDiagnostics(const DiagnosticSnapshot& s, const DiagnosticThresholds& t,
   status->add("frames evicted from the buffer by ~frame_buffer_bytes", s.buffer_evicted);
   status->add("last error", s.last_error.empty() ? "none" : s.last_error);
   status->add("last init error", s.last_init_error.empty() ? "none" : s.last_init_error);
+  status->add("last remove error", s.last_remove_error.empty() ? "none" : s.last_remove_error);
 }
 
 }  // namespace sht_tracker

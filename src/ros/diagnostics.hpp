@@ -25,27 +25,41 @@ struct DiagnosticThresholds {
   std::vector<std::string> validate() const;
 };
 
+/// One target at a report (the status of its last answer).
+struct TargetDiagnostic {
+  int id = 0;
+  sht::TrackStatus status = sht::TrackStatus::kNoTarget;
+  double confidence = 0.0;
+  uint32_t track_id = 0;
+};
+
 /// The nodelet's state at a report. Totals are since start-up; the *_since_report counts cover
 /// the frames received since the previous report.
 struct DiagnosticSnapshot {
   bool any_frame = false;          ///< a frame was received since start-up
   double seconds_since_frame = 0;  ///< wall time since the last frame (since start-up if none)
-  sht::TrackStatus status = sht::TrackStatus::kNoTarget;  ///< of the last processed frame
+  sht::TrackStatus status = sht::TrackStatus::kNoTarget;  ///< target 1's (~track's) last answer
   double confidence = 0.0;
   uint32_t track_id = 0;
+  /// Every target tracked (target 1 included, in increasing id order); empty: target 1 alone
+  /// or none, described by the three fields above.
+  std::vector<TargetDiagnostic> targets;
   uint64_t received = 0, processed = 0, dropped = 0, rejected = 0, retracked = 0;
   uint64_t buffer_evicted = 0;     ///< frames the byte bound took out of the init buffer
   size_t buffer_frames = 0, buffer_bytes = 0;
   uint64_t received_since_report = 0, dropped_since_report = 0, rejected_since_report = 0;
   std::string last_error;          ///< last rejected frame's error (empty: none yet)
   std::string last_init_error;     ///< last rejected init's error (empty: none yet)
+  std::string last_remove_error;   ///< last ~remove_target of an unknown id (empty: none yet)
 };
 
 /// Level (diagnostic_msgs::DiagnosticStatus OK / WARN / ERROR) and message of a snapshot.
 /// ERROR: no frame for `timeout` seconds, or frames rejected since the last report (the message
 /// carries the last error). WARN: the last frame's status low confidence or lost, or more than
 /// `max_drop_rate` of the frames since the last report dropped. OK otherwise (tracking, or no
-/// target while frames arrive). Every condition of the reported level is in the message.
+/// target while frames arrive). Every condition of the reported level is in the message. With
+/// targets other than 1 in `targets`, each target's low confidence or loss is named with its id
+/// and the OK message lists the ids tracked ("tracking targets 1, 2").
 struct DiagnosticSummary {
   uint8_t level = 0;
   std::string message;
@@ -53,7 +67,8 @@ struct DiagnosticSummary {
 DiagnosticSummary summarizeDiagnostics(const DiagnosticSnapshot& s, const DiagnosticThresholds& t);
 
 /// Fills a status with summarizeDiagnostics() and the snapshot's values (status, confidence,
-/// counters, buffer, last errors) as key/value pairs.
+/// counters, buffer, last errors) as key/value pairs; "targets" (their number) and one
+/// "target <id>" per target ("tracking, confidence 0.830, track 1").
 void fillDiagnostics(const DiagnosticSnapshot& s, const DiagnosticThresholds& t,
                      diagnostic_updater::DiagnosticStatusWrapper* status);
 

@@ -232,6 +232,51 @@ TEST(Diagnostics, StatusCarriesTheValues) {
   EXPECT_EQ(values["frames retracked"], "3");
   EXPECT_EQ(values["last error"], "none");
   EXPECT_EQ(values["last init error"], s.last_init_error);
+  EXPECT_EQ(values["last remove error"], "none");
+  EXPECT_EQ(values["targets"], "0");
+}
+
+TEST(Diagnostics, SeveralTargetsAreNamedByTheirIds) {
+  const DiagnosticThresholds t;
+  DiagnosticSnapshot s = tracking();
+  sht_tracker::TargetDiagnostic one, two;
+  one.id = 1;
+  one.status = sht::TrackStatus::kTracking;
+  one.confidence = 0.8;
+  one.track_id = 1;
+  two = one;
+  two.id = 2;
+  // Target 1 alone in the list: the single-target messages.
+  s.targets = {one};
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).message, "tracking");
+  s.targets = {one, two};
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).level, DiagnosticStatus::OK);
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).message, "tracking targets 1, 2");
+  s.targets[1].status = sht::TrackStatus::kLost;
+  s.targets[1].confidence = 0.05;
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).level, DiagnosticStatus::WARN);
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).message, "target 2 lost (confidence 0.05)");
+  s.targets[0].status = sht::TrackStatus::kLowConfidence;
+  s.targets[0].confidence = 0.31;
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).message,
+            "target 1 low confidence (0.31); target 2 lost (confidence 0.05)");
+  // No target 1: the others still count.
+  s.status = sht::TrackStatus::kNoTarget;
+  s.targets = {two};
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).message, "tracking target 2");
+  s.targets[0].status = sht::TrackStatus::kNoTarget;  // stopped by a frame of a new size
+  EXPECT_EQ(sht_tracker::summarizeDiagnostics(s, t).message, "no target (waiting for an init)");
+
+  s.targets = {one, two};
+  s.last_remove_error = "no target 7 to remove (targets: 1, 2)";
+  diagnostic_updater::DiagnosticStatusWrapper status;
+  sht_tracker::fillDiagnostics(s, t, &status);
+  std::map<std::string, std::string> values;
+  for (const auto& kv : status.values) values[kv.key] = kv.value;
+  EXPECT_EQ(values["targets"], "2");
+  EXPECT_EQ(values["target 1"], "tracking, confidence 0.800, track 1");
+  EXPECT_EQ(values["target 2"], "tracking, confidence 0.800, track 1");
+  EXPECT_EQ(values["last remove error"], s.last_remove_error);
 }
 
 TEST(Diagnostics, BadThresholdsAreNamed) {
