@@ -113,11 +113,12 @@ if(CATKIN_ENABLE_TESTING)
   # input; ~track_box, /diagnostics, ~init_box, the counters after a stamped init, the buffer's
   # bytes; node faults (docs/RELIABILITY.md): playback at 5x/10x, unload/reload in a running
   # manager, dynamic_reconfigure on every frame; the selection window under Xvfb, driven by
-  # xdotool; rosbag play --clock at 1x.
+  # xdotool; rosbag play --clock at 1x; several targets in one node (~add_target,
+  # ~remove_target, ~tracks; a bag made at test time).
   foreach(name tracking debug_topics reconfigure_reinit bad_input
                track_box diagnostics counters
                fast_playback nodelet_reload reconfigure_stress
-               select_target rosbag_play rosbag_play_init_box)
+               select_target rosbag_play rosbag_play_init_box multi_target)
     add_rostest(test/ros/${name}.test DEPENDENCIES ${SHT_ROSTEST_DEPENDS})
   endforeach()
   # scripts/test.sh runs the rostest target only: let it run the launch checks first.
