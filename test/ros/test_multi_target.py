@@ -25,6 +25,7 @@ import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Point32
 from std_msgs.msg import UInt32
+from sensor_msgs.msg import Image
 from std_srvs.srv import Empty
 
 import ros_test_utils as util
@@ -284,10 +285,10 @@ class MultiTargetTest(unittest.TestCase):
                          "target 3: init polygon has 3 points; expected 2 (opposite box corners) "
                          "or 4 (corners TL, TR, BR, BL)")
 
-    def test_2_targets_on_one_frame_together_and_stop(self):
+    def test_2_targets_on_one_frame_together_debug_target_and_stop(self):
         p = self.player
         frames = [bag_player.restamped(f, f.header.stamp.to_sec() + 3000.0)
-                  for f in self.frames[:4]]
+                  for f in self.frames[:6]]
         stamp = [f.header.stamp for f in frames]
         # Both on frame 0, before it arrives: one first answer initialises both; target 2's
         # re-initialisation (it was removed) counts as its second init.
@@ -308,17 +309,49 @@ class MultiTargetTest(unittest.TestCase):
         report = self.report_after(t, lambda v: v.get("targets") == "2")
         self.assertIsNotNone(report, "diagnostics never counted two targets")
         self.assertRegex(report["target 2"], r"^(tracking|low_confidence|lost), confidence [0-9.]+, track 2$")
+        # ~debug_target 2, set live: the saliency image is target 2's, the overlay everyone's.
+        rospy.set_param("/sht_tracker/debug_target", 2)
+        images = []
+        subs = [rospy.Subscriber("/sht_tracker/debug/" + name, Image,
+                                 lambda m, n=name: images.append((n, m.header.stamp)))
+                for name in ("saliency", "overlay")]
+        deadline = time.time() + 30.0
+        while time.time() < deadline and not all(s.get_num_connections() for s in subs):
+            time.sleep(0.05)
+        time.sleep(0.5)  # the node's side of the connections
+        saliency_of, bit_stamps = [], set()
+        for f in frames[2:4]:
+            p.publish(f)
+            a = first_answer(self.tracks, f.header.stamp)
+            self.assertEqual(ids(a), [1, 2])
+            for o in a.objects:
+                self.assertTrue(o.debug_published & TrackedObject.DEBUG_OVERLAY)
+                if o.debug_published & TrackedObject.DEBUG_SALIENCY:
+                    saliency_of.append(o.target_id)
+                    bit_stamps.add(f.header.stamp)
+        self.assertIn(2, saliency_of)
+        self.assertNotIn(1, saliency_of)
+        # The images said published are the ones received (the newest within a few seconds).
+        deadline = time.time() + 10.0
+        while time.time() < deadline and ("saliency", max(bit_stamps)) not in images:
+            time.sleep(0.05)
+        for s in subs:
+            s.unregister()
+        received = set(t for n, t in images if n == "saliency")
+        self.assertIn(max(bit_stamps), received)
+        self.assertTrue(received <= bit_stamps, (received, bit_stamps))
+        rospy.set_param("/sht_tracker/debug_target", 1)
         # ~stop removes both: an empty array, target 1 NO_TARGET on ~track.
         rospy.ServiceProxy("/sht_tracker/stop", Empty)()
-        p.publish(frames[2])
-        a = first_answer(self.tracks, stamp[2])
+        p.publish(frames[4])
+        a = first_answer(self.tracks, stamp[4])
         self.assertEqual(ids(a), [])
-        self.assertEqual(p.wait_answer(stamp[2], 0, 120.0).status, NO_TARGET)
+        self.assertEqual(p.wait_answer(stamp[4], 0, 120.0).status, NO_TARGET)
         # Removing a target already gone is reported, not ignored.
         self.remove_pub.publish(UInt32(2))
         time.sleep(0.5)
-        p.publish(frames[3])
-        a = first_answer(self.tracks, stamp[3])
+        p.publish(frames[5])
+        a = first_answer(self.tracks, stamp[5])
         self.assertEqual(a.remove_error, "no target 2 to remove (targets: none)")
 
 
