@@ -277,13 +277,18 @@ void addTimes(sht::TrackResult& r, Totals* t) {
   ++t->timed;
 }
 
-// The frame as 8-bit BGR with the overlay (sht_track's video).
-cv::Mat annotated(const cv::Mat& frame, const sht::TrackResult& r, const cv::Rect2d* truth) {
+// The frame as 8-bit BGR or grey, as the overlay drawers take it.
+cv::Mat eightBitBgr(const cv::Mat& frame) {
   cv::Mat canvas;
   if (frame.channels() == 4) cv::cvtColor(frame, canvas, cv::COLOR_BGRA2BGR);
   else canvas = frame;
   if (canvas.depth() != CV_8U) canvas.convertTo(canvas, CV_8U, 1.0 / 257.0);
-  return sht_tracker::drawOverlay(canvas, r, true, truth);
+  return canvas;
+}
+
+// The frame with one target's overlay (sht_track's video).
+cv::Mat annotated(const cv::Mat& frame, const sht::TrackResult& r, const cv::Rect2d* truth) {
+  return sht_tracker::drawOverlay(eightBitBgr(frame), r, true, truth);
 }
 
 void showProgress(const std::string& name, int f, int total) {
@@ -340,14 +345,21 @@ void recordUpdate(const Options& o, int f, const std::string& name, sht::TrackRe
   if (r.ok) addTimes(r, t);
 }
 
-// Writes the frame with every target's overlay into the video (opened on the first frame).
+// Writes the frame with the overlay into the video (opened on the first frame): one target's
+// with its ground truth, or every target's with its id (no ground truth: it would hide them).
 void writeVideoFrame(const cv::Mat& frame, const std::vector<sht::TrackResult>& results,
-                     const std::vector<FrameTruth>& truths, cv::VideoWriter* writer,
-                     std::string* video_out) {
+                     const std::vector<TargetInput>& targets, const FrameTruth& truth_of_first,
+                     cv::VideoWriter* writer, std::string* video_out) {
   if (video_out->empty() || frame.empty()) return;
-  cv::Mat canvas = frame;
-  for (size_t k = 0; k < results.size(); ++k) {
-    canvas = annotated(canvas, results[k], truths[k].given ? &truths[k].zero_based : nullptr);
+  cv::Mat canvas;
+  if (results.size() == 1) {
+    canvas = annotated(frame, results[0], truth_of_first.given ? &truth_of_first.zero_based : nullptr);
+  } else {
+    std::vector<sht_tracker::OverlayTarget> drawn;
+    for (size_t k = 0; k < results.size(); ++k) {
+      drawn.push_back({targets[k].id, results[k], results[k].ok || results[k].status != sht::TrackStatus::kNoTarget});
+    }
+    canvas = sht_tracker::drawTargetsOverlay(eightBitBgr(frame), drawn, targets[0].id);
   }
   if (!writer->isOpened()) {
     writer->open(*video_out, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0, canvas.size());
@@ -418,7 +430,7 @@ int trackFrames(const Options& o, const sht::Params& params, Input* in, std::vec
                      truths[k].usable ? truths[k].given : nullptr, t.track.back());
       }
     }
-    writeVideoFrame(frame, results, truths, &writer, &video_out);
+    writeVideoFrame(frame, results, in->targets, truths[0], &writer, &video_out);
     if (!o.quiet) showProgress(in->name, f, total);
   }
   if (!o.quiet) std::cerr << "\n";
