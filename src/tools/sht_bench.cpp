@@ -14,6 +14,7 @@
 // (bench_csv, bench_report, bench_plot) live beside this file; here are the command line and
 // the order of the steps.
 #include <algorithm>
+#include <chrono>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -461,7 +462,12 @@ int main(int argc, char** argv) {
   // image sizes, and one core per tracker keeps the comparison fair.
   cv::setNumThreads(0);
   runAll(opt, &r);
+  const auto multi_start = std::chrono::steady_clock::now();
   const std::vector<MultiCost> multi = runMultiTarget(opt, r.specs);
+  if (!multi.empty()) {  // the report's wall time and load then cover the multi-target runs too
+    r.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - multi_start).count();
+    r.load_at_end = loadAverage();
+  }
   writeOutputs(opt, r, summarise(r), multi);
   return 0;
 }
