@@ -44,8 +44,8 @@ class MultiTracker {
  public:
   explicit MultiTracker(const Params& params = Params());
   ~MultiTracker();
-  MultiTracker(const MultiTracker&) = delete;
-  MultiTracker& operator=(const MultiTracker&) = delete;
+  // Move-only, as Tracker (declaring the moves deletes the copies); a moved-from MultiTracker
+  // has no targets and the default parameters.
   MultiTracker(MultiTracker&& other);
   MultiTracker& operator=(MultiTracker&& other);
 

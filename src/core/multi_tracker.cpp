@@ -109,10 +109,10 @@ MultiTrackResult MultiTracker::Impl::update(const cv::Mat& image, std::vector<in
 
 MultiTracker::MultiTracker(const Params& params) : impl_(std::make_unique<Impl>(params)) {}
 MultiTracker::~MultiTracker() = default;
-MultiTracker::MultiTracker(MultiTracker&& other)
-    : impl_(std::exchange(other.impl_, std::make_unique<Impl>(Params()))) {}
+MultiTracker::MultiTracker(MultiTracker&& other) : MultiTracker() { impl_.swap(other.impl_); }
 MultiTracker& MultiTracker::operator=(MultiTracker&& other) {
-  if (this != &other) impl_ = std::exchange(other.impl_, std::make_unique<Impl>(Params()));
+  MultiTracker taken(std::move(other));  // `other` is left a fresh one; a self-move keeps all
+  impl_.swap(taken.impl_);
   return *this;
 }
 
