@@ -65,9 +65,10 @@ class SaliencySearch {
   /// std::invalid_argument when the target length does not match the maps or λ < 0.
   void learnWeightsFromTarget(const Eigen::VectorXf& target, double lambda);
   bool hasWeights() const { return has_weights_; }
-  /// Reads `source`'s maps (its last computeFeatures) instead of its own, until computeFeatures,
-  /// setFeatures, reset() or a call with nullptr: several targets of one frame share one computation (MultiTracker).
-  /// The step timings of computeFeatures read 0 meanwhile. `source` must outlive the use.
+  /// Reads `source`'s maps (its last computeFeatures) and their FᵀF instead of its own, until
+  /// computeFeatures, setFeatures, reset() or a call with nullptr: the targets of one frame
+  /// share one computation (MultiTracker). computeFeatures' step timings read 0 meanwhile.
+  /// `source` must outlive the use.
   void borrowFeatures(const SaliencySearch* source);
   /// Forgets the weights and the last maps (a new target), keeping the pyramid's masks and the
   /// workspaces, so a re-initialisation does not rebuild them (~16 ms for 200²).

@@ -454,8 +454,8 @@ void SaliencySearch::setFeatures(const Eigen::MatrixXf& features, int side) {
 
 const Eigen::MatrixXd& SaliencySearch::gram() const {
   if (gram_valid_) return gram_;
-  // FᵀF does not depend on the target: computed once per frame's maps (shared by the targets
-  // that borrow them), in the same double-precision chunks as before it was cached.
+  // FᵀF does not depend on the target: once per frame's maps, for every target that borrows
+  // them; in double, chunk by chunk (why: learnWeightsFromTarget).
   const int cols = static_cast<int>(features_.cols());
   const Eigen::Index rows = features_.rows();
   gram_ = Eigen::MatrixXd::Zero(cols, cols);

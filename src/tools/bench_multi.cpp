@@ -74,7 +74,9 @@ bool runTogether(const sht::Params& params, const std::vector<cv::Mat>& frames,
     sht::MultiTrackResult r = multi.update(frames[f]);
     cpu += threadCpuMs() - t0;
     shared += r.shared_cpu_timings_ms["frame"] + r.shared_cpu_timings_ms["saliency_maps"];
-    for (const sht::TargetResult& t : r.targets) run->boxes[size_t(t.id - 1)].push_back(t.result.box);
+    for (const sht::TargetResult& t : r.targets) {
+      run->boxes[size_t(t.id - 1)].push_back(t.result.box);
+    }
   }
   run->cpu_ms = cpu / double(frames.size() - 1);
   run->shared_cpu_ms = shared / double(frames.size() - 1);

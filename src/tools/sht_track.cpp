@@ -207,7 +207,8 @@ int openInput(const Options& o, Input* in) {
     }
     for (size_t k = 0; k < seqs.size(); ++k) {
       if (seqs[k].groundtruth.empty()) {
-        std::cerr << "sht_track: no ground truth in " << o.sequence_dir << "; give --init x,y,w,h\n";
+        std::cerr << "sht_track: no ground truth in " << o.sequence_dir
+                  << "; give --init x,y,w,h\n";
         return 2;
       }
       TargetInput t;
@@ -338,9 +339,12 @@ void recordUpdate(const Options& o, int f, const std::string& name, sht::TrackRe
                   double offset, Totals* t) {
   if (!r.ok) {
     ++t->rejected;
-    if (!o.quiet) std::cerr << "\nsht_track: " << name << " frame " << f + 1 << ": " << r.error << "\n";
+    if (!o.quiet) {
+      std::cerr << "\nsht_track: " << name << " frame " << f + 1 << ": " << r.error << "\n";
+    }
   }
-  const cv::Rect2d b = r.ok || r.status != sht::TrackStatus::kNoTarget ? r.box : cv::Rect2d(0, 0, 0, 0);
+  const bool has_box = r.ok || r.status != sht::TrackStatus::kNoTarget;
+  const cv::Rect2d b = has_box ? r.box : cv::Rect2d(0, 0, 0, 0);
   t->track.emplace_back(b.x + offset, b.y + offset, b.width, b.height);
   if (r.ok) addTimes(r, t);
 }
@@ -353,11 +357,13 @@ void writeVideoFrame(const cv::Mat& frame, const std::vector<sht::TrackResult>& 
   if (video_out->empty() || frame.empty()) return;
   cv::Mat canvas;
   if (results.size() == 1) {
-    canvas = annotated(frame, results[0], truth_of_first.given ? &truth_of_first.zero_based : nullptr);
+    const FrameTruth& t = truth_of_first;
+    canvas = annotated(frame, results[0], t.given ? &t.zero_based : nullptr);
   } else {
     std::vector<sht_tracker::OverlayTarget> drawn;
     for (size_t k = 0; k < results.size(); ++k) {
-      drawn.push_back({targets[k].id, results[k], results[k].ok || results[k].status != sht::TrackStatus::kNoTarget});
+      const sht::TrackResult& r = results[k];
+      drawn.push_back({targets[k].id, r, r.ok || r.status != sht::TrackStatus::kNoTarget});
     }
     canvas = sht_tracker::drawTargetsOverlay(eightBitBgr(frame), drawn, targets[0].id);
   }
@@ -405,7 +411,8 @@ int trackFrames(const Options& o, const sht::Params& params, Input* in, std::vec
         results[k] = multi.init(in->targets[k].id, frame,
                                 cv::Rect2d(b.x - offset, b.y - offset, b.width, b.height));
         if (!results[k].ok) {
-          std::cerr << "sht_track: " << in->targets[k].name << " init failed: " << results[k].error << "\n";
+          std::cerr << "sht_track: " << in->targets[k].name << " init failed: "
+                    << results[k].error << "\n";
           return 1;
         }
         (*totals)[k].track.push_back(b);  // frame 0 reports the init box itself

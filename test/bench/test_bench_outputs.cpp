@@ -706,8 +706,10 @@ fs::path twoJoggers(int frames) {
 // its own ground-truth file gives, and the last line is the whole frame's.
 TEST(TrackMulti, EveryTargetOfAFolderAtOnceGivesTheBoxesOfEachAlone) {
   const fs::path seq = twoJoggers(15);
-  const fs::path out = tempRoot() / "multi" / "boxes.txt", stdout_file = tempRoot() / "multi" / "stdout.txt";
-  const std::string track = std::string("'") + SHT_TRACK_BIN + "' --quiet --sequence '" + seq.string() + "'";
+  const fs::path out = tempRoot() / "multi" / "boxes.txt";
+  const fs::path stdout_file = tempRoot() / "multi" / "stdout.txt";
+  const std::string track =
+      std::string("'") + SHT_TRACK_BIN + "' --quiet --sequence '" + seq.string() + "'";
   ASSERT_EQ(std::system((track + " --output '" + out.string() + "' --log '" +
                          (tempRoot() / "multi" / "log.csv").string() + "' >'" +
                          stdout_file.string() + "'").c_str()), 0);
@@ -750,7 +752,8 @@ TEST(BenchMultiTarget, TwoAndFourTargetsAreTimedAgainstOneWithTheSameBoxes) {
   EXPECT_EQ(header.back(), "same_boxes");
   const std::vector<std::string> expect = {"Joggers,352,288,\"Joggers-1,Joggers-2\",2,8,",
                                            "Joggers,352,288,\"Joggers-1,Joggers-2\",4,8,",
-                                           "Bird2,720,400,\"Bird2\",2,8,", "Bird2,720,400,\"Bird2\",4,8,"};
+                                           "Bird2,720,400,\"Bird2\",2,8,",
+                                           "Bird2,720,400,\"Bird2\",4,8,"};
   for (size_t i = 1; i < csv.size(); ++i) {
     EXPECT_EQ(csv[i].rfind(expect[i - 1], 0), 0u) << csv[i];
     EXPECT_EQ(csv[i].back(), '1') << "same boxes: " << csv[i];
