@@ -2,7 +2,6 @@
 #include "bench_multi.hpp"
 
 #include <algorithm>
-#include <ctime>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -10,18 +9,13 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "bench_results.hpp"
+#include "bench_run.hpp"
 #include "sht_tracker/multi_tracker.hpp"
 #include "sht_tracker/tracker.hpp"
 
 namespace sht {
 namespace bench {
 namespace {
-
-double threadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
 
 // A run's boxes (one per frame, 0-based) and its CPU ms per updated frame.
 struct Run {

@@ -126,14 +126,6 @@ double msBetween(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-/// CPU time consumed by the calling thread, ms. Every tracker runs on one thread
-/// (cv::setNumThreads(0)), so this is its compute time without the time other processes took.
-double threadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
-}
-
 RunResult runTracker(const TrackerSpec& spec, const SequenceData& data, Progress* progress) {
   RunResult r;
   const size_t n = data.frames.size();
@@ -229,6 +221,12 @@ RunResult mergeRepeats(std::vector<RunResult>& repeats, size_t ti, size_t tracke
 }
 
 }  // namespace
+
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
 
 bool runSequence(const std::vector<TrackerSpec>& specs, const sht::Sequence& seq, int jobs,
                  int repeat, Progress* progress, std::vector<RunResult>* runs,

@@ -41,6 +41,10 @@ bool runSequence(const std::vector<TrackerSpec>& specs, const sht::Sequence& seq
                  int repeat, Progress* progress, std::vector<RunResult>* runs,
                  cv::Size* frame_size, double* decode_ms, std::string* error);
 
+/// CPU time consumed by the calling thread, ms. Every tracker runs on one thread
+/// (cv::setNumThreads(0)), so this is its compute time without the time other processes took.
+double threadCpuMs();
+
 /// The 1, 5 and 15 minute load averages, "unknown" when unreadable.
 std::string loadAverage();
 
