@@ -18,6 +18,7 @@
 
 #include <vector>
 
+#include <Eigen/Core>
 #include <opencv2/core.hpp>
 #include <opencv2/objdetect.hpp>
 
@@ -45,8 +46,8 @@ class ScaleFilter {
   /// The scale factor (one of step^k, |k| ≤ scales/2) whose samples best match the filter, for
   /// the box of size w × h at (cx, cy); with Axis::kAspect, the factor of the height/width ratio
   /// (width / √factor, height · √factor). 1 when not initialised or the input is unusable.
-  /// `pool` (optional) computes the samples' HOG and the DFT rows in chunks on its threads: the
-  /// same values for any pool size (also in update()).
+  /// `pool` (optional) computes the samples' HOG in chunks on its threads: the same values for
+  /// any pool size (also in update()).
   double detect(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
                 const Params& params, detail::WorkPool* pool = nullptr);
   /// Blends the filter learnt at this box into the model with rate scale_filter_rate. Call it
@@ -80,6 +81,8 @@ class ScaleFilter {
   bool spectrum(const cv::Mat& grey8, const cv::Point2d& centre, const cv::Size2d& size,
                 cv::Mat* out, const std::vector<Sample>* reuse, std::vector<Sample>* keep,
                 detail::WorkPool* pool);
+  // The DFT of each row of `f` (features × scales, CV_32F): out is features × scales, CV_32FC2.
+  void rowSpectra(const cv::Mat& f, cv::Mat* out) const;
   // Blends the filter of the spectrum `fh` into the model (rate 1: replaces it).
   void train(const cv::Mat& fh, double rate);
 
@@ -91,6 +94,8 @@ class ScaleFilter {
   cv::HOGDescriptor hog_;
   std::vector<float> window_;  // Hann window over scales
   cv::Mat g_hat_;              // DFT of the desired Gaussian response, 1 × scales, CV_32FC2
+  // scales × 2(scales/2 + 1): cos and −sin columns of the real DFT over scales (rowSpectra).
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dft_basis_;
   cv::Mat numerator_;          // conj(G)·F per feature row, features × scales, CV_32FC2
   cv::Mat denominator_;        // Σ_rows |F|², 1 × scales, CV_32F
   std::vector<float> response_;
