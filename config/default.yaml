@@ -34,7 +34,7 @@ occlusion_ratio_skip: 0.6
 update_min_confidence: 0.21
 # ---- global_search
 use_global_search: true
-saliency_size: 200
+saliency_size: 128
 saliency_lambda: 0.05
 distance_penalty: 2.0
 binarize_threshold: 0.5

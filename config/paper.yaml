@@ -19,6 +19,7 @@
 #                                 occluded rows left out
 #   refine_guard           false  the refined state is output without checking its cost
 #   use_translation_filter false  no correlation filter of the target against its surroundings
+#   saliency_size          200    the paper's 200×200 saliency frame (the default is 128)
 # The last three and use_aspect_filter are already off by default; they are listed so that this
 # file stays the paper's if a default changes.
 # Kept: every value the paper leaves open or tuned per sequence, as one set for all sequences
@@ -39,3 +40,4 @@ dual_local_search: false
 refine_mask_occlusion: false
 refine_guard: false
 use_translation_filter: false
+saliency_size: 200
