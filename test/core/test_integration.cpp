@@ -134,7 +134,10 @@ struct JumpRun {
   double iou_target = 0.0;
   double iou_other = 0.0;
 };
-JumpRun runLookalike(const sht::Params& params, double target_look, double other_look) {
+JumpRun runLookalike(sht::Params params, double target_look, double other_look) {
+  // The paper's 200×200 saliency frame, on which these cases were built: on the default 128² the
+  // local search at the best candidate (θ* 0.77) ends on the target, with or without a penalty.
+  params.saliency_size = 200;
   sht::Tracker tracker(params);
   const cv::Mat bg = background();
   const cv::Point at(100, 120), other(172, 120);
