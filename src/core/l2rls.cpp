@@ -5,17 +5,15 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 
+#include "avx512.hpp"
 #include "fp_contract.hpp"
 #include "work_pool.hpp"
 
 namespace sht {
 namespace {
 
-#if defined(__AVX512F__)
+#if SHT_HAVE_AVX512
 // The residual scores of 16 patches at once, lane q for patch q, each lane summing its pixels in
 // the order of the scalar loop of evaluate() (per row in float, rows in double): the same
 // values. Hand-written because the compiler keeps an ordered float sum scalar; 16 independent
@@ -23,6 +21,7 @@ namespace {
 // square coefficients of block b at at[16 b + q]; blk: the block of each pixel. (Gathering
 // the 16 values straight from the patch columns measured slower than such copies.)
 SHT_FP_CONTRACT_OFF
+SHT_AVX512_TARGET
 void residualSums16(const float* dt, const float* at, const int* blk, int side, float tau,
                     double* r2_out, double* e1_out, int* occluded_out) {
   const __m512 vtau = _mm512_set1_ps(tau), zero = _mm512_setzero_ps();
@@ -60,6 +59,7 @@ SHT_FP_CONTRACT_RESTORE
 
 // out[16 p + q] = a[q·stride + p] − b[q·stride + p] (b null: a alone) for p < count, q < 16: the
 // pixel-major copy residualSums16 reads, 16×16 blocks transposed in registers.
+SHT_AVX512_TARGET
 void transposeLanes16(const float* a, const float* b, int stride, int count, float* out) {
   int p0 = 0;
   for (; p0 + 16 <= count; p0 += 16) {
@@ -243,11 +243,12 @@ void L2RlsModel::codeChunk(Workspace& w, const Eigen::MatrixXf& patches, int sta
 }
 
 // The AVX-512 residual loop over the first multiple of 16 of the chunk's m patches (no
-// occlusion output); returns how many it scored (0 without AVX-512).
+// occlusion output); returns how many it scored (0 where the CPU has no AVX-512).
 int L2RlsModel::scoreLanes16(Workspace& w, int start, int m, const Params& params,
                              L2RlsScores* scores) const {
   int q0 = 0;
-#if defined(__AVX512F__)
+#if SHT_HAVE_AVX512
+  if (!detail::avx512Available()) return 0;
   const int half = side_ / 2;
   const float tau = static_cast<float>(params.occlusion_threshold);
   const double inv_d = 1.0 / dim_;

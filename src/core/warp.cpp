@@ -8,10 +8,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 
+#include "avx512.hpp"
 #include "fp_contract.hpp"
 #include "work_pool.hpp"
 
@@ -128,12 +126,13 @@ void remapLinearScalar(const cv::Mat& src, const float* xy, int n, float border,
   }
 }
 
-// The same, 16 points at a time where all four pixels of every point are inside the image (the
-// others go to the scalar loop): each point's two horizontal neighbours come in one 64-bit
-// gather per row, halving the gathered elements.
-void remapLinear(const cv::Mat& src, const float* xy, int n, float border, float* out) {
+#if SHT_HAVE_AVX512
+// 16 points at a time where all four pixels of every point are inside the image (the others go
+// to the scalar loop): each point's two horizontal neighbours come in one 64-bit gather per row,
+// halving the gathered elements. Returns how many of the n points it sampled.
+SHT_AVX512_TARGET
+int remapLinear16(const cv::Mat& src, const float* xy, int n, float border, float* out) {
   int i = 0;
-#if defined(__AVX512F__)
   if (src.step / sizeof(float) <= static_cast<size_t>(INT_MAX / 4) && src.rows < (1 << 26)) {
     const float* s0 = src.ptr<float>();
     const int step = static_cast<int>(src.step / sizeof(float));
@@ -175,6 +174,16 @@ void remapLinear(const cv::Mat& src, const float* xy, int n, float border, float
       _mm512_storeu_ps(out + i, acc);
     }
   }
+  return i;
+}
+#endif
+
+// The values of cv::remap (INTER_LINEAR, BORDER_CONSTANT) at the n points xy: 16 at a time with
+// AVX-512 where the CPU has it, the rest by the scalar loop.
+void remapLinear(const cv::Mat& src, const float* xy, int n, float border, float* out) {
+  int i = 0;
+#if SHT_HAVE_AVX512
+  if (detail::avx512Available()) i = remapLinear16(src, xy, n, border, out);
 #endif
   if (i < n) remapLinearScalar(src, xy + 2 * i, n - i, border, out + i);
 }
