@@ -96,7 +96,11 @@ namespace sht_tracker {
 namespace {
 
 constexpr double kThrottle = 2.0;   // seconds between repeats of a per-frame message
-constexpr uint32_t kQueueSize = 5;  // callbacks only store pointers, so this never fills
+// The image subscription's queue. Its callbacks only store a pointer; the queue absorbs the spells
+// when the callback thread is not scheduled (a loaded machine). roscpp drops silently when it
+// overflows, while the nodelet counts every frame it drops (frames_dropped): 30 frames is a
+// second at 30 Hz.
+constexpr uint32_t kQueueSize = 30;
 
 // The problems of a validate() call in one line, "; " between them.
 std::string joined(const std::vector<std::string>& problems) {
