@@ -7,13 +7,15 @@ sht_score.
 
 Checks: the tools, the nodelet, launch files, scripts, headers and the bag are installed; the
 package resolves to the install space; the exported core library holds no AVX (ymm/zmm)
-instruction while the installed native tool does (when SHT_NATIVE is on and the CPU has AVX),
-i.e. -march=native stays out of what is exported; the exported CMake config names Eigen's include
+instruction outside its AVX-512 loops chosen at run time (which it has, on x86-64), while the
+installed native tool does (when SHT_NATIVE is on and the CPU has AVX), i.e. -march=native stays
+out of what is exported; the exported CMake config names Eigen's include
 folder; the track has every frame and a mean IoU above the floor.
 
     test_install.py BUILD_DIR [--gtest_output=xml:FILE]
 """
 import os
+import platform
 import re
 import shutil
 import socket
@@ -39,11 +41,28 @@ def cache_value(name):
     return None
 
 
+# The AVX-512 loops of the core, compiled for AVX-512F in every x86-64 build and run only where
+# the CPU has it (src/core/avx512.hpp): the only code of the exported core allowed a ymm/zmm.
+DISPATCHED = ("remapLinear16", "residualSums16", "transposeLanes16")
+
+
+def avx_functions(path):
+    """The functions (demangled) of the binary whose code uses a ymm or zmm register."""
+    dump = subprocess.run(["objdump", "-d", "-C", "--no-show-raw-insn", path], check=True,
+                          stdout=subprocess.PIPE, universal_newlines=True).stdout
+    found, current = set(), None
+    for line in dump.splitlines():
+        label = re.match(r"^[0-9a-f]+ <(.*)>:$", line)
+        if label:
+            current = label.group(1)
+        elif current and re.search(r"%[yz]mm\d", line):
+            found.add(current)
+    return found
+
+
 def has_avx(path):
     """True when the binary's code uses a ymm or zmm register."""
-    dump = subprocess.run(["objdump", "-d", "--no-show-raw-insn", path], check=True,
-                          stdout=subprocess.PIPE, universal_newlines=True).stdout
-    return re.search(r"%[yz]mm\d", dump) is not None
+    return bool(avx_functions(path))
 
 
 class InstallTest(unittest.TestCase):
@@ -82,7 +101,14 @@ class InstallTest(unittest.TestCase):
 
     def test_2_exported_core_is_not_native(self):
         core = self.path("lib", "libsht_tracker_core.so")
-        self.assertFalse(has_avx(core), "the exported core uses AVX: built with -march=native")
+        avx = avx_functions(core)
+        outside = sorted(f for f in avx if not any(d in f for d in DISPATCHED))
+        self.assertEqual(outside, [], "the exported core uses AVX outside the loops chosen at run "
+                                      "time: built with -march=native")
+        if platform.machine() == "x86_64":
+            # ... and it has those loops, for the CPUs with AVX-512.
+            for d in DISPATCHED:
+                self.assertTrue(any(d in f for f in avx), "no AVX-512 %s in the exported core" % d)
         with open("/proc/cpuinfo") as f:
             cpu_avx = " avx " in f.read().replace("\n", " ")
         if cache_value("SHT_NATIVE") in ("ON", "1", "TRUE") and cpu_avx:
