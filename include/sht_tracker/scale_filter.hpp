@@ -9,7 +9,8 @@
 // Written here because no packaged library exposes it: OpenCV's CSRT contains a DSST scale
 // estimator, but only inside cv::TrackerCSRT, not as a reusable class. The parts come from
 // libraries: HOG features from cv::HOGDescriptor, patches from cv::getRectSubPix and cv::resize,
-// FFTs from cv::dft.
+// the DFT over scales as an Eigen matrix product (33 points: cheaper than 1764 cv::dft rows),
+// the response's inverse DFT from cv::dft.
 //
 // The same filter also runs over aspect ratio (Axis::kAspect, not in DSST): sample k is the box
 // with its height/width ratio multiplied by step^k at a constant area, so the filter finds how
