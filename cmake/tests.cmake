@@ -2,9 +2,10 @@
 find_package(GTest REQUIRED)
 set(SHT_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/test/data)
 
-function(sht_core_test name)
+# A gtest executable NAME from the sources after LIB, linked to LIB (a core or the tool helpers).
+function(sht_gtest name lib)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} sht_tools_common GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} ${lib} GTest::gtest GTest::gtest_main)
   # src/ for the core's private headers (core/work_pool.hpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE SHT_TEST_DATA="${SHT_TEST_DATA}"
@@ -13,18 +14,17 @@ function(sht_core_test name)
   add_test(NAME ${name} COMMAND ${name} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/core/${name}.xml)
 endfunction()
 
+function(sht_core_test name)
+  sht_gtest(${name} sht_tools_common ${ARGN})
+endfunction()
+
 sht_core_test(test_core test/core/test_warp.cpp test/core/test_params.cpp test/core/test_l2rls.cpp
               test/core/test_work_pool.cpp)
 # The warp and L2-RLS tests again on the exported core, built for any x86-64 CPU, whose AVX-512
 # loops are chosen at run time (src/core/avx512.hpp): there too the sampler equals cv::remap and
 # the 16-lane residual sums the scalar loop, bit for bit.
 if(SHT_NATIVE)
-  add_executable(test_core_portable test/core/test_warp.cpp test/core/test_l2rls.cpp)
-  target_link_libraries(test_core_portable sht_tracker_core GTest::gtest GTest::gtest_main)
-  target_include_directories(test_core_portable PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  set_target_properties(test_core_portable PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  add_test(NAME test_core_portable COMMAND test_core_portable
-           --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/core/test_core_portable.xml)
+  sht_gtest(test_core_portable sht_tracker_core test/core/test_warp.cpp test/core/test_l2rls.cpp)
 endif()
 sht_core_test(test_saliency test/core/test_saliency.cpp)
 sht_core_test(test_superpixel test/core/test_superpixel.cpp)
