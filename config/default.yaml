@@ -32,6 +32,7 @@ likelihood_scale: 0.1
 occlusion_ratio_add: 0.1
 occlusion_ratio_skip: 0.6
 update_min_confidence: 0.21
+update_min_psr: 0.0
 # ---- global_search
 use_global_search: true
 saliency_size: 128
@@ -93,6 +94,7 @@ scale_filter_step: 1.02
 scale_filter_cell: 4
 scale_filter_rate: 0.01
 scale_filter_lambda: 0.01
+scale_filter_interpolate: false
 scale_filter_sigma_scale: 0.005
 use_aspect_filter: false
 # ---- status

@@ -236,7 +236,13 @@ double ScaleFilter::detect(const cv::Mat& grey8, const cv::Point2d& centre,
   response_.assign(y.ptr<float>(0), y.ptr<float>(0) + scales_);
   cv::Point best;
   cv::minMaxLoc(y, nullptr, nullptr, nullptr, &best);
-  const double factor = std::pow(step_, best.x - scales_ / 2);
+  double offset = 0.0;
+  if (params.scale_filter_interpolate && best.x > 0 && best.x + 1 < scales_) {
+    const double l = response_[best.x - 1], c = response_[best.x], r = response_[best.x + 1];
+    const double curvature = l - 2.0 * c + r;  // < 0 at a strict maximum
+    if (curvature < 0.0) offset = std::clamp(0.5 * (l - r) / curvature, -0.5, 0.5);
+  }
+  const double factor = std::pow(step_, best.x - scales_ / 2 + offset);
   return std::isfinite(factor) ? factor : 1.0;
 }
 

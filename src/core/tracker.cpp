@@ -605,8 +605,10 @@ detail::Assessment Tracker::Impl::assess(const AffineState& estimate, bool have_
       result->status = TrackStatus::kTracking;
     }
   }
-  // None of the models learns below update_min_confidence: not the background, not an occluder.
-  a.learn = result->confidence >= p.update_min_confidence;
+  // None of the models learns below update_min_confidence (nor, with the translation filter,
+  // below update_min_psr): not the background, not an occluder.
+  a.learn = result->confidence >= p.update_min_confidence &&
+            !(have_translation && result->translation_psr < p.update_min_psr);
   t0.addTo(result, "l2rls");
   return a;
 }

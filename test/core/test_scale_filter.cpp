@@ -70,6 +70,30 @@ TEST(ScaleFilter, FindsHowMuchTheTargetGrewOrShrank) {
   }
 }
 
+// scale_filter_interpolate: between two samples the parabola's peak is nearer the truth than the
+// best sample, and never further than half a step from it.
+TEST(ScaleFilter, InterpolatedPeakFallsBetweenTheSamples) {
+  sht::Params discrete;
+  sht::Params interpolated;
+  interpolated.scale_filter_interpolate = true;
+  const cv::Mat frame = texturedFrame();
+  const double step = std::log(discrete.scale_filter_step);
+  double error_discrete = 0.0, error_interpolated = 0.0;
+  for (double factor : {0.95, 0.97, 0.99, 1.01, 1.03, 1.05}) {
+    const cv::Mat scaled = scaledAboutCentre(frame, factor);
+    sht::ScaleFilter a, b;
+    a.init(frame, kCentre, kSize, discrete);
+    b.init(frame, kCentre, kSize, interpolated);
+    const double d = std::fabs(std::log(a.detect(scaled, kCentre, kSize, discrete) / factor));
+    const double i =
+        std::fabs(std::log(b.detect(scaled, kCentre, kSize, interpolated) / factor));
+    EXPECT_LE(i, 0.6 * step) << "scaled by " << factor;
+    error_discrete += d;
+    error_interpolated += i;
+  }
+  EXPECT_LT(error_interpolated, 0.7 * error_discrete);
+}
+
 TEST(ScaleFilter, AspectAxisFindsHowMuchTheShapeChanged) {
   const sht::Params p;
   const cv::Mat frame = texturedFrame();

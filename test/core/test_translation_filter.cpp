@@ -605,3 +605,36 @@ TEST(TranslationFilter, TrackerSwitchesItOffAndOnMidTrack) {
     }
   }
 }
+
+// update_min_psr: a PSR no frame reaches stops every model learning, exactly as a confidence no
+// frame reaches does; without the translation filter it changes nothing.
+TEST(TranslationFilter, UpdateMinPsrStopsEveryModelLearning) {
+  const int n = 12;
+  sht::Params by_psr;
+  by_psr.update_min_psr = 1000.0;
+  sht::Params by_confidence;
+  by_confidence.update_min_confidence = 1.0;
+  const TrackerRun a = trackBird2(by_psr, n);
+  const TrackerRun b = trackBird2(by_confidence, n);
+  const TrackerRun learning = trackBird2(sht::Params(), n);
+  ASSERT_EQ(a.results.size(), static_cast<size_t>(n));
+  ASSERT_EQ(b.results.size(), a.results.size());
+  ASSERT_EQ(learning.results.size(), a.results.size());
+  int differ = 0;
+  for (size_t k = 1; k < a.results.size(); ++k) {
+    EXPECT_EQ(a.results[k].box, b.results[k].box) << "frame " << k + 1;
+    EXPECT_EQ(a.results[k].confidence, b.results[k].confidence) << "frame " << k + 1;
+    differ += a.results[k].box != learning.results[k].box;
+  }
+  EXPECT_GT(differ, 0) << "learning never moved a box: the comparison shows nothing";
+  sht::Params off = by_psr;
+  off.use_translation_filter = false;
+  sht::Params off_default;
+  off_default.use_translation_filter = false;
+  const TrackerRun c = trackBird2(off, n);
+  const TrackerRun d = trackBird2(off_default, n);
+  ASSERT_EQ(c.results.size(), d.results.size());
+  for (size_t k = 1; k < c.results.size(); ++k) {
+    EXPECT_EQ(c.results[k].box, d.results[k].box) << "filter off, frame " << k + 1;
+  }
+}
