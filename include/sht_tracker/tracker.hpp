@@ -79,4 +79,11 @@ class Tracker {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Pays once, now, what the first init in a process would pay (OpenCV builds its Lab colour
+/// tables on first use, about 150 ms here, and sets up its DFT, HOG and SLIC code): a tracker
+/// with the default parameters runs an init and two frames on a small synthetic image, and its
+/// results are discarded. A node calls it at start-up so that its first frame is answered as
+/// quickly as the others. Thread-safe; true for the call that did the work, false after.
+bool warmUp();
+
 }  // namespace sht

@@ -89,6 +89,7 @@
 #include "frame_buffer.hpp"
 #include "overlay.hpp"
 #include "sht_tracker/multi_tracker.hpp"
+#include "sht_tracker/tracker.hpp"
 #include "sht_tracker/warp.hpp"
 
 namespace sht_tracker {
@@ -313,6 +314,12 @@ void TrackerNodelet::onInit() {
   // (SLIC on a 32x32 patch: 0.26 ms without it, over 1 ms with it) and would compete with the
   // other nodes for the cores.
   if (opencv_threads >= 0) cv::setNumThreads(opencv_threads);
+  // OpenCV's one-time set-up (its Lab tables alone take ~150 ms) now, not on the init frame,
+  // where the frames arriving meanwhile would be dropped.
+  const ros::WallTime warm_start = ros::WallTime::now();
+  if (sht::warmUp()) {
+    NODELET_DEBUG("core warmed up in %.0f ms", (ros::WallTime::now() - warm_start).toSec() * 1e3);
+  }
   warnUnknownParameters();
 
   // Start-up parameters: dynamic_reconfigure reads every cfg value from the private namespace

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "sht_tracker/params.hpp"
@@ -148,3 +149,27 @@ TEST(CallerFrames, AreNeverWrittenIntoWhenTheEncodingChanges) {
 }
 
 }  // namespace
+
+// warmUp() does its work once, for the first of two threads that call it together, and leaves
+// no trace in a tracker run after it (this binary calls it nowhere else).
+TEST(WarmUp, RunsOnceAndChangesNoLaterTrack) {
+  auto run = [] {
+    sht::Tracker t(cheap());
+    std::vector<sht::AffineState> states{t.init(scene(3), kBox).state};
+    for (int k = 1; k <= 4; ++k) states.push_back(t.update(shifted(scene(3), 2 * k)).state);
+    return states;
+  };
+  const std::vector<sht::AffineState> before = run();
+  bool first = false, second = false;
+  std::thread a([&first] { first = sht::warmUp(); });
+  std::thread b([&second] { second = sht::warmUp(); });
+  a.join();
+  b.join();
+  EXPECT_NE(first, second) << "exactly one of two concurrent calls does the work";
+  EXPECT_FALSE(sht::warmUp());
+  const std::vector<sht::AffineState> after = run();
+  ASSERT_EQ(after.size(), before.size());
+  for (size_t k = 0; k < before.size(); ++k) {
+    EXPECT_TRUE(sameState(before[k], after[k])) << "frame " << k + 1;
+  }
+}
