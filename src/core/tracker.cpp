@@ -685,22 +685,25 @@ bool warmUp() {
   static std::once_flag once;
   bool ran = false;
   std::call_once(once, [&ran] {
-    // A seeded texture, so the run is the same in every process; a textured square on it is the
-    // target, moved by two pixels a frame.
-    cv::Mat frame(120, 160, CV_8UC3);
-    cv::RNG rng(1);
-    rng.fill(frame, cv::RNG::UNIFORM, cv::Scalar::all(0), cv::Scalar::all(256));
-    cv::GaussianBlur(frame, frame, cv::Size(5, 5), 1.5);
-    Tracker tracker{Params()};
-    const cv::Rect2d box(64, 44, 32, 32);
-    tracker.init(frame, box);
-    for (int k = 1; k <= 2; ++k) {
-      cv::Mat moved;
-      const cv::Matx23d shift(1, 0, 2.0 * k, 0, 1, 0);
-      cv::warpAffine(frame, moved, shift, frame.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
-      tracker.update(moved);
-    }
     ran = true;
+    // Best effort: a failure here only means the first real frame pays the set-up itself.
+    try {
+      // Seeded blurred noise, the same in every process; the box at its centre is the target,
+      // and the frame moves two pixels a frame.
+      cv::Mat frame(120, 160, CV_8UC3);
+      cv::RNG rng(1);
+      rng.fill(frame, cv::RNG::UNIFORM, cv::Scalar::all(0), cv::Scalar::all(256));
+      cv::GaussianBlur(frame, frame, cv::Size(5, 5), 1.5);
+      Tracker tracker{Params()};
+      tracker.init(frame, cv::Rect2d(64, 44, 32, 32));
+      for (int k = 1; k <= 2; ++k) {
+        cv::Mat moved;
+        const cv::Matx23d shift(1, 0, 2.0 * k, 0, 1, 0);
+        cv::warpAffine(frame, moved, shift, frame.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+        tracker.update(moved);
+      }
+    } catch (const std::exception&) {
+    }
   });
   return ran;
 }
