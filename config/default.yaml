@@ -85,7 +85,7 @@ translation_filter_lambda: 0.01
 translation_filter_rate: 0.02
 translation_filter_support: 1.2
 translation_filter_support_floor: 0.25
-translation_filter_colour_weight: 0.0
+translation_filter_colour_weight: 0.1
 translation_filter_colour_rate: 0.04
 # ---- shape_filters
 use_scale_filter: true
@@ -100,5 +100,5 @@ use_aspect_filter: false
 # ---- status
 low_confidence_threshold: 0.35
 lost_threshold: 0.15
-status_low_psr: 11.0
+status_low_psr: 8.0
 status_lost_psr: 0.0

@@ -5,8 +5,8 @@
 # DTB-Surfing06, Singer2, Subway, Suv, Toy, UAV-building5). Entries: SHT, its seeds 2-5
 # (config/seeds; summarised as "SHT over seeds 1-5" per group with the ratio to CSRT's AUC),
 # SHT without the translation filter (SHT-noTF, config/ablation_notf.yaml, seeds 1-3), the filter
-# over its whole window and each of its uses switched off (SHT-TF-window, -noweight, -nocentre,
-# -nocheck), SHT-paper (config/paper.yaml: the paper's
+# over its whole window, without its colour merge and each of its uses switched off
+# (SHT-TF-window, -nocolour, -noweight, -nocentre, -nocheck), SHT-paper (config/paper.yaml: the paper's
 # stages and updates alone), SHT-noscale, L2-RLS alone and OpenCV's CSRT, KCF and MOSSE. ALL_ENTRIES=1 adds the NSGS/NSM/NLRS ablations, L2-RLS +
 # global search, the seeds 2 and 3 of L2-RLS and of L2-RLS + global search, and OpenCV's
 # KCF-noloss, MIL and MedianFlow. Also the cost of 2 and 4 targets in one MultiTracker against
@@ -73,6 +73,7 @@ entries=(
   --params "SHT-noTF-seed3=config/seeds/notf_seed3.yaml"
   --seed-group "SHT-noTF=SHT-noTF,SHT-noTF-seed2,SHT-noTF-seed3"
   --params "SHT-TF-window=config/ablation_tf_window.yaml"
+  --params "SHT-TF-nocolour=config/ablation_tf_nocolour.yaml"
   --params "SHT-TF-noweight=config/ablation_tf_noweight.yaml"
   --params "SHT-TF-nocentre=config/ablation_tf_nocentre.yaml"
   --params "SHT-TF-nocheck=config/ablation_tf_nocheck.yaml"

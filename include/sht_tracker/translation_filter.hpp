@@ -29,6 +29,7 @@ struct TranslationResponse {
   double peak_value = 0.0;
   double min_value = 0.0;
   double psr = 0.0;
+  double filter_psr = 0.0;  // of the correlation filter alone, before the colour merge
   bool empty() const { return map.empty(); }
   /// The response at a frame position, bilinear between cells; min_value outside the window.
   double at(const cv::Point2d& p) const;
@@ -56,6 +57,8 @@ class TranslationFilter {
   cv::Point2d peak() const { return last_.peak; }
   double peakValue() const { return last_.peak_value; }
   double psr() const { return last_.psr; }
+  /// The PSR of the correlation filter's own response (psr() without the colour merge).
+  double filterPsr() const { return last_.filter_psr; }
   const TranslationResponse& lastResponse() const { return last_; }
   /// The last response at a frame position, bilinear between cells, divided by the peak value;
   /// the response's minimum divided by the peak outside the window. 0 without a response.

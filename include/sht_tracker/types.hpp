@@ -68,6 +68,9 @@ struct TrackResult {
   /// estimate relative to the peak (use_translation_filter; 0 without it).
   double translation_psr = 0.0;
   double translation_response = 0.0;
+  /// The PSR of the filter's own response, before the colour merge (translation_psr when the
+  /// merge is off): the reported status follows this one.
+  double filter_psr = 0.0;
   std::vector<AffineState> candidates;     ///< saliency candidates X_c of this frame
   bool saliency_weights_updated = false;
   /// True when part of the local search's particles were drawn around the last confident

@@ -572,7 +572,7 @@ AffineState Tracker::Impl::fitShape(AffineState estimate, TrackResult* result) {
 }
 
 // The model's status (the L2-RLS confidence alone) steers the next frame's search. With the
-// translation filter the reported one is the filter's peak-to-sidelobe ratio against
+// translation filter the reported one is the filter's own peak-to-sidelobe ratio against
 // status_low_psr / status_lost_psr (calibrated on dev + val, docs/ACCURACY.md), lost below
 // lost_threshold as well; the status thresholds never change the boxes.
 detail::Assessment Tracker::Impl::assess(const AffineState& estimate, bool have_translation,
@@ -587,6 +587,7 @@ detail::Assessment Tracker::Impl::assess(const AffineState& estimate, bool have_
   result->occlusion_ratio = scores.occlusion_ratio(0);
   if (have_translation) {
     result->translation_psr = translation_filter_.psr();
+    result->filter_psr = translation_filter_.filterPsr();
     result->translation_response =
         translation_filter_.relativeResponseAt(cv::Point2d(estimate.cx, estimate.cy));
   }
@@ -598,9 +599,9 @@ detail::Assessment Tracker::Impl::assess(const AffineState& estimate, bool have_
   }
   result->status = a.model_status;
   if (have_translation) {
-    if (result->confidence < p.lost_threshold || result->translation_psr < p.status_lost_psr) {
+    if (result->confidence < p.lost_threshold || result->filter_psr < p.status_lost_psr) {
       result->status = TrackStatus::kLost;
-    } else if (result->translation_psr < p.status_low_psr) {
+    } else if (result->filter_psr < p.status_low_psr) {
       result->status = TrackStatus::kLowConfidence;
     } else {
       result->status = TrackStatus::kTracking;

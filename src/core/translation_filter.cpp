@@ -362,9 +362,18 @@ bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
   std::vector<cv::Mat> z;
   if (!spectra(bgr, centre, size, &z) || z.size() != numerator_.size()) return false;
   res.map = centredResponse(responseSpectrum(z, params));
-  // Staple's merge: the filter's response and the colour model's, linearly.
+  // The sidelobe outside a radius of a fifth of the target's cells.
+  const int r = std::max(1, static_cast<int>(std::lround(0.2 * std::min(grid_.width, grid_.height) /
+                                                          (1.0 + padding_) + 1.0)));
+  // Staple's merge: the filter's response and the colour model's, linearly. The filter's own
+  // PSR is kept apart: the colour term widens the peak, which lowers the merged map's PSR.
   const double alpha = params.translation_filter_colour_weight;
-  if (alpha > 0.0 && !fg_hist_.empty()) {
+  const bool merge = alpha > 0.0 && !fg_hist_.empty();
+  if (merge) {
+    double fmax = 0.0;
+    cv::Point fbest;
+    cv::minMaxLoc(res.map, nullptr, &fmax, nullptr, &fbest);
+    res.filter_psr = peakToSidelobe(res.map, fbest, fmax, r);
     cv::Mat colour;
     colourResponse(&colour);
     cv::addWeighted(res.map, 1.0 - alpha, colour, alpha, 0.0, res.map);
@@ -383,10 +392,8 @@ bool TranslationFilter::detect(const cv::Mat& bgr, const cv::Point2d& centre,
                          centre.y + (p.y - hy) * res.cell_px_y);
   res.peak_value = vmax;
   res.min_value = vmin;
-  // The sidelobe outside a radius of a fifth of the target's cells.
-  const int r = std::max(1, static_cast<int>(std::lround(0.2 * std::min(grid_.width, grid_.height) /
-                                                          (1.0 + padding_) + 1.0)));
   res.psr = peakToSidelobe(res.map, best, vmax, r);
+  if (!merge) res.filter_psr = res.psr;
   return true;
 }
 

@@ -246,7 +246,7 @@ int openInput(const Options& o, Input* in) {
 const char* kLogHeader =
     "frame,status,confidence,occlusion_ratio,search_case,best_candidate_confidence,"
     "candidates,ms_total,recovery_search,mirrored,truth_confidence,iou,translation_psr,"
-    "translation_response\n";
+    "translation_response,filter_psr\n";
 
 void writeLogLine(std::ostream& log, int f, sht::TrackResult& r, double truth_confidence,
                   const cv::Rect2d* truth, const cv::Rect2d& reported) {
@@ -258,7 +258,7 @@ void writeLogLine(std::ostream& log, int f, sht::TrackResult& r, double truth_co
   if (std::isfinite(truth_confidence)) log << truth_confidence;
   log << ",";
   if (truth) log << sht::iou(*truth, reported);
-  log << "," << r.translation_psr << "," << r.translation_response << "\n";
+  log << "," << r.translation_psr << "," << r.translation_response << "," << r.filter_psr << "\n";
 }
 
 // Adds an updated frame's stage times (wall and CPU) to the totals.

@@ -653,8 +653,9 @@ TEST(TrackLog, TruthConfidenceAndIouAreLoggedWithoutChangingTheTrack) {
   const size_t tc_col = column("truth_confidence"), iou_col = column("iou");
   ASSERT_LT(tc_col, header.size());
   ASSERT_EQ(iou_col, tc_col + 1);
-  EXPECT_EQ(header[header.size() - 2], "translation_psr");
-  EXPECT_EQ(header.back(), "translation_response");
+  EXPECT_EQ(header[header.size() - 3], "translation_psr");
+  EXPECT_EQ(header[header.size() - 2], "translation_response");
+  EXPECT_EQ(header.back(), "filter_psr");
   double iou_sum = 0.0;
   for (size_t i = 1; i < lines.size(); ++i) {
     const std::vector<std::string> f = split(lines[i], ',');
