@@ -150,9 +150,9 @@ TEST(SequenceTracking, L2RlsAloneMeanIouFloor) {
 TEST(SequenceTracking, FullShtMeanIouFloor) {
   const TrackRun run = track(sht::Params());
   ASSERT_EQ(run.boxes.size(), 99u);
-  // Measured 0.526 with the translation filter (the default; 0.538 without it).
+  // Measured 0.564 at 6bb4542 with the colour merge (the default; 0.555 without it).
   std::printf("full SHT, Bird2: mean IoU %.4f\n", run.scores.mean_iou);
-  EXPECT_GE(run.scores.mean_iou, 0.50) << "measured 0.526 (0.605 before translation_filter_update_psr 7)";
+  EXPECT_GE(run.scores.mean_iou, 0.53) << "measured 0.564 when the floor was set";
 }
 
 TEST(SequenceTracking, ConfidenceIsInUnitInterval) {

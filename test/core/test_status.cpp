@@ -1,6 +1,6 @@
 // The reported status with the translation filter (params.def, status_low_psr): it follows the
-// filter's peak-to-sidelobe ratio, never changes the boxes, and says low confidence while the
-// target is replaced by something else.
+// peak-to-sidelobe ratio of the filter's own response (before the colour merge), never changes
+// the boxes, and says low confidence while the target is replaced by something else.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -66,11 +66,12 @@ TEST(Status, FollowsThePsrAndNeverMovesTheBox) {
     const sht::TrackResult& r = base.results[k];
     ASSERT_TRUE(r.ok) << r.error;
     EXPECT_GT(r.translation_psr, 0.0) << "frame " << k + 1;
+    EXPECT_GT(r.filter_psr, 0.0) << "frame " << k + 1;
     const sht::TrackStatus expected =
         r.confidence < p.lost_threshold ? sht::TrackStatus::kLost
-        : r.translation_psr < p.status_low_psr ? sht::TrackStatus::kLowConfidence
-                                               : sht::TrackStatus::kTracking;
-    EXPECT_EQ(r.status, expected) << "frame " << k + 1 << " psr " << r.translation_psr;
+        : r.filter_psr < p.status_low_psr ? sht::TrackStatus::kLowConfidence
+                                          : sht::TrackStatus::kTracking;
+    EXPECT_EQ(r.status, expected) << "frame " << k + 1 << " filter psr " << r.filter_psr;
     tracking += r.status == sht::TrackStatus::kTracking;
     for (const StatusRun* other : {&never, &always}) {
       const sht::TrackResult& o = other->results[k];
@@ -87,6 +88,33 @@ TEST(Status, FollowsThePsrAndNeverMovesTheBox) {
   EXPECT_GT(tracking, n / 2) << "of " << n - 1 << " frames";
 }
 
+// With the colour merge (on by default) the status reads the filter's own PSR, which is the
+// merged response's PSR when the merge is off; the merge never touches the filter's own PSR on
+// the first frame after init (the same filter, the same window).
+TEST(Status, ReadsTheFilterPsrBeforeTheColourMerge) {
+  sht::Params merged;
+  merged.use_translation_filter = true;
+  merged.translation_filter_colour_weight = 0.1;
+  sht::Params alone = merged;
+  alone.translation_filter_colour_weight = 0.0;
+  const int n = 12;
+  const StatusRun with = track(merged, n);
+  const StatusRun without = track(alone, n);
+  ASSERT_EQ(with.results.size(), static_cast<size_t>(n));
+  ASSERT_EQ(without.results.size(), static_cast<size_t>(n));
+  EXPECT_EQ(with.results[1].filter_psr, without.results[1].filter_psr);
+  int merged_lower = 0;
+  for (size_t k = 1; k < with.results.size(); ++k) {
+    const sht::TrackResult& r = with.results[k];
+    const sht::TrackResult& o = without.results[k];
+    EXPECT_EQ(o.filter_psr, o.translation_psr) << "frame " << k + 1;
+    EXPECT_NE(r.filter_psr, r.translation_psr) << "frame " << k + 1;
+    merged_lower += r.translation_psr < r.filter_psr;
+  }
+  // The colour term widens the peak: the merged map's PSR is the lower one on most frames.
+  EXPECT_GT(merged_lower, (n - 1) / 2) << "of " << n - 1 << " frames";
+}
+
 // A target that vanishes (the frame turns uniform grey) gives no clear peak: the status must
 // not stay tracking.
 TEST(Status, NotTrackingWhenTheTargetVanishes) {
@@ -99,7 +127,7 @@ TEST(Status, NotTrackingWhenTheTargetVanishes) {
     const sht::TrackResult& r = run.results[static_cast<size_t>(k)];
     ASSERT_TRUE(r.ok) << r.error;
     EXPECT_NE(r.status, sht::TrackStatus::kTracking)
-        << "frame " << k + 1 << ": psr " << r.translation_psr << ", confidence " << r.confidence;
+        << "frame " << k + 1 << ": filter psr " << r.filter_psr << ", confidence " << r.confidence;
   }
 }
 
@@ -111,6 +139,7 @@ TEST(Status, ConfidenceAloneWithoutTheFilter) {
   for (size_t k = 1; k < run.results.size(); ++k) {
     const sht::TrackResult& r = run.results[k];
     EXPECT_EQ(r.translation_psr, 0.0);
+    EXPECT_EQ(r.filter_psr, 0.0);
     const sht::TrackStatus expected =
         r.confidence < p.lost_threshold            ? sht::TrackStatus::kLost
         : r.confidence < p.low_confidence_threshold ? sht::TrackStatus::kLowConfidence

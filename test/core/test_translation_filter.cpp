@@ -101,9 +101,13 @@ double sigmaCells(const sht::TranslationFilter& f, const sht::Params& p) {
   return std::max(0.5, p.translation_filter_sigma * std::sqrt(tw * th));
 }
 
+// The correlation filter alone, with a small λ: the colour merge (on by default) adds the
+// colour model's own response, which moves the peak off the filter's closed form; test 13 is
+// about the merge.
 sht::Params smallLambda() {
   sht::Params p;
   p.translation_filter_lambda = 1e-4;
+  p.translation_filter_colour_weight = 0.0;
   return p;
 }
 
@@ -637,4 +641,35 @@ TEST(TranslationFilter, UpdateMinPsrStopsEveryModelLearning) {
   for (size_t k = 1; k < c.results.size(); ++k) {
     EXPECT_EQ(c.results[k].box, d.results[k].box) << "filter off, frame " << k + 1;
   }
+}
+
+// 13. Staple's colour merge (translation_filter_colour_weight, on by default): the merged peak
+// still follows a shifted image; filterPsr() is the PSR of the filter alone on the same window
+// (what the filter without the merge reports as psr()), and psr() is the merged map's.
+TEST(TranslationFilter, ColourMergeKeepsTheFilterPsrApart) {
+  sht::Params merged = smallLambda();
+  merged.translation_filter_colour_weight = 0.1;
+  const sht::Params alone = smallLambda();
+  const cv::Mat frame = scene(5);
+  sht::TranslationFilter f;
+  f.init(frame, kCentre, kSize, merged);
+  ASSERT_TRUE(f.initialised());
+  const double tol = tolerance(f, kSize, merged);
+  int merged_lower = 0;
+  const std::vector<cv::Point2d> shifts = {{0, 0}, {4.5, 2.5}, {-7, 5}, {10, -8}, {-13, -11}};
+  for (const cv::Point2d& t : shifts) {
+    const cv::Mat moved = shifted(frame, t);
+    ASSERT_TRUE(f.detect(moved, kCentre, kSize, alone)) << t;
+    const double psr_alone = f.psr();
+    const cv::Mat response_alone = f.response().clone();
+    EXPECT_EQ(f.filterPsr(), psr_alone) << t;
+    ASSERT_TRUE(f.detect(moved, kCentre, kSize, merged)) << t;
+    EXPECT_LT(distance(f.peak(), kCentre + t), tol)
+        << "shift " << t << ": peak " << f.peak() << ", truth " << kCentre + t;
+    EXPECT_EQ(f.filterPsr(), psr_alone) << t;
+    EXPECT_NE(f.psr(), psr_alone) << t;
+    EXPECT_GT(cv::norm(f.response(), response_alone, cv::NORM_INF), 1e-3) << t;
+    merged_lower += f.psr() < psr_alone;
+  }
+  EXPECT_GT(merged_lower, 0) << "the merge never lowered the PSR: the two are not told apart";
 }

@@ -23,8 +23,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 BUILD_DIR = None
 
-# Mean IoU measured on the bundled bag: 0.5375 (defaults: jump_penalty 0.5; 0.5059 at 0 with template_anchor 0.6; 0.5305 at 0, tau_low 0.165; 0.4347 at tau_low 0.30 with the scale filter,
-# 0.4891 without it, 0.4268 before the recovery particles); the floor left 0.10 for retuning of the core when set at 0.5305 (0.108 now) (the run itself is deterministic).
+# Mean IoU measured on the bundled bag: 0.5305 at 6bb4542 (the colour merge on; 0.5586 without
+# it); floor = measured - 0.10, rounded down, for retuning of the core (the run is deterministic).
 MIOU_FLOOR = 0.43
 
 

@@ -32,8 +32,9 @@ FPS = 30.0
 TRANSPORT_MARGIN_MS = 150.0  # ROS transport, JPEG decode, Python scheduling on a loaded machine
 GROWTH_MARGIN_MS = 40.0      # last third vs first third
 # Mean IoU of bag frames 2-8 tracked frame by frame after a re-init at the end of the fast run:
-# measured 0.8025 at efc996c (deterministic: the same frames from a fresh init); floor = -0.10.
-AFTER_IOU_FLOOR = 0.70
+# measured 0.8168 at 6bb4542 (deterministic: the same frames from a fresh init); floor = -0.10,
+# rounded down.
+AFTER_IOU_FLOOR = 0.71
 
 
 def mean(values):

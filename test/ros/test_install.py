@@ -28,7 +28,7 @@ import rosunit
 
 BUILD_DIR = None
 # Mean IoU of the installed nodelet on the bundled bag (the exported, portable core): measured
-# 0.4936 at core 4fc454b and 0.5475 at f81612c, the same as from the devel space (tracking.test);
+# 0.5305 at 6bb4542, the same as from the devel space (tracking.test);
 # the same floor as there, for retuning of the core (the run itself is deterministic).
 MIOU_FLOOR = 0.43
 

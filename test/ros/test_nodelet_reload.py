@@ -30,8 +30,9 @@ from sht_tracker.msg import TrackedObject
 MANAGER = "/reload_manager"
 NAME = "/sht_tracker"
 # Mean IoU of the 8 tracked frames after each (re)load, from the first frame of the bundled bag:
-# measured 0.8025 at efc996c in each cycle (the same frames: deterministic); floor = -0.10.
-IOU_FLOOR = 0.70
+# measured 0.8168 at 6bb4542 in each cycle (the same frames: deterministic); floor = -0.10,
+# rounded down.
+IOU_FLOOR = 0.71
 
 
 class NodeletReloadTest(unittest.TestCase):
