@@ -24,12 +24,12 @@ namespace {
 
 // Floors: measured value minus a margin. Measured with the default Params (seed 1; the history
 // of these figures is in docs/RELIABILITY.md):
-//   occlusion: frames 21-25 not 'tracking' 5/5; mean IoU frames 31-60 0.830 (2-18: 0.758);
-//   exit: frames 11-18 (outside) not 'tracking' 8/8; mean IoU 25-31 0.724.
+//   occlusion: frames 21-25 not 'tracking' 5/5; mean IoU frames 31-60 0.822 (2-18: 0.755);
+//   exit: frames 11-18 (outside) not 'tracking' 8/8; mean IoU 25-31 0.656 (at 6bb4542).
 // L2-RLS alone (no global search, superpixels or refinement): mean IoU frames 31-60 0.810 with
 // the recovery particles, 0.000 without (recovery_share 0: the track stays on the pole's sign).
-constexpr double kOcclusionAfterFloor = 0.60;  // 0.830 - 0.230
-constexpr double kExitBackFloor = 0.55;        // 0.724 - 0.174
+constexpr double kOcclusionAfterFloor = 0.60;  // set at 0.830 - 0.230
+constexpr double kExitBackFloor = 0.55;        // set at 0.724 - 0.174
 constexpr double kL2RlsAfterFloor = 0.65;  // 0.810 - 0.160
 
 const std::string kJogging = std::string(SHT_TEST_DATA) + "/sequences/Jogging_occlusion";
