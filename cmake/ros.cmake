@@ -16,13 +16,14 @@ add_executable(sht_track_portable src/tools/sht_track.cpp)
 target_link_libraries(sht_track_portable sht_tools_common_portable sht_overlay_portable)
 set_target_properties(sht_track_portable PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
 
-# Message/config conversions, diagnostics and the frame buffer (private headers beside them): no
-# node handles, so the ROS-layer unit tests link them without a master.
+# Message/config conversions, diagnostics, the frame buffer and the background task (private
+# headers beside them): no node handles, so the ROS-layer unit tests link them without a master.
 add_library(sht_tracker_ros STATIC
   src/ros/config_conversion.cpp
   src/ros/conversions.cpp
   src/ros/diagnostics.cpp
-  src/ros/frame_buffer.cpp)
+  src/ros/frame_buffer.cpp
+  src/ros/background_task.cpp)
 target_include_directories(sht_tracker_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/ros)
 target_link_libraries(sht_tracker_ros PUBLIC sht_tracker_core sht_overlay_portable ${catkin_LIBRARIES})
 set_target_properties(sht_tracker_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -109,13 +110,14 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch/play_bag.launch)
 
   set(SHT_ROSTEST_DEPENDS sht_tracker_nodelet sht_tracker_node sht_track sht_track_portable)
-  # test/ros/NAME.test, in this order: tracking, debug topics, reconfigure and re-init, bad
+  # test/ros/NAME.test, in this order: tracking (one thread, and two with the runner's boxes
+  # exactly), debug topics, reconfigure and re-init, bad
   # input; ~track_box, /diagnostics, ~init_box, the counters after a stamped init, the buffer's
   # bytes; node faults (docs/RELIABILITY.md): playback at 5x/10x, unload/reload in a running
   # manager, dynamic_reconfigure on every frame; the selection window under Xvfb, driven by
   # xdotool; rosbag play --clock at 1x; several targets in one node (~add_target,
   # ~remove_target, ~tracks; a bag made at test time).
-  foreach(name tracking debug_topics reconfigure_reinit bad_input
+  foreach(name tracking tracking_threads debug_topics reconfigure_reinit bad_input
                track_box diagnostics counters
                fast_playback nodelet_reload reconfigure_stress
                select_target rosbag_play rosbag_play_init_box multi_target)

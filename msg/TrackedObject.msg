@@ -44,15 +44,18 @@ BoundingBox box                 # the state's axis-aligned box (centre, scale·T
 sensor_msgs/RegionOfInterest roi  # box clipped to the image, whole pixels (width 0: outside)
 AffineState[] candidates        # saliency candidates of this frame (global search)
 
-string[] stage_names            # per-stage core timings of this frame ...
-float64[] stage_ms              # ... in milliseconds ("total" = whole core call)
+string[] stage_names            # per-stage core timings of this frame's answer ...
+float64[] stage_ms              # ... in milliseconds ("total" = the answer's core call; the
+                                # model updates run after it is published, and their time is
+                                # "previous_learn" in the target's next message)
 uint8 DEBUG_OVERLAY=1
 uint8 DEBUG_SALIENCY=2
 uint8 DEBUG_SUPERPIXELS=4
 uint8 debug_published           # bits of the debug images computed and published for this frame
                                 # (only those with subscribers)
 
-float64 processing_ms           # wall time in the nodelet: decode + track + publish
+float64 processing_ms           # wall time in the nodelet: decode, the wait for the previous
+                                # frame's model updates, track, publish
 float64 queue_ms                # wall time from the frame's arrival to the start of its processing
 
 # Counters since start-up. Every received frame is processed (its first answer) or dropped:

@@ -76,6 +76,18 @@ class MultiTracker {
   /// answered with ok = false and an error naming it. The others are left as they are, which
   /// lets a caller track one target again over buffered frames.
   MultiTrackResult update(const cv::Mat& image, const std::vector<int>& ids);
+  /// The first half of update() for the same targets (Tracker::answer): every target's
+  /// estimate and status, before the models learn. `image` and the shared conversion are read
+  /// until learn() has run: keep `image` alive and unchanged until then.
+  MultiTrackResult answer(const cv::Mat& image);
+  MultiTrackResult answer(const cv::Mat& image, const std::vector<int>& ids);
+  /// The second half: every target with updates pending learns from the last answer's frame.
+  /// answer(), update(), init() and setParams() run it first, so the targets get the results of
+  /// update() whatever the caller does in between. `timings` (the answer's result): each
+  /// target's update timings and "learn", their total, are added to its entry.
+  void learn(MultiTrackResult* timings = nullptr);
+  /// True between an answer() and its learn().
+  bool learningPending() const;
 
   bool has(int id) const;
   /// The ids, increasing.

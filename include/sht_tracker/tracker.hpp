@@ -44,8 +44,24 @@ class Tracker {
   TrackResult init(const cv::Mat& image, const cv::Rect2d& box);
   /// Starts tracking from an affine state (a rotated or skewed quadrilateral).
   TrackResult init(const cv::Mat& image, const AffineState& state);
-  /// Tracks one frame.
+  /// Tracks one frame: answer() then learn(), in one call.
   TrackResult update(const cv::Mat& image);
+  /// The first half of update(): the frame's estimate and status, final (state() moves to
+  /// them), before the models learn from the frame. A caller that must answer quickly (a node)
+  /// publishes this, then calls learn(), perhaps on another thread while the next frame
+  /// arrives. `image`'s pixels are read until the updates have run: keep it alive and
+  /// unchanged until then. The result's timings cover this half only.
+  TrackResult answer(const cv::Mat& image);
+  /// The second half: the models learn from the last answer's frame (nothing when none is
+  /// pending). Every call that reads or changes the models (answer, update, init, setParams,
+  /// confidenceAt, superpixelImage, histogramTemplate) runs it first, so answer() and learn()
+  /// give the results of update() whatever the caller does in between; stop() drops them
+  /// (the next init trains every model afresh). Not thread-safe, as every call here: a caller
+  /// that runs it on another thread makes no other call until it returns. `timings`: the
+  /// updates' stage timings and "learn", their total, are added to it.
+  void learn(TrackResult* timings = nullptr);
+  /// True between an answer() and its learn().
+  bool learningPending() const;
   /// Stops tracking; update() then returns status kNoTarget until the next init.
   void stop();
 

@@ -24,11 +24,16 @@ class MultiTracker::Impl {
  public:
   explicit Impl(const Params& params) : params_(params) {}
 
-  MultiTrackResult update(const cv::Mat& image, std::vector<int> ids);
+  // `learn_now`: each target's updates right after its answer (update()); else they wait for
+  // learn() (answer()).
+  MultiTrackResult track(const cv::Mat& image, std::vector<int> ids, bool learn_now);
+  // Every target's pending updates (they read shared_), timings into `into`'s entries.
+  void learn(MultiTrackResult* into);
   // `where`: a box or an affine state. An existing target is re-initialised in place (a
   // rejected init leaves it as it was); a new one is added only when its init succeeds.
   template <class Where>
   TrackResult init(int id, const cv::Mat& image, const Where& where) {
+    learn(nullptr);
     if (id < 1) {
       TrackResult r;
       r.error = "target id " + std::to_string(id) + " is not valid (ids start at 1)";
@@ -49,8 +54,9 @@ class MultiTracker::Impl {
   // The saliency maps of this frame at the size of the first target (in `ids`) that searches
   // globally; nullptr when none does.
   const SaliencySearch* sharedMaps(const std::vector<int>& ids, cv::Size size);
-  // Target `id` on this frame, with the shared work or (shared null) alone.
-  TrackResult trackOne(int id, const cv::Mat& image, const detail::SharedFrame* shared);
+  // Target `id`'s answer on this frame, with the shared work or (shared null) alone.
+  TrackResult trackOne(int id, const cv::Mat& image, const detail::SharedFrame* shared,
+                       bool learn_now);
 
   detail::SharedFrame shared_;
   SaliencySearch maps_;
@@ -72,17 +78,36 @@ const SaliencySearch* MultiTracker::Impl::sharedMaps(const std::vector<int>& ids
 }
 
 TrackResult MultiTracker::Impl::trackOne(int id, const cv::Mat& image,
-                                         const detail::SharedFrame* shared) {
+                                         const detail::SharedFrame* shared, bool learn_now) {
   const auto it = targets_.find(id);
   if (it == targets_.end()) {
     TrackResult r;
     r.error = "no target with id " + std::to_string(id);
     return r;
   }
-  return shared ? it->second.impl_->update(image, shared) : it->second.update(image);
+  Tracker::Impl& t = *it->second.impl_;
+  return learn_now ? t.update(image, shared) : t.answer(image, shared);
 }
 
-MultiTrackResult MultiTracker::Impl::update(const cv::Mat& image, std::vector<int> ids) {
+void MultiTracker::Impl::learn(MultiTrackResult* into) {
+  for (auto& kv : targets_) {
+    Tracker::Impl& t = *kv.second.impl_;
+    if (!t.learningPending()) continue;
+    TrackResult* timings = nullptr;
+    if (into) {
+      for (TargetResult& r : into->targets) {
+        if (r.id == kv.first) timings = &r.result;
+      }
+    }
+    StageTimer t0;
+    t.learn(timings);
+    if (timings) t0.setIn(timings, "learn");
+  }
+}
+
+MultiTrackResult MultiTracker::Impl::track(const cv::Mat& image, std::vector<int> ids,
+                                           bool learn_now) {
+  learn(nullptr);  // the last answer's updates read shared_, converted again below
   MultiTrackResult out;
   StageTimer total;
   std::sort(ids.begin(), ids.end());
@@ -100,7 +125,9 @@ MultiTrackResult MultiTracker::Impl::update(const cv::Mat& image, std::vector<in
   shared_.maps = share && shared_.ok ? sharedMaps(ids, image.size()) : nullptr;
   out.shared_timings_ms["saliency_maps"] = t.wallMs();
   out.shared_cpu_timings_ms["saliency_maps"] = t.cpuMs();
-  for (int id : ids) out.targets.push_back({id, trackOne(id, image, share ? &shared_ : nullptr)});
+  for (int id : ids) {
+    out.targets.push_back({id, trackOne(id, image, share ? &shared_ : nullptr, learn_now)});
+  }
   shared_.maps = nullptr;
   out.shared_timings_ms["total"] = total.wallMs();
   out.shared_cpu_timings_ms["total"] = total.cpuMs();
@@ -138,9 +165,24 @@ TrackResult MultiTracker::init(int id, const cv::Mat& image, const AffineState& 
 bool MultiTracker::remove(int id) { return impl_->targets_.erase(id) > 0; }
 void MultiTracker::clear() { impl_->targets_.clear(); }
 
-MultiTrackResult MultiTracker::update(const cv::Mat& image) { return impl_->update(image, ids()); }
+MultiTrackResult MultiTracker::update(const cv::Mat& image) {
+  return impl_->track(image, ids(), true);
+}
 MultiTrackResult MultiTracker::update(const cv::Mat& image, const std::vector<int>& ids) {
-  return impl_->update(image, ids);
+  return impl_->track(image, ids, true);
+}
+MultiTrackResult MultiTracker::answer(const cv::Mat& image) {
+  return impl_->track(image, ids(), false);
+}
+MultiTrackResult MultiTracker::answer(const cv::Mat& image, const std::vector<int>& ids) {
+  return impl_->track(image, ids, false);
+}
+void MultiTracker::learn(MultiTrackResult* timings) { impl_->learn(timings); }
+bool MultiTracker::learningPending() const {
+  for (const auto& kv : impl_->targets_) {
+    if (kv.second.learningPending()) return true;
+  }
+  return false;
 }
 
 bool MultiTracker::has(int id) const { return impl_->targets_.count(id) > 0; }

@@ -198,10 +198,21 @@ TrackResult Tracker::init(const cv::Mat& image, const AffineState& state) {
   return impl_->init(image, state);
 }
 TrackResult Tracker::update(const cv::Mat& image) { return impl_->update(image); }
+TrackResult Tracker::answer(const cv::Mat& image) { return impl_->answer(image); }
+void Tracker::learn(TrackResult* timings) {
+  if (!impl_->learningPending()) return;
+  StageTimer t;
+  impl_->learn(timings);
+  if (timings) t.setIn(timings, "learn");
+}
+bool Tracker::learningPending() const { return impl_->learningPending(); }
 void Tracker::stop() { impl_->stop(); }
 
+// The const readers below that depend on the models run the pending updates first (impl_'s
+// pointee is not const): they answer as they would after update().
 double Tracker::confidenceAt(const cv::Mat& image, const AffineState& state,
                              std::string* error) const {
+  impl_->learn(nullptr);
   return impl_->confidenceAt(image, state, error);
 }
 double Tracker::confidenceAt(const cv::Mat& image, const cv::Rect2d& box,
@@ -218,8 +229,12 @@ const AffineState& Tracker::state() const { return impl_->state_; }
 cv::Size Tracker::frameSize() const { return impl_->frame_size_; }
 const cv::Mat& Tracker::saliencyMap() const { return impl_->saliency_.saliencyMap(); }
 const cv::Mat& Tracker::binarySaliencyMap() const { return impl_->saliency_.binaryMap(); }
-const cv::Mat& Tracker::superpixelImage() const { return impl_->matcher_.lastSegmentation(); }
+const cv::Mat& Tracker::superpixelImage() const {
+  impl_->learn(nullptr);  // the template's update may segment the estimate again
+  return impl_->matcher_.lastSegmentation();
+}
 std::vector<float> Tracker::histogramTemplate() const {
+  impl_->learn(nullptr);
   const Eigen::VectorXf& h = impl_->matcher_.histogramTemplate();
   return std::vector<float>(h.data(), h.data() + h.size());
 }
@@ -231,6 +246,7 @@ Tracker::Impl::Impl(const Params& params) : active_(params), pending_(params) {
 }
 
 bool Tracker::Impl::setParams(const Params& params, std::string* error) {
+  learn(nullptr);  // the pending updates learn with the parameters of their frame
   const std::vector<std::string> errors = params.validate();
   if (!errors.empty()) {
     if (error) {
@@ -255,6 +271,8 @@ bool Tracker::Impl::setParams(const Params& params, std::string* error) {
 }
 
 void Tracker::Impl::stop() {
+  learning_.due = false;  // the next init starts every model afresh
+  unshare();
   initialised_ = false;
   last_status_ = TrackStatus::kNoTarget;
   reported_status_ = TrackStatus::kNoTarget;
@@ -321,6 +339,7 @@ L2RlsScores Tracker::Impl::scoreState(const AffineState& s, bool mirrored) const
 }
 
 TrackResult Tracker::Impl::init(const cv::Mat& image, const AffineState& state) {
+  learn(nullptr);  // a rejected init leaves the target tracking, its last frame learnt
   TrackResult result;
   StageTimer t0;
   frame_ = &own_frame_;
@@ -382,17 +401,26 @@ void Tracker::Impl::initShapeFilter(ScaleFilter* filter, const AffineState& at) 
 // One frame: paper Fig. 1 — global search, integration, local search, refinement (inside the
 // local search), then this package's shape filters, the status and the model updates.
 TrackResult Tracker::Impl::update(const cv::Mat& image, const detail::SharedFrame* shared) {
+  StageTimer t_start;
+  TrackResult result = answer(image, shared);
+  if (!learning_.due) return result;  // a rejected frame
+  learn(&result);
+  t_start.setIn(&result, "total");
+  return result;
+}
+
+TrackResult Tracker::Impl::answer(const cv::Mat& image, const detail::SharedFrame* shared) {
+  learn(nullptr);  // the previous answer's updates read the previous frame
   TrackResult result;
   StageTimer t_start;
-  // A MultiTracker's frame and maps are read during this call only.
+  // A MultiTracker's frame and maps are read until learn() ends; unshared here when this
+  // frame leaves nothing to learn, or when a step throws.
   struct Unshare {
     Impl* impl;
     ~Unshare() {
-      impl->frame_ = &impl->own_frame_;
-      impl->shared_maps_ = nullptr;
-      impl->saliency_.borrowFeatures(nullptr);
+      if (!impl->learning_.due) impl->unshare();
     }
-  } unshare{this};
+  } unshare_guard{this};
   if (!acceptFrame(image, shared, &result)) return result;
   pool_.resize(active_.threads);
   result.timings_ms["l2rls"] = 0.0;
@@ -411,12 +439,40 @@ TrackResult Tracker::Impl::update(const cv::Mat& image, const detail::SharedFram
   detail::LocalEstimate local = searchLocally(plan, check, &result);
   const AffineState estimate = fitShape(clampToFrame(local.state), &result);
   mirrored_ = local.mirrored;  // reported by fillResult
-  const detail::Assessment assessment = assess(estimate, answer.have_response, &result);
-  updateModels(estimate, assessment, std::move(local.histogram), plan.theta_star,
-               answer.have_response, &result);
-  commit(estimate, assessment.model_status, &result);
+  detail::PendingLearning& l = learning_;
+  l.assessment = assess(estimate, answer.have_response, &result);
+  l.estimate = estimate;
+  l.histogram = std::move(local.histogram);
+  l.theta_star = plan.theta_star;
+  l.have_translation = answer.have_response;
+  l.translation_psr = result.translation_psr;
+  // The saliency weights re-learn on this frame (in learn()) when θ* is above τ_weight.
+  result.saliency_weights_updated =
+      active_.use_global_search && plan.theta_star > active_.tau_weight;
+  commit(estimate, l.assessment.model_status, &result);
+  l.due = true;
   t_start.setIn(&result, "total");
   return result;
+}
+
+void Tracker::Impl::learn(TrackResult* timings) {
+  if (!learning_.due) return;
+  // Done, even when an update throws: the next frame must not learn from this one again.
+  struct Done {
+    Impl* impl;
+    ~Done() {
+      impl->learning_.due = false;
+      impl->unshare();
+    }
+  } done{this};
+  TrackResult local;
+  updateModels(&learning_, timings ? timings : &local);
+}
+
+void Tracker::Impl::unshare() {
+  frame_ = &own_frame_;
+  shared_maps_ = nullptr;
+  saliency_.borrowFeatures(nullptr);
 }
 
 bool Tracker::Impl::acceptFrame(const cv::Mat& image, const detail::SharedFrame* shared,
@@ -617,10 +673,11 @@ detail::Assessment Tracker::Impl::assess(const AffineState& estimate, bool have_
 
 // The models are independent of one another: with threads, the L2-RLS templates, the shape
 // filters and the HSV template learn beside the translation filter and the saliency weights.
-void Tracker::Impl::updateModels(const AffineState& estimate,
-                                 const detail::Assessment& assessment, Eigen::VectorXf histogram,
-                                 double theta_star, bool have_translation, TrackResult* result) {
+void Tracker::Impl::updateModels(detail::PendingLearning* what, TrackResult* timings) {
   const Params& p = active_;
+  const AffineState& estimate = what->estimate;
+  const detail::Assessment& assessment = what->assessment;
+  Eigen::VectorXf& histogram = what->histogram;
   const bool learn = assessment.learn;
   const CentreSize b = centreSize(estimate, p.template_size);
   TrackResult first, second;  // each group's timings, on its own thread; merged below
@@ -650,21 +707,20 @@ void Tracker::Impl::updateModels(const AffineState& estimate,
   };
   auto surroundings = [&] {
     StageTimer t0;
-    if (have_translation && learn && result->translation_psr >= p.translation_filter_update_psr) {
+    if (what->have_translation && learn &&
+        what->translation_psr >= p.translation_filter_update_psr) {
       translation_filter_.update(frame_->bgr, b.centre, b.size, p);
       t0.addTo(&second, "translation");
     }
-    if (p.use_global_search && theta_star > p.tau_weight) {
+    if (p.use_global_search && what->theta_star > p.tau_weight) {
       t0.restart();
       saliency_.learnWeights(estimate, p.template_size, frame_size_, p);
-      second.saliency_weights_updated = true;
       t0.setIn(&second, "saliency_update");
     }
   };
   pool()->runBoth(appearance, surroundings);
-  addTimings(first, result);
-  addTimings(second, result);
-  result->saliency_weights_updated |= second.saliency_weights_updated;
+  addTimings(first, timings);
+  addTimings(second, timings);
 }
 
 void Tracker::Impl::commit(const AffineState& estimate, TrackStatus model_status,

@@ -141,6 +141,18 @@ struct Assessment {
   bool learn = false;                               // confidence ≥ update_min_confidence
 };
 
+// What an answered frame leaves for its model updates (Tracker::learn): they read the frame
+// (frame_, and the saliency maps it borrowed) and these.
+struct PendingLearning {
+  bool due = false;  // an answer's updates have not run yet
+  AffineState estimate;
+  Assessment assessment;
+  Eigen::VectorXf histogram;  // the estimate's HSV histogram, when the local search had it
+  double theta_star = 0.0;
+  bool have_translation = false;  // the translation filter answered this frame
+  double translation_psr = 0.0;
+};
+
 }  // namespace detail
 
 class Tracker::Impl {
@@ -151,6 +163,11 @@ class Tracker::Impl {
   TrackResult init(const cv::Mat& image, const AffineState& state);
   // `shared` (MultiTracker): the frame already converted, and maybe its saliency maps.
   TrackResult update(const cv::Mat& image, const detail::SharedFrame* shared = nullptr);
+  // update() in two halves: the estimate and status (the state moves to them), then the model
+  // updates. answer() runs the last answer's pending updates first.
+  TrackResult answer(const cv::Mat& image, const detail::SharedFrame* shared = nullptr);
+  void learn(TrackResult* timings);
+  bool learningPending() const { return learning_.due; }
   void stop();
   double confidenceAt(const cv::Mat& image, const AffineState& state, std::string* error) const;
 
@@ -183,10 +200,10 @@ class Tracker::Impl {
   // The estimate's confidence and the reported status.
   detail::Assessment assess(const AffineState& estimate, bool have_translation,
                             TrackResult* result) const;
-  // Model updates (paper Algorithm 2, lines 22-25).
-  void updateModels(const AffineState& estimate, const detail::Assessment& assessment,
-                    Eigen::VectorXf histogram, double theta_star, bool have_translation,
-                    TrackResult* result);
+  // Model updates (paper Algorithm 2, lines 22-25); their stage timings into *timings.
+  void updateModels(detail::PendingLearning* what, TrackResult* timings);
+  // Back to the tracker's own frame and maps after a MultiTracker's frame.
+  void unshare();
   // The estimate becomes the state; the status history for the next frame's search.
   void commit(const AffineState& estimate, TrackStatus model_status, TrackResult* result);
 
@@ -257,6 +274,7 @@ class Tracker::Impl {
   bool mirrored_ = false;
   cv::Mat map_buffer_;       // sampling grid, reused every frame
   Eigen::MatrixXf patches_;  // the particles' patches, reused every frame
+  detail::PendingLearning learning_;  // the last answer's model updates, until learn()
   detail::PoolHandle pool_;  // Params::threads; pool() below
   detail::WorkPool* pool() const { return pool_.get(); }
 };

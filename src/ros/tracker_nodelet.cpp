@@ -43,16 +43,19 @@
 //              ~diagnostics_max_rate (Hz, 1 / 100: ~track frequency bounds, WARN outside),
 //              ~diagnostics_max_delay (s, 1.0: ERROR when a ~track stamp is older than now by more)
 //
-// Threads: the subscription callbacks only store message pointers; one worker thread decodes
-// and tracks. A frame that arrives while another is processed waits in a single slot; a newer
-// arrival replaces it and the replaced frame counts as dropped (TrackedObject.frames_dropped),
-// so the queue never grows. Counters: every received frame is either processed (its first
-// answer) or dropped, so frames_received = frames_processed + frames_dropped once no frame waits;
-// answers to frames tracked again after a stamped init count in frames_retracked (a frame counts
-// once however many targets it is tracked for). Requests (inits per target, removals, ~stop) wait
-// under the lock and the worker applies them between frames: ~stop, then removals, then the
-// inits due on the next frame. The worker copies the parameter set under the lock at the start
-// of each frame, so changes apply between frames.
+// Threads: the subscription callbacks only store message pointers; one worker thread decodes and
+// tracks. It publishes a frame's answers before the models learn from it
+// (sht::MultiTracker::answer, then learn): with threads >= 2 the learning runs on a thread of its
+// own while the next frame arrives and is decoded, with one thread on the worker after the publish;
+// the boxes are those of update() either way. A frame that arrives while another is processed waits
+// in a single slot; a newer arrival replaces it and the replaced frame counts as dropped
+// (TrackedObject.frames_dropped), so the queue never grows. Counters: every received frame is
+// either processed (its first answer) or dropped, so frames_received = frames_processed +
+// frames_dropped once no frame waits; answers to frames tracked again after a stamped init count in
+// frames_retracked (a frame counts once however many targets it is tracked for). Requests (inits
+// per target, removals, ~stop) wait under the lock and the worker applies them between frames:
+// ~stop, then removals, then the inits due on the next frame. The worker copies the parameter set
+// under the lock at the start of each frame, so changes apply between frames.
 #include <algorithm>
 #include <condition_variable>
 #include <map>
@@ -83,6 +86,7 @@
 #include "sht_tracker/TrackedObject.h"
 #include "sht_tracker/TrackedObjectArray.h"
 #include "sht_tracker/TrackerConfig.h"
+#include "background_task.hpp"
 #include "config_conversion.hpp"
 #include "conversions.hpp"
 #include "diagnostics.hpp"
@@ -184,6 +188,12 @@ class TrackerNodelet : public nodelet::Nodelet {
   bool process(const BufferedFrame& frame, const std::vector<InitRequest>& inits,
                bool* inits_consumed, std::vector<int>* retrack);
   void applyRemoves(const std::map<int, bool>& removes);
+  // The model updates of the answer just published (sht::MultiTracker::learn): with threads
+  // ≥ 2 on learner_, beside the next frame's arrival and decoding; with one thread here, now.
+  // `frame` and `image` are kept until they have run (the core reads the image's pixels).
+  void startLearning(const BufferedFrame& frame, const cv::Mat& image);
+  // Waits for those updates; every use of tracker_ on the worker comes after it.
+  void finishLearning();
   // Reported with the next first answer (init_error on ~tracks, and on ~track for target 1)
   // and in /diagnostics.
   void addInitError(uint32_t id, const std::string& error);
@@ -254,8 +264,12 @@ class TrackerNodelet : public nodelet::Nodelet {
   sht::MultiTracker tracker_;
   std::map<int, sht::TrackStatus> last_status_;  // per target, its last answer's
   std::map<int, uint32_t> track_ids_;  // per target, its inits so far (kept after a removal)
+  // The updates' wall ms per target, written by the learning task, reported with the target's
+  // next answer (stage "previous_learn").
+  std::map<int, double> learn_ms_;
   int debug_target_ = 1;               // ~debug_target
   uint32_t frames_processed_ = 0, frames_rejected_ = 0, frames_retracked_ = 0;
+  BackgroundTask learner_;  // last: it stops before tracker_ and the buffers it reads go
 };
 
 TrackerNodelet::~TrackerNodelet() {
@@ -279,6 +293,7 @@ TrackerNodelet::~TrackerNodelet() {
   }
   wake_.notify_all();
   if (worker_.joinable()) worker_.join();
+  finishLearning();
 }
 
 void TrackerNodelet::onInit() {
@@ -689,6 +704,7 @@ void TrackerNodelet::workerLoop() {
       const sht::Params p = params_;
       params_changed_ = false;
       lock.unlock();
+      finishLearning();
       std::string error;
       if (!tracker_.setParams(p, &error)) NODELET_ERROR("parameters rejected: %s", error.c_str());
       lock.lock();
@@ -697,6 +713,7 @@ void TrackerNodelet::workerLoop() {
     if (stop_requested_) {
       stop_requested_ = false;
       lock.unlock();
+      finishLearning();
       tracker_.clear();
       last_status_.clear();
       lock.lock();
@@ -709,6 +726,7 @@ void TrackerNodelet::workerLoop() {
       std::map<int, bool> removes;
       removes.swap(pending_removes_);
       lock.unlock();
+      finishLearning();
       applyRemoves(removes);
       lock.lock();
       continue;
@@ -873,7 +891,9 @@ bool TrackerNodelet::process(const BufferedFrame& frame, const std::vector<InitR
   cv::Mat image;
   std::string frame_error;  // the frame could not be read (every target's error)
   std::map<int, TargetAnswer> answers;
-  if (!decode(frame, &image, &frame_error)) {
+  const bool decoded = decode(frame, &image, &frame_error);  // beside the last frame's learning
+  finishLearning();
+  if (!decoded) {
     // A stamped init on an unreadable old frame: nothing is re-tracked, the init waits for
     // the next frame (its first answer said why this one was rejected).
     if (retrack && !inits.empty()) return false;
@@ -948,12 +968,14 @@ bool TrackerNodelet::process(const BufferedFrame& frame, const std::vector<InitR
       }
     }
     if (!update_ids.empty()) {
-      sht::MultiTrackResult m = tracker_.update(image, update_ids);
+      sht::MultiTrackResult m = tracker_.answer(image, update_ids);
       bool rejected = false;
       for (sht::TargetResult& r : m.targets) {
         TargetAnswer& a = answers[r.id];
         a.id = r.id;
         a.result = std::move(r.result);
+        const auto learnt = learn_ms_.find(r.id);
+        if (learnt != learn_ms_.end()) a.result.timings_ms["previous_learn"] = learnt->second;
         if (a.result.ok) {
           a.updated = true;
         } else {
@@ -980,7 +1002,34 @@ bool TrackerNodelet::process(const BufferedFrame& frame, const std::vector<InitR
   }
   publish(frame, image, list, retrack ? *retrack_ids : std::vector<int>(), frame_error,
           init_errors, remove_error, start);
+  startLearning(frame, image);
   return true;
+}
+
+void TrackerNodelet::startLearning(const BufferedFrame& frame, const cv::Mat& image) {
+  learn_ms_.clear();
+  if (!tracker_.learningPending()) return;
+  auto learn = [this, frame, image] {
+    sht::MultiTrackResult timings;
+    for (int id : tracker_.ids()) timings.targets.push_back({id, sht::TrackResult()});
+    tracker_.learn(&timings);
+    for (const sht::TargetResult& t : timings.targets) {
+      const auto it = t.result.timings_ms.find("learn");
+      if (it != t.result.timings_ms.end()) learn_ms_[t.id] = it->second;
+    }
+  };
+  if (tracker_.params().threads >= 2) {
+    learner_.start(learn);
+  } else {
+    learn();
+  }
+}
+
+void TrackerNodelet::finishLearning() {
+  const std::string error = learner_.wait();
+  if (!error.empty()) {
+    NODELET_ERROR_THROTTLE(kThrottle, "model update failed: %s", error.c_str());
+  }
 }
 
 void TrackerNodelet::publish(const BufferedFrame& frame, const cv::Mat& image,

@@ -101,9 +101,10 @@ double meanIou(const Track& track, const std::vector<cv::Rect2d>& truth) {
   return sum / track.size();
 }
 
-// Feeds every frame to `multi`, calling `before(frame)` first, and collects target `id`'s answers.
+// Feeds every frame to `multi`, calling `before(frame)` first, and collects target `id`'s answers;
+// `halves`: answer() each frame, and learn() on every other one (else the next call runs it).
 template <class Before>
-std::map<int, Track> together(sht::MultiTracker* multi, Before before) {
+std::map<int, Track> together(sht::MultiTracker* multi, Before before, bool halves = false) {
   const Jogging& j = jogging();
   std::map<int, Track> out;
   for (size_t f = 0; f < j.frames.size(); ++f) {
@@ -116,7 +117,9 @@ std::map<int, Track> together(sht::MultiTracker* multi, Before before) {
     for (int id : multi->ids()) {
       if (!inits.count(id) || !inits[id].ok) to_track.push_back(id);
     }
-    const sht::MultiTrackResult r = multi->update(j.frames[f], to_track);
+    sht::MultiTrackResult r =
+        halves ? multi->answer(j.frames[f], to_track) : multi->update(j.frames[f], to_track);
+    if (halves && f % 2 == 0) multi->learn(&r);
     for (const sht::TargetResult& t : r.targets) {
       out[t.id].resize(j.frames.size());
       out[t.id][f] = t.result;
@@ -151,6 +154,41 @@ TEST(MultiTracker, TwoJoggersTogetherGetTheBoxesTheyGetAlone) {
     EXPECT_TRUE(one[f].ok && two[f].ok);
     EXPECT_NE(one[f].box, two[f].box) << "frame " << f;
   }
+}
+
+// answer() and learn() give every target the boxes of update(), also with a target
+// re-initialised, and another added, while the others' updates are pending.
+TEST(MultiTracker, AnswerThenLearnGivesTheBoxesOfUpdate) {
+  const Jogging& j = jogging();
+  const Track one = alone({{{0, j.truth1[0]}}});
+  const Track two = alone({{{0, j.truth2[0]}, {30, j.truth2[30]}}});
+  const Track three = alone({{{44, j.truth1[44]}}});
+  sht::MultiTracker multi;
+  const auto runs = together(
+      &multi,
+      [&](int f) {
+        std::map<int, sht::TrackResult> r;
+        if (f == 0) {
+          r[1] = multi.init(1, j.frames[0], j.truth1[0]);
+          r[2] = multi.init(2, j.frames[0], j.truth2[0]);
+        }
+        if (f == 30) {
+          EXPECT_TRUE(multi.learningPending());
+          r[2] = multi.init(2, j.frames[30], j.truth2[30]);
+        }
+        if (f == 44) {
+          EXPECT_TRUE(multi.learningPending());
+          r[3] = multi.init(3, j.frames[44], j.truth1[44]);
+        }
+        return r;
+      },
+      true);
+  EXPECT_TRUE(multi.learningPending());  // the last frame (59) was left to learn
+  multi.learn();
+  EXPECT_FALSE(multi.learningPending());
+  expectSameTrack(runs.at(1), one, "target 1");
+  expectSameTrack(runs.at(2), two, "target 2");
+  expectSameTrack(runs.at(3), three, "target 3");
 }
 
 TEST(MultiTracker, SameBoxesOnTwoThreads) {

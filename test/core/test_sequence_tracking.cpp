@@ -96,6 +96,55 @@ TEST(SequenceTracking, ThreadsGiveTheBoxesOfOneThread) {
   }
 }
 
+// answer() then learn() is update() in two halves: the same boxes, confidences and statuses
+// whether learn() is called at once, left to the next answer(), or run first by a reader of
+// the models (confidenceAt, histogramTemplate) or by setParams; on one thread and on two.
+TEST(SequenceTracking, AnswerThenLearnGivesTheBoxesOfUpdate) {
+  std::vector<sht::Sequence> seqs;
+  std::string err;
+  ASSERT_TRUE(sht::loadSequences(kBird2, "", &seqs, &err)) << err;
+  const sht::Sequence& seq = seqs[0];
+  for (const int threads : {1, 2}) {
+    sht::Params params;
+    params.threads = threads;
+    const TrackRun reference = track(params);
+    ASSERT_EQ(reference.boxes.size(), 99u);
+    sht::Tracker tracker(params);
+    const cv::Rect2d& g = seq.groundtruth[0];
+    ASSERT_TRUE(tracker.init(cv::imread(seq.frames[0]),
+                             cv::Rect2d(g.x - 1, g.y - 1, g.width, g.height)).ok);
+    EXPECT_FALSE(tracker.learningPending());
+    for (size_t f = 1; f < seq.frames.size(); ++f) {
+      SCOPED_TRACE("threads " + std::to_string(threads) + ", frame " + std::to_string(f));
+      const cv::Mat frame = cv::imread(seq.frames[f]);
+      sht::TrackResult r = tracker.answer(frame);
+      ASSERT_TRUE(r.ok) << r.error;
+      EXPECT_TRUE(tracker.learningPending());
+      EXPECT_EQ(r.box, cv::Rect2d(reference.boxes[f].x - 1, reference.boxes[f].y - 1,
+                                  reference.boxes[f].width, reference.boxes[f].height));
+      EXPECT_EQ(r.confidence, reference.confidences[f]);
+      EXPECT_EQ(r.timings_ms.count("learn"), 0u);
+      switch (f % 4) {
+        case 0:  // learn() now, with its timings
+          tracker.learn(&r);
+          EXPECT_FALSE(tracker.learningPending());
+          EXPECT_EQ(r.timings_ms.count("learn"), 1u);
+          break;
+        case 1:  // a reader of the models learns first
+          EXPECT_TRUE(std::isfinite(tracker.confidenceAt(frame, r.state)));
+          EXPECT_FALSE(tracker.learningPending());
+          break;
+        case 2:  // the same parameters again: learnt first, nothing else changes
+          ASSERT_TRUE(tracker.setParams(tracker.params()));
+          EXPECT_FALSE(tracker.learningPending());
+          break;
+        default:  // left to the next answer()
+          break;
+      }
+    }
+  }
+}
+
 // threads is live, and a tracker moved mid-sequence goes on as it would have (the moved-from
 // one is a fresh tracker, not tracking).
 TEST(SequenceTracking, ThreadsChangedLiveAndMovedTrackerKeepTheBoxes) {

@@ -11,7 +11,9 @@ stage time 0 exactly when matching is off (and > 0 when on and a local search ra
 template size of the last init (box width / state scale).
 Phase 2, free-running (frames at 30 Hz, or 30 / ~time_scale Hz, from a thread, 120 frames; a change per frame period
 from the main thread, racing the frames): every frame sent is answered or counted in
-frames_dropped, no frame is rejected, and the nodelet still tracks at the end.
+frames_dropped, no frame is rejected, and the nodelet still tracks at the end. ~threads: the
+tracker's threads the launch set (2 by default: the model updates then run on the nodelet's
+learning thread, racing the changes).
 """
 import sys
 import threading
@@ -44,6 +46,7 @@ class ReconfigureStressTest(unittest.TestCase):
         client = dynamic_reconfigure.client.Client("/sht_tracker", timeout=60 * scale)
         config = client.update_configuration({"use_superpixel_matching": True,
                                               "template_size": 32})
+        self.assertEqual(config["threads"], rospy.get_param("~threads", 1))  # the launch's
         superpixel, pending_template, template = True, 32, None
         superpixel_at_init = None  # the core builds the superpixel model at init only if on
         on_but_no_model = 0

@@ -1,7 +1,12 @@
 // The nodelet's standard outputs and start-up init without a ROS master: ~track_box's
 // convention (opencv_apps/RotatedRect as cv::RotatedRect), ~init_box decoding, the frame
-// buffer's byte bound, the /diagnostics status task, and the debug images' content.
+// buffer's byte bound, the /diagnostics status task, the debug images' content, and the
+// background task that runs the model updates.
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <stdexcept>
+#include <thread>
 #include <limits>
 #include <vector>
 
@@ -9,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "background_task.hpp"
 #include "conversions.hpp"
 #include "diagnostics.hpp"
 #include "frame_buffer.hpp"
@@ -115,6 +121,54 @@ sht_tracker::BufferedFrame frameOf(size_t bytes, uint64_t index) {
   msg->data.assign(bytes, 0);
   f.image = msg;
   return f;
+}
+
+// Tasks run one at a time, in order, off the caller's thread; wait() returns once the last one
+// has finished and reports what it threw, once.
+TEST(BackgroundTask, RunsTasksInOrderOneAtATimeAndReportsWhatTheyThrow) {
+  sht_tracker::BackgroundTask task;
+  EXPECT_EQ(task.wait(), "");  // nothing started: returns at once
+  std::vector<int> order;
+  std::atomic<int> running{0}, most{0};
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<bool> elsewhere{true};
+  for (int i = 0; i < 20; ++i) {
+    task.start([&, i] {
+      const int now = ++running;
+      most = std::max(most.load(), now);
+      if (std::this_thread::get_id() == caller) elsewhere = false;
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      order.push_back(i);  // one task at a time: no lock needed
+      --running;
+    });
+  }
+  EXPECT_EQ(task.wait(), "");
+  ASSERT_EQ(order.size(), 20u);  // wait() returned after the last task
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(order[size_t(i)], i);
+  EXPECT_EQ(most.load(), 1);
+  EXPECT_TRUE(elsewhere.load());
+  task.start([] { throw std::runtime_error("learning failed"); });
+  EXPECT_EQ(task.wait(), "learning failed");
+  EXPECT_EQ(task.wait(), "");  // reported once
+  task.start([] { throw 3; });
+  EXPECT_EQ(task.wait(), "unknown exception");
+  bool ran = false;
+  task.start([&ran] { ran = true; });  // still usable after a throw
+  EXPECT_EQ(task.wait(), "");
+  EXPECT_TRUE(ran);
+}
+
+// The destructor waits for the task in progress.
+TEST(BackgroundTask, DestructorWaitsForTheTask) {
+  std::atomic<bool> done{false};
+  {
+    sht_tracker::BackgroundTask task;
+    task.start([&done] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      done = true;
+    });
+  }
+  EXPECT_TRUE(done.load());
 }
 
 TEST(FrameBufferBytes, OldestFramesGoToStayUnderTheBound) {
