@@ -8,6 +8,7 @@
 #      LD_PRELOAD=libtsan.so.2 (the manager binary is the system's, uninstrumented; the runtime
 #      must be in the process before our instrumented plugin is dlopen'ed), reports written to
 #      $TSAN_LOG.<pid>, suppressions from test/ros/tsan.supp;
+#      (${TSAN_LAUNCH_ARGS} are added to its arguments, e.g. threads:=1; the test's default is 2);
 #   3. names our plugin's frames with addr2line ($TSAN_LOG.symbolized) and prints a summary: the
 #      number of reports left, and how many have a frame in our code.
 # Exit status 0 when the rostest passed and TSan reported nothing outside the suppressions.
@@ -47,7 +48,7 @@ start=$(date +%s)
 echo "tsan: rostest reconfigure_stress.test (manager under ThreadSanitizer)"
 rostest --text sht_tracker reconfigure_stress.test \
   manager_prefix:="env LD_PRELOAD=$tsan_lib TSAN_OPTIONS=$opts" time_scale:=10 \
-  >"$build_dir/tsan/rostest.log" 2>&1
+  ${TSAN_LAUNCH_ARGS:-} >"$build_dir/tsan/rostest.log" 2>&1
 rc=$?
 # rostest's exit status alone does not tell a test that never ran: require its summary line.
 grep -q "reconfigure stress:" "$build_dir/tsan/rostest.log" && \

@@ -68,7 +68,9 @@ class MultiTracker {
   void clear();
 
   /// Tracks every target on `image`. With two or more, the frame's conversion and the saliency
-  /// maps are computed once for all; a single target works exactly as a Tracker alone. A frame
+  /// maps are computed once for all, and with Params::threads > 1 the targets run side by side,
+  /// one thread each; a single target works exactly as a Tracker alone (its own work split
+  /// over the threads). The boxes are those of one thread either way. A frame
   /// that cannot be used gives each target the answer its own Tracker would give (ok = false,
   /// the error, its last estimate).
   MultiTrackResult update(const cv::Mat& image);

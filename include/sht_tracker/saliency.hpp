@@ -110,6 +110,9 @@ class SaliencySearch {
   /// last findCandidates.
   const cv::Mat& saliencyMap() const { return saliency_map_; }
   const cv::Mat& binaryMap() const { return binary_map_; }
+  /// Computes FᵀF of these maps now (it is otherwise computed at the first regression on them),
+  /// so that targets borrowing the maps may learn their weights on several threads at once.
+  void prepareGram() const { gram(); }
   /// Step timings of the last computeFeatures / findCandidates.
   const SaliencyTimings& timings() const { return timings_; }
 

@@ -3,6 +3,7 @@
 #include "sht_tracker/multi_tracker.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <sstream>
 #include <utility>
 
@@ -54,14 +55,38 @@ class MultiTracker::Impl {
   // The saliency maps of this frame at the size of the first target (in `ids`) that searches
   // globally; nullptr when none does.
   const SaliencySearch* sharedMaps(const std::vector<int>& ids, cv::Size size);
-  // Target `id`'s answer on this frame, with the shared work or (shared null) alone.
-  TrackResult trackOne(int id, const cv::Mat& image, const detail::SharedFrame* shared,
-                       bool learn_now);
+
+  // fn(i) for i in [0, n): side by side on pool_ when it has threads and n > 1, every target's
+  // stages then inline (Tracker::Impl::inline_stages_); else one after another.
+  void forEachTarget(const std::vector<Tracker::Impl*>& targets,
+                     const std::function<void(size_t)>& fn);
 
   detail::SharedFrame shared_;
   SaliencySearch maps_;
   detail::PoolHandle pool_;
 };
+
+void MultiTracker::Impl::forEachTarget(const std::vector<Tracker::Impl*>& targets,
+                                       const std::function<void(size_t)>& fn) {
+  pool_.resize(params_.threads);
+  detail::WorkPool* pool = pool_.get();
+  if (targets.size() < 2 || pool->size() < 2) {
+    for (size_t i = 0; i < targets.size(); ++i) fn(i);
+    return;
+  }
+  struct Inline {
+    const std::vector<Tracker::Impl*>& targets;
+    explicit Inline(const std::vector<Tracker::Impl*>& t) : targets(t) {
+      for (Tracker::Impl* impl : targets) impl->inline_stages_ = true;
+    }
+    ~Inline() {
+      for (Tracker::Impl* impl : targets) impl->inline_stages_ = false;
+    }
+  } inline_stages{targets};
+  pool->run(static_cast<int>(targets.size()), [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) fn(static_cast<size_t>(i));
+  });
+}
 
 const SaliencySearch* MultiTracker::Impl::sharedMaps(const std::vector<int>& ids, cv::Size size) {
   for (int id : ids) {
@@ -77,32 +102,25 @@ const SaliencySearch* MultiTracker::Impl::sharedMaps(const std::vector<int>& ids
   return nullptr;
 }
 
-TrackResult MultiTracker::Impl::trackOne(int id, const cv::Mat& image,
-                                         const detail::SharedFrame* shared, bool learn_now) {
-  const auto it = targets_.find(id);
-  if (it == targets_.end()) {
-    TrackResult r;
-    r.error = "no target with id " + std::to_string(id);
-    return r;
-  }
-  Tracker::Impl& t = *it->second.impl_;
-  return learn_now ? t.update(image, shared) : t.answer(image, shared);
-}
-
 void MultiTracker::Impl::learn(MultiTrackResult* into) {
+  std::vector<Tracker::Impl*> pending;
+  std::vector<TrackResult*> timings;
   for (auto& kv : targets_) {
-    Tracker::Impl& t = *kv.second.impl_;
-    if (!t.learningPending()) continue;
-    TrackResult* timings = nullptr;
+    Tracker::Impl* t = kv.second.impl_.get();
+    if (!t->learningPending()) continue;
+    pending.push_back(t);
+    timings.push_back(nullptr);
     if (into) {
       for (TargetResult& r : into->targets) {
-        if (r.id == kv.first) timings = &r.result;
+        if (r.id == kv.first) timings.back() = &r.result;
       }
     }
-    StageTimer t0;
-    t.learn(timings);
-    if (timings) t0.setIn(timings, "learn");
   }
+  forEachTarget(pending, [&](size_t i) {
+    StageTimer t0;
+    pending[i]->learn(timings[i]);
+    if (timings[i]) t0.setIn(timings[i], "learn");
+  });
 }
 
 MultiTrackResult MultiTracker::Impl::track(const cv::Mat& image, std::vector<int> ids,
@@ -123,11 +141,30 @@ MultiTrackResult MultiTracker::Impl::track(const cv::Mat& image, std::vector<int
   out.shared_cpu_timings_ms["frame"] = t.cpuMs();
   t.restart();
   shared_.maps = share && shared_.ok ? sharedMaps(ids, image.size()) : nullptr;
+  // Side by side, the targets would compute the maps' FᵀF (lazily, at their first regression)
+  // at the same time: it is computed here, once, instead.
+  if (shared_.maps && params_.threads > 1) maps_.prepareGram();
   out.shared_timings_ms["saliency_maps"] = t.wallMs();
   out.shared_cpu_timings_ms["saliency_maps"] = t.cpuMs();
+  std::vector<Tracker::Impl*> known;  // the ids with a target, in order
   for (int id : ids) {
-    out.targets.push_back({id, trackOne(id, image, share ? &shared_ : nullptr, learn_now)});
+    out.targets.push_back({id, TrackResult()});
+    const auto it = targets_.find(id);
+    if (it == targets_.end()) {
+      out.targets.back().result.error = "no target with id " + std::to_string(id);
+    } else {
+      known.push_back(it->second.impl_.get());
+    }
   }
+  std::vector<TrackResult*> slots;
+  for (TargetResult& r : out.targets) {
+    if (r.result.error.empty()) slots.push_back(&r.result);
+  }
+  forEachTarget(known, [&](size_t i) {
+    Tracker::Impl& target = *known[i];
+    const detail::SharedFrame* with = share ? &shared_ : nullptr;
+    *slots[i] = learn_now ? target.update(image, with) : target.answer(image, with);
+  });
   shared_.maps = nullptr;
   out.shared_timings_ms["total"] = total.wallMs();
   out.shared_cpu_timings_ms["total"] = total.cpuMs();

@@ -276,7 +276,14 @@ class Tracker::Impl {
   Eigen::MatrixXf patches_;  // the particles' patches, reused every frame
   detail::PendingLearning learning_;  // the last answer's model updates, until learn()
   detail::PoolHandle pool_;  // Params::threads; pool() below
-  detail::WorkPool* pool() const { return pool_.get(); }
+  detail::PoolHandle single_;  // size 1: the stages run inline
+ public:
+  // Set by a MultiTracker that runs its targets side by side on its own pool: each target's
+  // stages then run on the thread it was given (the values are those of any pool size).
+  bool inline_stages_ = false;
+
+ private:
+  detail::WorkPool* pool() const { return inline_stages_ ? single_.get() : pool_.get(); }
 };
 
 }  // namespace sht

@@ -191,19 +191,38 @@ TEST(MultiTracker, AnswerThenLearnGivesTheBoxesOfUpdate) {
   expectSameTrack(runs.at(3), three, "target 3");
 }
 
-TEST(MultiTracker, SameBoxesOnTwoThreads) {
+// With threads > 1 the targets run side by side on the MultiTracker's pool (each one's stages
+// inline): every target gets its one-thread boxes, with update() and with answer() + learn(),
+// for as many targets as threads and for more.
+TEST(MultiTracker, TargetsSideBySideGetTheBoxesTheyGetAlone) {
   const Jogging& j = jogging();
-  sht::Params params;
-  params.threads = 2;
   const Track one = alone({{{0, j.truth1[0]}}});  // one thread
-  sht::MultiTracker multi(params);
-  const auto runs = together(&multi, [&](int f) {
-    std::map<int, sht::TrackResult> r;
-    if (f == 0) r[1] = multi.init(1, j.frames[0], j.truth1[0]);
-    if (f == 0) r[2] = multi.init(2, j.frames[0], j.truth2[0]);
-    return r;
-  });
-  expectSameTrack(runs.at(1), one, "target 1");
+  const Track two = alone({{{0, j.truth2[0]}}});
+  const Track three = alone({{{0, j.truth1[0]}, {20, j.truth2[20]}}});
+  for (const int threads : {2, 3}) {
+    for (const bool halves : {false, true}) {
+      SCOPED_TRACE("threads " + std::to_string(threads) + (halves ? ", answer + learn" : ""));
+      sht::Params params;
+      params.threads = threads;
+      sht::MultiTracker multi(params);
+      const auto runs = together(
+          &multi,
+          [&](int f) {
+            std::map<int, sht::TrackResult> r;
+            if (f == 0) {
+              r[1] = multi.init(1, j.frames[0], j.truth1[0]);
+              r[2] = multi.init(2, j.frames[0], j.truth2[0]);
+              r[3] = multi.init(3, j.frames[0], j.truth1[0]);
+            }
+            if (f == 20) r[3] = multi.init(3, j.frames[20], j.truth2[20]);
+            return r;
+          },
+          halves);
+      expectSameTrack(runs.at(1), one, "target 1");
+      expectSameTrack(runs.at(2), two, "target 2");
+      expectSameTrack(runs.at(3), three, "target 3");
+    }
+  }
 }
 
 TEST(MultiTracker, AddRemoveAndReinitLeaveTheOthersAsAlone) {
