@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One-off ThreadSanitizer run of the core's threads (docs/RELIABILITY.md): not part of CI.
-# Builds the core library in ${TSAN_BUILD_DIR:-build-tsan} with -fsanitize=thread (the same
-# configuration as scripts/tsan_reconfigure.sh), compiles test/reliability/tsan_multi_tracker.cpp
+# Builds the core library in ${TSAN_BUILD_DIR:-build-tsan} with -fsanitize=thread (the
+# configuration of scripts/tsan_env.sh, as scripts/tsan_reconfigure.sh), compiles test/reliability/tsan_multi_tracker.cpp
 # against it, and runs it: three targets side by side on two threads, update() and answer() +
 # learn(). Suppressions: test/reliability/tsan_core.supp. Exit 0 when it ran and TSan reported
 # nothing outside them.
@@ -9,13 +9,9 @@ set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${TSAN_BUILD_DIR:-$here/build-tsan}"
 mkdir -p "$build_dir/tsan"
-flags="-fsanitize=thread -g -O1"
-if ! cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="$flags" \
-    -DCMAKE_C_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread \
-    -DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread -DPYTHON_EXECUTABLE=/usr/bin/python3 \
-    -DPython3_EXECUTABLE=/usr/bin/python3 >"$build_dir/cmake.log" 2>&1; then
-  tail -30 "$build_dir/cmake.log"; echo "tsan_core: configure failed"; exit 1
-fi
+# shellcheck source=scripts/tsan_env.sh
+source "$here/scripts/tsan_env.sh"
+sht_tsan_configure "$here" "$build_dir" || { echo "tsan_core: configure failed"; exit 1; }
 if ! cmake --build "$build_dir" -j"${TSAN_JOBS:-2}" --target sht_tracker_core \
     >"$build_dir/build_core.log" 2>&1; then
   grep -E "error" "$build_dir/build_core.log" | head -20; echo "tsan_core: build failed"; exit 1
@@ -23,7 +19,7 @@ fi
 lib="$(dirname "$(find "$build_dir" -name 'libsht_tracker_core.so' | head -1)")"
 driver="$build_dir/tsan/tsan_multi_tracker"
 # shellcheck disable=SC2046
-if ! g++ -std=c++17 $flags -I"$here/include" $(pkg-config --cflags opencv4) \
+if ! g++ -std=c++17 $tsan_flags -I"$here/include" $(pkg-config --cflags opencv4) \
     "$here/test/reliability/tsan_multi_tracker.cpp" -o "$driver" -L"$lib" -lsht_tracker_core \
     $(pkg-config --libs opencv4) -Wl,-rpath,"$lib"; then
   echo "tsan_core: driver build failed"; exit 1

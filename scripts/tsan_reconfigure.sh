@@ -20,13 +20,9 @@ jobs="${TSAN_JOBS:-2}"
 mkdir -p "$build_dir" "$(dirname "$log")"
 rm -f "$log".*
 
-flags="-fsanitize=thread -g -O1"
-if ! cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="$flags" \
-    -DCMAKE_C_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread \
-    -DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread -DPYTHON_EXECUTABLE=/usr/bin/python3 \
-    -DPython3_EXECUTABLE=/usr/bin/python3 >"$build_dir/cmake.log" 2>&1; then
-  tail -30 "$build_dir/cmake.log"; echo "tsan: configure failed"; exit 1
-fi
+# shellcheck source=scripts/tsan_env.sh
+source "$here/scripts/tsan_env.sh"
+sht_tsan_configure "$here" "$build_dir" || { echo "tsan: configure failed"; exit 1; }
 echo "tsan: building sht_tracker_nodelet and the Python messages in $build_dir (-j$jobs)"
 if ! cmake --build "$build_dir" -j"$jobs" --target sht_tracker_nodelet sht_tracker_node \
     sht_tracker_generate_messages_py sht_tracker_gencfg \

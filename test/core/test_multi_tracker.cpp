@@ -128,6 +128,15 @@ std::map<int, Track> together(sht::MultiTracker* multi, Before before, bool halv
   return out;
 }
 
+// Targets 1 and 2, the two runners, started on frame 0: their init answers.
+std::map<int, sht::TrackResult> startRunners(sht::MultiTracker* multi) {
+  const Jogging& j = jogging();
+  std::map<int, sht::TrackResult> r;
+  r[1] = multi->init(1, j.frames[0], j.truth1[0]);
+  r[2] = multi->init(2, j.frames[0], j.truth2[0]);
+  return r;
+}
+
 }  // namespace
 
 TEST(MultiTracker, TwoJoggersTogetherGetTheBoxesTheyGetAlone) {
@@ -138,12 +147,7 @@ TEST(MultiTracker, TwoJoggersTogetherGetTheBoxesTheyGetAlone) {
   const Track two = alone({{{0, j.truth2[0]}}});
   sht::MultiTracker multi;
   const auto runs = together(&multi, [&](int f) {
-    std::map<int, sht::TrackResult> r;
-    if (f == 0) {
-      r[1] = multi.init(1, j.frames[0], j.truth1[0]);
-      r[2] = multi.init(2, j.frames[0], j.truth2[0]);
-    }
-    return r;
+    return f == 0 ? startRunners(&multi) : std::map<int, sht::TrackResult>();
   });
   expectSameTrack(runs.at(1), one, "target 1");
   expectSameTrack(runs.at(2), two, "target 2");
@@ -168,10 +172,7 @@ TEST(MultiTracker, AnswerThenLearnGivesTheBoxesOfUpdate) {
       &multi,
       [&](int f) {
         std::map<int, sht::TrackResult> r;
-        if (f == 0) {
-          r[1] = multi.init(1, j.frames[0], j.truth1[0]);
-          r[2] = multi.init(2, j.frames[0], j.truth2[0]);
-        }
+        if (f == 0) r = startRunners(&multi);
         if (f == 30) {
           EXPECT_TRUE(multi.learningPending());
           r[2] = multi.init(2, j.frames[30], j.truth2[30]);
@@ -210,8 +211,7 @@ TEST(MultiTracker, TargetsSideBySideGetTheBoxesTheyGetAlone) {
           [&](int f) {
             std::map<int, sht::TrackResult> r;
             if (f == 0) {
-              r[1] = multi.init(1, j.frames[0], j.truth1[0]);
-              r[2] = multi.init(2, j.frames[0], j.truth2[0]);
+              r = startRunners(&multi);
               r[3] = multi.init(3, j.frames[0], j.truth1[0]);
             }
             if (f == 20) r[3] = multi.init(3, j.frames[20], j.truth2[20]);
