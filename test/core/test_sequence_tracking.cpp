@@ -120,8 +120,9 @@ TEST(SequenceTracking, AnswerThenLearnGivesTheBoxesOfUpdate) {
       sht::TrackResult r = tracker.answer(frame);
       ASSERT_TRUE(r.ok) << r.error;
       EXPECT_TRUE(tracker.learningPending());
-      EXPECT_EQ(r.box, cv::Rect2d(reference.boxes[f].x - 1, reference.boxes[f].y - 1,
-                                  reference.boxes[f].width, reference.boxes[f].height));
+      // 1-based as track() stores them (the same + 1: x + 1 - 1 need not give back x's bits).
+      EXPECT_EQ(cv::Rect2d(r.box.x + 1, r.box.y + 1, r.box.width, r.box.height),
+                reference.boxes[f]);
       EXPECT_EQ(r.confidence, reference.confidences[f]);
       EXPECT_EQ(r.timings_ms.count("learn"), 0u);
       switch (f % 4) {
