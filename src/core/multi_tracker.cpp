@@ -58,15 +58,14 @@ class MultiTracker::Impl {
 
   // fn(i) for i in [0, n): side by side on pool_ when it has threads and n > 1, every target's
   // stages then inline (Tracker::Impl::inline_stages_); else one after another.
-  void forEachTarget(const std::vector<Tracker::Impl*>& targets,
-                     const std::function<void(size_t)>& fn);
+  void forEachTarget(const std::vector<Tracker*>& targets, const std::function<void(size_t)>& fn);
 
   detail::SharedFrame shared_;
   SaliencySearch maps_;
   detail::PoolHandle pool_;
 };
 
-void MultiTracker::Impl::forEachTarget(const std::vector<Tracker::Impl*>& targets,
+void MultiTracker::Impl::forEachTarget(const std::vector<Tracker*>& targets,
                                        const std::function<void(size_t)>& fn) {
   pool_.resize(params_.threads);
   detail::WorkPool* pool = pool_.get();
@@ -75,12 +74,12 @@ void MultiTracker::Impl::forEachTarget(const std::vector<Tracker::Impl*>& target
     return;
   }
   struct Inline {
-    const std::vector<Tracker::Impl*>& targets;
-    explicit Inline(const std::vector<Tracker::Impl*>& t) : targets(t) {
-      for (Tracker::Impl* impl : targets) impl->inline_stages_ = true;
+    const std::vector<Tracker*>& targets;
+    explicit Inline(const std::vector<Tracker*>& t) : targets(t) {
+      for (Tracker* target : targets) target->impl_->inline_stages_ = true;
     }
     ~Inline() {
-      for (Tracker::Impl* impl : targets) impl->inline_stages_ = false;
+      for (Tracker* target : targets) target->impl_->inline_stages_ = false;
     }
   } inline_stages{targets};
   pool->run(static_cast<int>(targets.size()), [&](int begin, int end) {
@@ -103,12 +102,11 @@ const SaliencySearch* MultiTracker::Impl::sharedMaps(const std::vector<int>& ids
 }
 
 void MultiTracker::Impl::learn(MultiTrackResult* into) {
-  std::vector<Tracker::Impl*> pending;
+  std::vector<Tracker*> pending;
   std::vector<TrackResult*> timings;
   for (auto& kv : targets_) {
-    Tracker::Impl* t = kv.second.impl_.get();
-    if (!t->learningPending()) continue;
-    pending.push_back(t);
+    if (!kv.second.learningPending()) continue;
+    pending.push_back(&kv.second);
     timings.push_back(nullptr);
     if (into) {
       for (TargetResult& r : into->targets) {
@@ -116,11 +114,8 @@ void MultiTracker::Impl::learn(MultiTrackResult* into) {
       }
     }
   }
-  forEachTarget(pending, [&](size_t i) {
-    StageTimer t0;
-    pending[i]->learn(timings[i]);
-    if (timings[i]) t0.setIn(timings[i], "learn");
-  });
+  // Tracker::learn adds "learn", the updates' total, to each target's timings.
+  forEachTarget(pending, [&](size_t i) { pending[i]->learn(timings[i]); });
 }
 
 MultiTrackResult MultiTracker::Impl::track(const cv::Mat& image, std::vector<int> ids,
@@ -146,23 +141,22 @@ MultiTrackResult MultiTracker::Impl::track(const cv::Mat& image, std::vector<int
   if (shared_.maps && params_.threads > 1) maps_.prepareGram();
   out.shared_timings_ms["saliency_maps"] = t.wallMs();
   out.shared_cpu_timings_ms["saliency_maps"] = t.cpuMs();
-  std::vector<Tracker::Impl*> known;  // the ids with a target, in order
+  std::vector<Tracker*> known;      // the ids with a target, in order ...
+  std::vector<TrackResult*> slots;  // ... and where each one's answer goes
+  out.targets.reserve(ids.size());  // no reallocation: slots point into it
   for (int id : ids) {
     out.targets.push_back({id, TrackResult()});
     const auto it = targets_.find(id);
     if (it == targets_.end()) {
       out.targets.back().result.error = "no target with id " + std::to_string(id);
     } else {
-      known.push_back(it->second.impl_.get());
+      known.push_back(&it->second);
+      slots.push_back(&out.targets.back().result);
     }
   }
-  std::vector<TrackResult*> slots;
-  for (TargetResult& r : out.targets) {
-    if (r.result.error.empty()) slots.push_back(&r.result);
-  }
+  const detail::SharedFrame* with = share ? &shared_ : nullptr;
   forEachTarget(known, [&](size_t i) {
-    Tracker::Impl& target = *known[i];
-    const detail::SharedFrame* with = share ? &shared_ : nullptr;
+    Tracker::Impl& target = *known[i]->impl_;
     *slots[i] = learn_now ? target.update(image, with) : target.answer(image, with);
   });
   shared_.maps = nullptr;
