@@ -60,6 +60,7 @@ set(SHT_CORE_SOURCES
   src/core/translation_filter.cpp
   src/core/global_search.cpp
   src/core/local_search.cpp
+  src/core/models.cpp
   src/core/tracker.cpp
   src/core/multi_tracker.cpp
   src/core/work_pool.cpp)

@@ -53,10 +53,11 @@ class Tracker {
   /// unchanged until then. The result's timings cover this half only.
   TrackResult answer(const cv::Mat& image);
   /// The second half: the models learn from the last answer's frame (nothing when none is
-  /// pending). Every call that reads or changes the models (answer, update, init, setParams,
-  /// confidenceAt, superpixelImage, histogramTemplate) runs it first, so answer() and learn()
-  /// give the results of update() whatever the caller does in between; stop() drops them
-  /// (the next init trains every model afresh). Not thread-safe, as every call here: a caller
+  /// pending). Every call that changes the models (answer, update, init, setParams) runs it
+  /// first, so answer() and learn() give the results of update() whatever the caller does in
+  /// between; stop() drops them (the next init trains every model afresh). The const readers
+  /// (confidenceAt, superpixelImage, histogramTemplate) never run it: between answer() and
+  /// learn() they read the models as that answer used them. Not thread-safe, as every call here: a caller
   /// that runs it on another thread makes no other call until it returns. `timings`: the
   /// updates' stage timings and "learn", their total, are added to it.
   void learn(TrackResult* timings = nullptr);
@@ -69,7 +70,8 @@ class Tracker {
   /// (the value the integration compares with τc, τcw and τ̄c, and the status thresholds with
   /// the estimate's), without changing anything in the tracker. Called before update(image),
   /// it tells whether a box (the ground truth, say) would have been preferred by the model the
-  /// search used. NaN, with *error set, when not tracking or the image or state is not valid.
+  /// search used (after answer(), before learn(): the model that answer used). NaN, with
+  /// *error set, when not tracking or the image or state is not valid.
   double confidenceAt(const cv::Mat& image, const AffineState& state,
                       std::string* error = nullptr) const;
   /// The same for an axis-aligned box (x, y, w, h; 0-based top-left) at the template's shape.
@@ -83,7 +85,7 @@ class Tracker {
   /// Display helpers for the last frame (empty until computed): the saliency map S and its
   /// binary map (global search), the last superpixel segmentation, and the HSV histogram
   /// template H_t of the superpixel stage (a copy: H, S and V bins concatenated; empty without
-  /// the stage). No Eigen type crosses this API, so callers need not share the core's flags.
+  /// the stage; with an update pending, the template before it). No Eigen type crosses this API, so callers need not share the core's flags.
   const cv::Mat& saliencyMap() const;
   const cv::Mat& binarySaliencyMap() const;
   const cv::Mat& superpixelImage() const;

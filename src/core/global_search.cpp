@@ -13,10 +13,7 @@ namespace sht {
 
 using detail::StageTimer;
 
-detail::SearchPlan Tracker::Impl::globalSearch(TrackResult* result) {
-  detail::SearchPlan plan;
-  plan.centre = plan.best_candidate = state_;
-  plan.candidate_mirrored = mirrored_;
+void Tracker::Impl::globalSearch(detail::SearchPlan* plan, TrackResult* result) {
   StageTimer t0;
   const std::vector<AffineState> candidates = findCandidates(result);
   t0.setIn(result, "saliency");
@@ -37,8 +34,7 @@ detail::SearchPlan Tracker::Impl::globalSearch(TrackResult* result) {
     result->timings_ms["saliency"] += result->timings_ms["saliency_scoring"];
     result->cpu_timings_ms["saliency"] += result->cpu_timings_ms["saliency_scoring"];
   }
-  integrate(best, &plan, result);
-  return plan;
+  integrate(best, plan, result);
 }
 
 // The salient regions' centres X_c (paper §III) at the last frame's shape, clamped to the frame.
@@ -153,15 +149,15 @@ void Tracker::Impl::integrate(const detail::CandidateScore& best, detail::Search
   plan->candidate_mirrored = best.mirrored;
   result->best_candidate_confidence = best.theta_star;
   if (best.theta_star > p.tau_high) {
-    result->search_case = SearchCase::kAcceptCandidate;
+    plan->search_case = SearchCase::kAcceptCandidate;
     plan->skip_local = true;
     return;
   }
   if (!(best.theta_star > p.tau_low)) {
-    result->search_case = SearchCase::kLocalAtLast;
+    plan->search_case = SearchCase::kLocalAtLast;
     return;
   }
-  result->search_case = SearchCase::kLocalAtCandidate;
+  plan->search_case = SearchCase::kLocalAtCandidate;
   plan->centre = best.state;
   // Gap in the paper: case 2 trusts a middling θ* enough to move the whole local search to the
   // candidate, which loses a target that is still where it was whenever a distractor scores in
@@ -175,18 +171,19 @@ void Tracker::Impl::integrate(const detail::CandidateScore& best, detail::Search
     const detail::DualOutcome dual = dualSearch(*plan, result);
     plan->best_candidate = dual.winner.state;
     plan->candidate_mirrored = dual.winner.mirrored;
-    if (!dual.candidate_won) result->search_case = SearchCase::kLocalAtLast;
+    if (!dual.candidate_won) plan->search_case = SearchCase::kLocalAtLast;
     plan->skip_local = true;
   }
 }
 
 // A local search at the candidate and one at the last estimate; the one whose estimate the
-// model scores higher wins (a tie: the candidate).
+// model scores higher wins (a tie: the candidate). Their particles are scored with the plan's
+// verdict, the previous frame's: this frame's filter answers beside the global search.
 detail::DualOutcome Tracker::Impl::dualSearch(const detail::SearchPlan& plan,
                                                 TrackResult* result) {
   detail::LocalEstimate at_candidate =
-      localSearch(plan.best_candidate, plan.candidate_mirrored, result);
-  detail::LocalEstimate at_last = localSearch(state_, mirrored_, result);
+      localSearch(plan.best_candidate, plan.candidate_mirrored, plan.verdict, result);
+  detail::LocalEstimate at_last = localSearch(state_, mirrored_, plan.verdict, result);
   at_candidate.state = clampToFrame(at_candidate.state);
   at_last.state = clampToFrame(at_last.state);
   Eigen::MatrixXf pair(active_.template_size * active_.template_size, 2), one;

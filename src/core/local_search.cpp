@@ -65,14 +65,13 @@ RefinementSystem refinementSystem(const Eigen::MatrixXf& cand, const L2RlsModel&
 // After an unconfident frame, recovery_share of the particles go back to the last confident
 // estimate instead.
 detail::LocalEstimate Tracker::Impl::searchLocally(const detail::SearchPlan& plan,
-                                                   const detail::TranslationCheck& check,
                                                    TrackResult* result) {
   const Params& p = active_;
-  const bool at_candidate = result->search_case == SearchCase::kLocalAtCandidate;
+  const bool at_candidate = plan.search_case == SearchCase::kLocalAtCandidate;
   const AffineState* other = nullptr;
   double share = 0.0;
   if (at_candidate && last_status_ == TrackStatus::kTracking) {
-    other = &check.at_peak;
+    other = &plan.at_peak;
     share = p.local_keep_last_share;
   } else if (last_status_ != TrackStatus::kTracking && p.recovery_share > 0.0 &&
              frames_since_confident_ <= p.recovery_frames) {
@@ -83,18 +82,19 @@ detail::LocalEstimate Tracker::Impl::searchLocally(const detail::SearchPlan& pla
   // Case (i), or a dual search: the candidate (or the dual search's winner) in its orientation.
   if (plan.skip_local) return {plan.best_candidate, plan.candidate_mirrored, {}};
   // Only case (ii) centres a cloud on a (possibly mirrored) candidate.
-  return localSearch(plan.centre, at_candidate ? plan.candidate_mirrored : mirrored_, result,
-                     other, share);
+  return localSearch(plan.centre, at_candidate ? plan.candidate_mirrored : mirrored_,
+                     plan.verdict, result, other, share);
 }
 
 detail::LocalEstimate Tracker::Impl::localSearch(const AffineState& centre, bool centre_mirrored,
+                                                 const detail::FilterVerdict& verdict,
                                                  TrackResult* result,
                                                  const AffineState* also_around, double share) {
   const Params& p = active_;
   StageTimer t0;
   const detail::ParticleCloud cloud = drawCloud(centre, also_around, share);
   sampleCloud(cloud, centre_mirrored);
-  const Eigen::VectorXf cost = particleCosts(cloud, also_around != nullptr);
+  const Eigen::VectorXf cost = particleCosts(cloud, also_around != nullptr, verdict);
   t0.addTo(result, "l2rls");
   detail::Ranking ranking = rankParticles(cloud, cost, result);
   const int best = ranking.order[0];
@@ -104,7 +104,7 @@ detail::LocalEstimate Tracker::Impl::localSearch(const AffineState& centre, bool
   if (p.use_refinement && model_.basis().cols() > 0 && p.num_refine > 1 &&
       ranking.order.size() > 1) {
     t0.restart();
-    estimate.state = refine(cloud, cost, ranking, estimate.mirrored, estimate.state);
+    estimate.state = refine(cloud, cost, ranking, estimate.mirrored, verdict, estimate.state);
     t0.addTo(result, "refinement");
   }
   estimate.histogram = std::move(ranking.best_histogram);
@@ -145,44 +145,45 @@ void Tracker::Impl::sampleCloud(const detail::ParticleCloud& cloud, bool centre_
   }
 }
 
-// MAP of paper eq. (2), likelihood times transition prior, as a cost to minimise; plus the
-// translation filter's verdict and the jump penalty.
-Eigen::VectorXf Tracker::Impl::particleCosts(const detail::ParticleCloud& cloud,
-                                             bool two_clouds) const {
-  const Params& p = active_;
+// The particles' costs, in float (StateCost::ranked). With a second cloud, the particles drawn
+// around the search's centre pay the jump penalty.
+Eigen::VectorXf Tracker::Impl::particleCosts(const detail::ParticleCloud& cloud, bool two_clouds,
+                                             const detail::FilterVerdict& verdict) const {
   const size_t n = cloud.particles.size();
   L2RlsScores scores;
-  model_.evaluate(patches_, p, &scores, nullptr, pool());
+  model_.evaluate(patches_, active_, &scores, nullptr, pool());
   Eigen::VectorXf cost(static_cast<int>(n));
   for (size_t i = 0; i < n; ++i) {
-    cost(static_cast<int>(i)) = static_cast<float>(
-        scores.error(static_cast<int>(i)) / p.likelihood_scale +
-        p.motion_prior_weight * transitionCost(cloud.particles[i], *cloud.drawn_around[i], p));
-  }
-  // use_translation_filter: a particle whose centre the filter of target against surroundings
-  // does not answer pays for it.
-  if (verdict_.sure) {
-    for (size_t i = 0; i < n; ++i) {
-      cost(static_cast<int>(i)) += static_cast<float>(translationCost(cloud.particles[i]));
-    }
-  }
-  // The jump penalty (params.def, jump_penalty): with a second cloud, the particles drawn around
-  // the centre pay for their distance from the last estimate beyond the free distance (in case
-  // (ii) the centre is the candidate; after an unconfident frame, the last estimate itself).
-  // The refinement's guard compares a combination's cost without this term: a combination from
-  // the penalised cloud passes it a little more easily (docs/ACCURACY.md).
-  if (two_clouds && p.jump_penalty > 0.0) {
-    const double width = state_.scale * p.template_size;
-    for (size_t i = 0; i < n; ++i) {
-      if (cloud.origin[i] == 1) continue;
-      const AffineState& s = cloud.particles[i];
-      const double d = std::hypot(s.cx - state_.cx, s.cy - state_.cy) / width;
-      const double capped = p.jump_max_distance > 0.0 ? std::min(d, p.jump_max_distance) : d;
-      cost(static_cast<int>(i)) +=
-          static_cast<float>(p.jump_penalty * std::max(0.0, capped - p.jump_free_distance));
-    }
+    const bool penalised = two_clouds && cloud.origin[i] != 1;
+    cost(static_cast<int>(i)) = stateCost(cloud.particles[i], scores.error(static_cast<int>(i)),
+                                          *cloud.drawn_around[i], verdict, penalised)
+                                    .ranked();
   }
   return cost;
+}
+
+// MAP of paper eq. (2), likelihood times transition prior, as a cost to minimise; plus, with
+// use_translation_filter, what a state's centre costs when the filter of target against
+// surroundings does not answer it, and the jump penalty (params.def, jump_penalty): the
+// distance from the last estimate beyond the free distance, in box widths (in case (ii) the
+// penalised cloud is drawn around the candidate; after an unconfident frame, around the last
+// estimate itself).
+detail::StateCost Tracker::Impl::stateCost(const AffineState& s, double error,
+                                           const AffineState& drawn_around,
+                                           const detail::FilterVerdict& verdict,
+                                           bool penalised) const {
+  const Params& p = active_;
+  detail::StateCost c;
+  c.map = error / p.likelihood_scale +
+          p.motion_prior_weight * transitionCost(s, drawn_around, p);
+  if (verdict.sure) c.filter = translationCost(s, verdict);
+  if (penalised && p.jump_penalty > 0.0) {
+    const double width = state_.scale * p.template_size;
+    const double d = std::hypot(s.cx - state_.cx, s.cy - state_.cy) / width;
+    const double capped = p.jump_max_distance > 0.0 ? std::min(d, p.jump_max_distance) : d;
+    c.jump = p.jump_penalty * std::max(0.0, capped - p.jump_free_distance);
+  }
+  return c;
 }
 
 // Rank by the MAP cost; with superpixel matching, re-rank the Ns best by the joint likelihood.
@@ -243,6 +244,7 @@ detail::Ranking Tracker::Impl::rankParticles(const detail::ParticleCloud& cloud,
 // combination is kept only if its own MAP cost is no worse than the best particle's.
 AffineState Tracker::Impl::refine(const detail::ParticleCloud& cloud, const Eigen::VectorXf& cost,
                                   const detail::Ranking& ranking, bool mirrored,
+                                  const detail::FilterVerdict& verdict,
                                   AffineState estimate) const {
   const Params& p = active_;
   const std::vector<int>& order = ranking.order;
@@ -269,13 +271,13 @@ AffineState Tracker::Impl::refine(const detail::ParticleCloud& cloud, const Eige
   if (!refined.alpha.allFinite() || !(refined.alpha.sum() > 0.5)) return estimate;
   const AffineState combined = clampToFrame(combineStates(states, refined.alpha));
   if (p.refine_guard) {
-    // The combined state's own patch, scored by the same MAP cost as the particles.
+    // The combined state's own patch, by the particles' cost without the jump penalty: a
+    // combination from the penalised cloud passes a little more easily (docs/ACCURACY.md).
     const L2RlsScores s = scoreState(combined, mirrored);
-    double c = s.error(0) / p.likelihood_scale +
-               p.motion_prior_weight *
-                   transitionCost(combined, *cloud.drawn_around[static_cast<size_t>(order[0])], p);
-    c += translationCost(combined);
-    if (!(c <= cost(order[0]))) return estimate;
+    const detail::StateCost c =
+        stateCost(combined, s.error(0), *cloud.drawn_around[static_cast<size_t>(order[0])],
+                  verdict, /*penalised=*/false);
+    if (!(c.total() <= cost(order[0]))) return estimate;
   }
   return combined;
 }

@@ -18,7 +18,10 @@
 namespace sht {
 namespace {
 
+using detail::CentreSize;
 using detail::StageTimer;
+using detail::addTimings;
+using detail::centreSize;
 
 bool finiteState(const AffineState& s) {
   return std::isfinite(s.cx) && std::isfinite(s.cy) && std::isfinite(s.rotation) &&
@@ -28,21 +31,6 @@ bool finiteState(const AffineState& s) {
 bool finiteBox(const cv::Rect2d& b) {
   return std::isfinite(b.x) && std::isfinite(b.y) && std::isfinite(b.width) &&
          std::isfinite(b.height);
-}
-
-// The scale filter works on a state's axis-aligned box: its centre and its size.
-struct CentreSize {
-  cv::Point2d centre;
-  cv::Size2d size;
-};
-CentreSize centreSize(const AffineState& s, int template_size) {
-  return {cv::Point2d(s.cx, s.cy), stateBox(s, template_size).size()};
-}
-
-// Adds one part's stage timings to the frame's result.
-void addTimings(const TrackResult& from, TrackResult* to) {
-  for (const auto& t : from.timings_ms) to->timings_ms[t.first] += t.second;
-  for (const auto& t : from.cpu_timings_ms) to->cpu_timings_ms[t.first] += t.second;
 }
 
 // The frame's dimensions, size, depth and channels against what convertFrame accepts.
@@ -123,6 +111,15 @@ std::string badInitBox(const AffineState& state, const cv::Size& size, int templ
 }  // namespace
 
 namespace detail {
+
+CentreSize centreSize(const AffineState& s, int template_size) {
+  return {cv::Point2d(s.cx, s.cy), stateBox(s, template_size).size()};
+}
+
+void addTimings(const TrackResult& from, TrackResult* to) {
+  for (const auto& t : from.timings_ms) to->timings_ms[t.first] += t.second;
+  for (const auto& t : from.cpu_timings_ms) to->cpu_timings_ms[t.first] += t.second;
+}
 
 bool convertFrame(const cv::Mat& image, ConvertedFrame* out, std::string* error) {
   if (!checkFrame(image, error)) return false;
@@ -208,11 +205,10 @@ void Tracker::learn(TrackResult* timings) {
 bool Tracker::learningPending() const { return impl_->learningPending(); }
 void Tracker::stop() { impl_->stop(); }
 
-// The const readers below that depend on the models run the pending updates first (impl_'s
-// pointee is not const): they answer as they would after update().
+// The const readers below read the models as they are: with an update pending, as the last
+// answer used them (they never run learn(), so a reader never delays the caller).
 double Tracker::confidenceAt(const cv::Mat& image, const AffineState& state,
                              std::string* error) const {
-  impl_->learn(nullptr);
   return impl_->confidenceAt(image, state, error);
 }
 double Tracker::confidenceAt(const cv::Mat& image, const cv::Rect2d& box,
@@ -229,12 +225,8 @@ const AffineState& Tracker::state() const { return impl_->state_; }
 cv::Size Tracker::frameSize() const { return impl_->frame_size_; }
 const cv::Mat& Tracker::saliencyMap() const { return impl_->saliency_.saliencyMap(); }
 const cv::Mat& Tracker::binarySaliencyMap() const { return impl_->saliency_.binaryMap(); }
-const cv::Mat& Tracker::superpixelImage() const {
-  impl_->learn(nullptr);  // the template's update may segment the estimate again
-  return impl_->matcher_.lastSegmentation();
-}
+const cv::Mat& Tracker::superpixelImage() const { return impl_->matcher_.lastSegmentation(); }
 std::vector<float> Tracker::histogramTemplate() const {
-  impl_->learn(nullptr);
   const Eigen::VectorXf& h = impl_->matcher_.histogramTemplate();
   return std::vector<float>(h.data(), h.data() + h.size());
 }
@@ -353,23 +345,13 @@ TrackResult Tracker::Impl::init(const cv::Mat& image, const AffineState& state) 
   frame_size_ = image.size();
   state_ = state;
   mirrored_ = false;
-  verdict_ = detail::FilterVerdict();
+  last_verdict_ = detail::FilterVerdict();
 
   Eigen::MatrixXf patch;
   samplePatches(frame_->grey, {state_}, active_.template_size, &patch);
   model_.init(patch.col(0), active_.template_size, active_);
-  matcher_ = SuperpixelMatcher();
-  if (active_.use_superpixel_matching) matcher_.init(frame_->bgr, state_, active_);
-  scale_filter_.reset();
-  if (active_.use_scale_filter) initShapeFilter(&scale_filter_, state_);
-  aspect_filter_.reset();
-  if (active_.use_aspect_filter) initShapeFilter(&aspect_filter_, state_);
-  translation_filter_.reset();
-  if (active_.use_translation_filter) {
-    const CentreSize b = centreSize(state_, active_.template_size);
-    translation_filter_.init(frame_->bgr, b.centre, b.size, active_);
-  }
-  saliency_.reset();  // keeps the pyramid masks (about 16 ms to rebuild)
+  trainModels(state_);
+  saliency_.reset();  // keeps the pyramid masks (costly to rebuild)
   if (active_.use_global_search) {
     StageTimer ts;
     saliency_.computeFeatures(frame_->colour ? frame_->bgr : frame_->grey8, active_);
@@ -391,11 +373,6 @@ TrackResult Tracker::Impl::init(const cv::Mat& image, const AffineState& state) 
   fillResult(state_, &result);
   t0.setIn(&result, "total");
   return result;
-}
-
-void Tracker::Impl::initShapeFilter(ScaleFilter* filter, const AffineState& at) {
-  const CentreSize b = centreSize(at, active_.template_size);
-  filter->init(frame_->grey8, b.centre, b.size, active_);
 }
 
 // One frame: paper Fig. 1 — global search, integration, local search, refinement (inside the
@@ -426,17 +403,11 @@ TrackResult Tracker::Impl::answer(const cv::Mat& image, const detail::SharedFram
   result.timings_ms["l2rls"] = 0.0;
   result.cpu_timings_ms["l2rls"] = 0.0;
 
-  detail::SearchPlan plan;
-  plan.centre = plan.best_candidate = state_;
-  plan.candidate_mirrored = mirrored_;
-  const detail::FilterAnswer answer = searchGlobally(&plan, &result);
-  const detail::TranslationCheck check = checkTranslation(answer, &plan, &result);
-  // use_superpixel_matching is a live parameter: switched on after an init made without it, the
-  // HSV template H_t starts from the last estimate (as init starts it from the init box).
-  if (active_.use_superpixel_matching && !matcher_.initialised()) {
-    matcher_.init(frame_->bgr, state_, active_);
-  }
-  detail::LocalEstimate local = searchLocally(plan, check, &result);
+  const bool translation_new = syncModels(&result);
+  detail::SearchPlan plan = startPlan();
+  const detail::FilterAnswer answer = searchGlobally(&plan, translation_new, &result);
+  checkTranslation(answer, &plan, &result);
+  detail::LocalEstimate local = searchLocally(plan, &result);
   const AffineState estimate = fitShape(clampToFrame(local.state), &result);
   mirrored_ = local.mirrored;  // reported by fillResult
   detail::PendingLearning& l = learning_;
@@ -449,7 +420,7 @@ TrackResult Tracker::Impl::answer(const cv::Mat& image, const detail::SharedFram
   // The saliency weights re-learn on this frame (in learn()) when θ* is above τ_weight.
   result.saliency_weights_updated =
       active_.use_global_search && plan.theta_star > active_.tau_weight;
-  commit(estimate, l.assessment.model_status, &result);
+  commit(estimate, l.assessment.model_status, plan, &result);
   l.due = true;
   t_start.setIn(&result, "total");
   return result;
@@ -510,21 +481,16 @@ bool Tracker::Impl::acceptFrame(const cv::Mat& image, const detail::SharedFrame*
 
 bool Tracker::Impl::detectTranslation(TrackResult* result) {
   const Params& p = active_;
-  if (!p.use_translation_filter) {
-    translation_filter_.reset();  // switched on again, it starts afresh
-    return false;
-  }
+  if (!p.use_translation_filter) return false;
   StageTimer t;
   const CentreSize b = centreSize(state_, p.template_size);
-  // Switched on after an init made without it: trained from the last estimate.
-  if (!translation_filter_.initialised()) translation_filter_.init(frame_->bgr, b.centre, b.size, p);
   const bool ok = translation_filter_.detect(frame_->bgr, b.centre, b.size, p);
   t.addTo(result, "translation");
   return ok;
 }
 
-double Tracker::Impl::translationCost(const AffineState& s) const {
-  const detail::FilterVerdict& v = verdict_;
+double Tracker::Impl::translationCost(const AffineState& s,
+                                      const detail::FilterVerdict& v) const {
   if (!v.sure || v.last.empty()) return 0.0;
   const cv::Point2d c(s.cx, s.cy);
   double r = v.last.peak_value > 0.0 ? v.last.at(c) / v.last.peak_value : 0.0;
@@ -537,12 +503,20 @@ double Tracker::Impl::translationCost(const AffineState& s) const {
   return active_.translation_filter_weight * (1.0 - std::min(1.0, std::max(-1.0, r)));
 }
 
-detail::FilterAnswer Tracker::Impl::searchGlobally(detail::SearchPlan* plan,
+detail::SearchPlan Tracker::Impl::startPlan() const {
+  detail::SearchPlan plan;
+  plan.centre = plan.best_candidate = plan.at_peak = state_;
+  plan.candidate_mirrored = mirrored_;
+  plan.verdict = last_verdict_;
+  return plan;
+}
+
+detail::FilterAnswer Tracker::Impl::searchGlobally(detail::SearchPlan* plan, bool translation_new,
                                                    TrackResult* result) {
   detail::FilterAnswer answer;
-  answer.was_initialised = translation_filter_.initialised();
+  answer.was_initialised = translation_filter_.initialised() && !translation_new;
   TrackResult filter_times;  // written on the filter's thread, merged after
-  pool()->runBoth([&] { if (active_.use_global_search) *plan = globalSearch(result); },
+  pool()->runBoth([&] { if (active_.use_global_search) globalSearch(plan, result); },
                   [&] { answer.have_response = detectTranslation(&filter_times); });
   addTimings(filter_times, result);
   return answer;
@@ -551,18 +525,16 @@ detail::FilterAnswer Tracker::Impl::searchGlobally(detail::SearchPlan* plan,
 // Not in the paper (params.def, use_translation_filter): a saliency candidate that would move
 // the search (cases (i) and (ii)) must also answer the filter better than the window around the
 // last estimate does; otherwise case (iii).
-detail::TranslationCheck Tracker::Impl::checkTranslation(const detail::FilterAnswer& answer,
-                                                         detail::SearchPlan* plan,
-                                                         TrackResult* result) {
+void Tracker::Impl::checkTranslation(const detail::FilterAnswer& answer, detail::SearchPlan* plan,
+                                     TrackResult* result) {
   const Params& p = active_;
-  detail::FilterVerdict& v = verdict_;
-  v = detail::FilterVerdict();
+  detail::FilterVerdict v;
   // The filter steers the search only while its own peak stands out (translation_filter_min_psr):
   // after the target has left or changed, its peak is wherever the window resembles the model.
   v.sure = answer.have_response && translation_filter_.psr() >= p.translation_filter_min_psr;
   if (answer.have_response) v.last = translation_filter_.lastResponse();
-  const bool moved = result->search_case == SearchCase::kAcceptCandidate ||
-                     result->search_case == SearchCase::kLocalAtCandidate;
+  const bool moved = plan->search_case == SearchCase::kAcceptCandidate ||
+                     plan->search_case == SearchCase::kLocalAtCandidate;
   const bool check_candidate =
       moved && p.use_translation_filter && p.translation_filter_check_candidates;
   double candidate_peak = 0.0;  // a filter trained only this frame does not answer for it
@@ -578,20 +550,19 @@ detail::TranslationCheck Tracker::Impl::checkTranslation(const detail::FilterAns
   }
   if (check_candidate && v.sure && candidate_peak < translation_filter_.peakValue()) {
     v.candidate = TranslationResponse();  // vetoed: its window is not searched
-    result->search_case = SearchCase::kLocalAtLast;
+    plan->search_case = SearchCase::kLocalAtLast;
     plan->centre = state_;
     plan->skip_local = false;
     plan->candidate_mirrored = mirrored_;
   }
-  detail::TranslationCheck check;
-  check.at_peak = state_;
+  plan->at_peak = state_;
   if (v.sure && p.translation_filter_centre) {
-    check.at_peak.cx = translation_filter_.peak().x;
-    check.at_peak.cy = translation_filter_.peak().y;
-    check.at_peak = clampToFrame(check.at_peak);
-    if (result->search_case != SearchCase::kLocalAtCandidate) plan->centre = check.at_peak;
+    plan->at_peak.cx = translation_filter_.peak().x;
+    plan->at_peak.cy = translation_filter_.peak().y;
+    plan->at_peak = clampToFrame(plan->at_peak);
+    if (plan->search_case != SearchCase::kLocalAtCandidate) plan->centre = plan->at_peak;
   }
-  return check;
+  plan->verdict = std::move(v);
 }
 
 AffineState Tracker::Impl::fitShape(AffineState estimate, TrackResult* result) {
@@ -600,29 +571,21 @@ AffineState Tracker::Impl::fitShape(AffineState estimate, TrackResult* result) {
   // filter over scales instead of the L2-RLS likelihood.
   if (p.use_scale_filter) {
     StageTimer ts;
-    // Switched on after an init made without it: trained from the last estimate, as the HSV
-    // template in update().
-    if (!scale_filter_.initialised()) initShapeFilter(&scale_filter_, state_);
     const CentreSize b = centreSize(estimate, p.template_size);
     estimate.scale *= scale_filter_.detect(frame_->grey8, b.centre, b.size, p, pool());
     estimate = clampToFrame(estimate);
     ts.addTo(result, "scale");
-  } else {
-    scale_filter_.reset();  // switched off: switched on again, it starts afresh
   }
   // The aspect filter (use_aspect_filter): the same filter over the height/width ratio at a
   // constant area, after the scale.
   if (p.use_aspect_filter) {
     StageTimer ts;
-    if (!aspect_filter_.initialised()) initShapeFilter(&aspect_filter_, state_);
     const CentreSize b = centreSize(estimate, p.template_size);
     const double factor = aspect_filter_.detect(frame_->grey8, b.centre, b.size, p, pool());
     estimate.aspect *= factor;  // height × √factor, width / √factor: the area is kept
     estimate.scale /= std::sqrt(factor);
     estimate = clampToFrame(estimate);
     ts.addTo(result, "scale");
-  } else {
-    aspect_filter_.reset();
   }
   return estimate;
 }
@@ -671,61 +634,11 @@ detail::Assessment Tracker::Impl::assess(const AffineState& estimate, bool have_
   return a;
 }
 
-// The models are independent of one another: with threads, the L2-RLS templates, the shape
-// filters and the HSV template learn beside the translation filter and the saliency weights.
-void Tracker::Impl::updateModels(detail::PendingLearning* what, TrackResult* timings) {
-  const Params& p = active_;
-  const AffineState& estimate = what->estimate;
-  const detail::Assessment& assessment = what->assessment;
-  Eigen::VectorXf& histogram = what->histogram;
-  const bool learn = assessment.learn;
-  const CentreSize b = centreSize(estimate, p.template_size);
-  TrackResult first, second;  // each group's timings, on its own thread; merged below
-  auto appearance = [&] {
-    StageTimer t0;
-    if (learn) model_.addTrackedPatch(assessment.patch.col(0), p);
-    t0.addTo(&first, "l2rls");
-    // Off, a filter was reset by fitShape and is not initialised.
-    if (learn && (scale_filter_.initialised() || aspect_filter_.initialised())) {
-      t0.restart();
-      for (ScaleFilter* f : {&scale_filter_, &aspect_filter_}) {
-        if (f->initialised()) f->update(frame_->grey8, b.centre, b.size, p, pool());
-      }
-      t0.addTo(&first, "scale");
-    }
-    if (p.use_superpixel_matching && matcher_.initialised() && learn) {
-      t0.restart();
-      if (histogram.size() != kHistogramLength) {  // the local search did not rank by colour
-        Eigen::MatrixXf h;
-        Eigen::VectorXf e;
-        matcher_.score(frame_->bgr, {estimate}, p, &h, &e, pool());
-        histogram = h.col(0);
-      }
-      matcher_.updateTemplate(histogram, p);
-      t0.addTo(&first, "superpixel");
-    }
-  };
-  auto surroundings = [&] {
-    StageTimer t0;
-    if (what->have_translation && learn &&
-        what->translation_psr >= p.translation_filter_update_psr) {
-      translation_filter_.update(frame_->bgr, b.centre, b.size, p);
-      t0.addTo(&second, "translation");
-    }
-    if (p.use_global_search && what->theta_star > p.tau_weight) {
-      t0.restart();
-      saliency_.learnWeights(estimate, p.template_size, frame_size_, p);
-      t0.setIn(&second, "saliency_update");
-    }
-  };
-  pool()->runBoth(appearance, surroundings);
-  addTimings(first, timings);
-  addTimings(second, timings);
-}
-
 void Tracker::Impl::commit(const AffineState& estimate, TrackStatus model_status,
-                           TrackResult* result) {
+                           const detail::SearchPlan& plan, TrackResult* result) {
   state_ = estimate;
+  last_verdict_ = plan.verdict;
+  result->search_case = plan.search_case;
   last_status_ = model_status;
   reported_status_ = result->status;
   if (model_status == TrackStatus::kTracking) {

@@ -4,6 +4,8 @@
 // local_search.cpp: the local search. Private to the core library.
 #pragma once
 
+#include <array>
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -58,8 +60,27 @@ struct ConvertedFrame {
   bool bgr_is_view = false;
 };
 
+// The scale and translation filters work on a state's axis-aligned box: its centre and size.
+struct CentreSize {
+  cv::Point2d centre;
+  cv::Size2d size;
+};
+CentreSize centreSize(const AffineState& s, int template_size);
+
+// Adds one part's stage timings to the frame's result.
+void addTimings(const TrackResult& from, TrackResult* to);
+
 // Checks an input frame and converts it into *out; false with *error naming the problem.
 bool convertFrame(const cv::Mat& image, ConvertedFrame* out, std::string* error);
+
+// A model that a parameter switches on and off while tracking (Impl::switchable).
+struct SwitchableModel {
+  bool on;           // its parameter
+  bool initialised;  // trained
+  std::function<void(const AffineState&)> train;  // from scratch, at a state, on this frame
+  std::function<void()> reset;                    // forgotten: switched on again, starts afresh
+  const char* stage;                              // the stage its training time counts in
+};
 
 // What a MultiTracker computes once per frame for all its targets: the converted frame (or
 // why it could not be converted) and the saliency maps, when a target searches globally
@@ -71,13 +92,20 @@ struct SharedFrame {
   const SaliencySearch* maps = nullptr;
 };
 
-// What the global search and the integration mechanism decide (paper §III-IV).
+// What the global search, the integration mechanism (paper §III-IV) and the translation
+// filter's check decide for the local search. One value per decision, passed from step to step:
+// no step reads another's decision out of the result or out of a member.
 struct SearchPlan {
+  SearchCase search_case = SearchCase::kLocalOnly;  // the integration's case; reported as is
   AffineState centre;               // where the local search is centred
   AffineState best_candidate;       // the best candidate; after a dual search, its winner
   bool candidate_mirrored = false;  // best_candidate's orientation
   double theta_star = 0.0;          // θ*: the best candidate's L2-RLS confidence
   bool skip_local = false;          // case (i), or a dual search that has decided
+  // The filter's verdict that scores the particles. Until checkTranslation it is the previous
+  // frame's: the dual search runs beside this frame's filter detection.
+  FilterVerdict verdict;
+  AffineState at_peak;              // the last estimate moved to the filter's peak (when sure)
 };
 
 // The best of the saliency candidates (and the samples around them).
@@ -100,11 +128,6 @@ struct FilterAnswer {
   bool was_initialised = false;  // it was trained before this frame (not switched on just now)
 };
 
-// The translation filter's part in a frame (use_translation_filter).
-struct TranslationCheck {
-  AffineState at_peak;         // the last estimate moved to the filter's peak (when sure)
-};
-
 // One local search's particles; each one's transition prior is taken from the centre it was
 // drawn around (origin 0: the search's centre, 1: the second cloud's).
 struct ParticleCloud {
@@ -119,6 +142,23 @@ struct Ranking {
   std::vector<int> order;
   Eigen::VectorXf likelihood;
   Eigen::VectorXf best_histogram;
+};
+
+// One state's cost in a local search, a sum to minimise: paper eq. (2)'s MAP (the L2-RLS error
+// over likelihood_scale plus the weighted transition prior) and this package's two terms. The
+// particles' ranking and the refinement's guard both take it from Impl::stateCost.
+struct StateCost {
+  double map = 0.0;     // eq. (2)
+  double filter = 0.0;  // the translation filter's verdict (translationCost); 0 unless sure
+  double jump = 0.0;    // the jump penalty; 0 outside the penalised cloud
+  // The particles' ranking sums the terms in float, the guard (refine) in double.
+  float ranked() const {
+    float c = static_cast<float>(map);
+    c += static_cast<float>(filter);
+    c += static_cast<float>(jump);
+    return c;
+  }
+  double total() const { return map + filter + jump; }
 };
 
 // A local search's estimate, its orientation and its HSV histogram (may be empty).
@@ -180,21 +220,29 @@ class Tracker::Impl {
   SuperpixelMatcher matcher_;
 
  private:
-  // ---- the steps of update(), in order ----
+  // ---- the steps of answer(), in order (docs/ARCHITECTURE.md walks them) ----
   // Checks and converts the frame; false with result->error (and the state to report) set.
   bool acceptFrame(const cv::Mat& image, const detail::SharedFrame* shared, TrackResult* result);
+  // The models' life cycle (models.cpp): every switchable model trained at `at` when on
+  // (init), or brought in line with the parameters (each frame; true when the translation
+  // filter was trained only now: it then answers for no candidate this frame).
+  void trainModels(const AffineState& at);
+  bool syncModels(TrackResult* result);
+  std::array<detail::SwitchableModel, 4> switchable();
+  // The plan before the searches: centred on the last estimate, last frame's verdict.
+  detail::SearchPlan startPlan() const;
   // Global search and integration (paper §III-IV, global_search.cpp).
-  detail::SearchPlan globalSearch(TrackResult* result);
+  void globalSearch(detail::SearchPlan* plan, TrackResult* result);
   // The global search and the translation filter around the last estimate, side by side on
   // two threads when there are.
-  detail::FilterAnswer searchGlobally(detail::SearchPlan* plan, TrackResult* result);
+  detail::FilterAnswer searchGlobally(detail::SearchPlan* plan, bool translation_new,
+                                      TrackResult* result);
   // The filter's veto of a candidate that would move the search but answers it worse than the
-  // last estimate's window, and the verdict that scores the local search's particles.
-  detail::TranslationCheck checkTranslation(const detail::FilterAnswer& answer,
-                                            detail::SearchPlan* plan, TrackResult* result);
+  // last estimate's window, and this frame's verdict that scores the local search's particles.
+  void checkTranslation(const detail::FilterAnswer& answer, detail::SearchPlan* plan,
+                        TrackResult* result);
   // The local search the plan calls for, with its second cloud (local_search.cpp).
-  detail::LocalEstimate searchLocally(const detail::SearchPlan& plan,
-                                      const detail::TranslationCheck& check, TrackResult* result);
+  detail::LocalEstimate searchLocally(const detail::SearchPlan& plan, TrackResult* result);
   // The scale and aspect filters (not in the paper) on the estimate.
   AffineState fitShape(AffineState estimate, TrackResult* result);
   // The estimate's confidence and the reported status.
@@ -205,7 +253,8 @@ class Tracker::Impl {
   // Back to the tracker's own frame and maps after a MultiTracker's frame.
   void unshare();
   // The estimate becomes the state; the status history for the next frame's search.
-  void commit(const AffineState& estimate, TrackStatus model_status, TrackResult* result);
+  void commit(const AffineState& estimate, TrackStatus model_status,
+              const detail::SearchPlan& plan, TrackResult* result);
 
   // ---- global search (global_search.cpp) ----
   std::vector<AffineState> findCandidates(TrackResult* result);
@@ -216,31 +265,39 @@ class Tracker::Impl {
   detail::DualOutcome dualSearch(const detail::SearchPlan& plan, TrackResult* result);
 
   // ---- local search (paper §V, local_search.cpp) ----
-  // Around `centre`, in orientation `centre_mirrored`; with `also_around`, the share `share` of
-  // the particles is drawn around that state instead, in the model's orientation.
+  // Around `centre`, in orientation `centre_mirrored`, the particles scored with `verdict`;
+  // with `also_around`, the share `share` of them is drawn around that state instead, in the
+  // model's orientation.
   detail::LocalEstimate localSearch(const AffineState& centre, bool centre_mirrored,
-                                    TrackResult* result, const AffineState* also_around = nullptr,
-                                    double share = 0.0);
+                                    const detail::FilterVerdict& verdict, TrackResult* result,
+                                    const AffineState* also_around = nullptr, double share = 0.0);
   detail::ParticleCloud drawCloud(const AffineState& centre, const AffineState* also_around,
                                   double share);
   // The particles' patches into patches_, each cloud in its orientation.
   void sampleCloud(const detail::ParticleCloud& cloud, bool centre_mirrored);
-  // The MAP cost of each particle (paper eq. (2)) with this package's additional terms.
-  Eigen::VectorXf particleCosts(const detail::ParticleCloud& cloud, bool two_clouds) const;
+  // The cost of each particle (stateCost), ranked in float.
+  Eigen::VectorXf particleCosts(const detail::ParticleCloud& cloud, bool two_clouds,
+                                const detail::FilterVerdict& verdict) const;
+  // One state's cost: `error` its L2-RLS error, `drawn_around` the centre its transition prior
+  // is taken from; `penalised`: it pays the jump penalty (a particle of the cloud drawn around
+  // the search's centre when there is a second cloud).
+  detail::StateCost stateCost(const AffineState& s, double error, const AffineState& drawn_around,
+                              const detail::FilterVerdict& verdict, bool penalised) const;
   // Best first: by the joint likelihood with the superpixels, or by the cost.
   detail::Ranking rankParticles(const detail::ParticleCloud& cloud, const Eigen::VectorXf& cost,
                                 TrackResult* result);
   // The linear combination of the best particles (paper §V-C), if its own cost is no worse.
   AffineState refine(const detail::ParticleCloud& cloud, const Eigen::VectorXf& cost,
-                     const detail::Ranking& ranking, bool mirrored, AffineState estimate) const;
+                     const detail::Ranking& ranking, bool mirrored,
+                     const detail::FilterVerdict& verdict, AffineState estimate) const;
 
   // ---- helpers ----
   // Runs the translation filter around the last estimate (use_translation_filter); false when
   // it gave no response.
   bool detectTranslation(TrackResult* result);
   // translation_filter_weight · (1 − r) for the filter's relative response r at the state's
-  // centre, clamped to [−1, 1]; 0 unless the filter is sure this frame.
-  double translationCost(const AffineState& s) const;
+  // centre, clamped to [−1, 1]; 0 unless the verdict is sure.
+  double translationCost(const AffineState& s, const detail::FilterVerdict& verdict) const;
   // Trains the scale or aspect filter from scratch at `at` on the current frame.
   void initShapeFilter(ScaleFilter* filter, const AffineState& at);
   // Clamps a state to the frame so that a drifting estimate stays a valid warp.
@@ -257,9 +314,8 @@ class Tracker::Impl {
   ScaleFilter scale_filter_;                               // use_scale_filter
   ScaleFilter aspect_filter_{ScaleFilter::Axis::kAspect};  // use_aspect_filter
   TranslationFilter translation_filter_;                   // use_translation_filter
-  // Set by checkTranslation; the global search's dual local search still reads the previous
-  // frame's (it runs before the filter's check).
-  detail::FilterVerdict verdict_;
+  // The last answered frame's verdict (SearchPlan::verdict), the next plan's first one.
+  detail::FilterVerdict last_verdict_;
   TrackStatus last_status_ = TrackStatus::kNoTarget;      // from the L2-RLS confidence alone
   TrackStatus reported_status_ = TrackStatus::kNoTarget;  // with the filter's PSR as well
   AffineState last_confident_;      // the last estimate with status tracking (recovery_share)

@@ -97,8 +97,8 @@ TEST(SequenceTracking, ThreadsGiveTheBoxesOfOneThread) {
 }
 
 // answer() then learn() is update() in two halves: the same boxes, confidences and statuses
-// whether learn() is called at once, left to the next answer(), or run first by a reader of
-// the models (confidenceAt, histogramTemplate) or by setParams; on one thread and on two.
+// whether learn() is called at once, left to the next answer() (with a const reader of the
+// models in between, which does not learn), or run first by setParams; on one and two threads.
 TEST(SequenceTracking, AnswerThenLearnGivesTheBoxesOfUpdate) {
   std::vector<sht::Sequence> seqs;
   std::string err;
@@ -131,9 +131,11 @@ TEST(SequenceTracking, AnswerThenLearnGivesTheBoxesOfUpdate) {
           EXPECT_FALSE(tracker.learningPending());
           EXPECT_EQ(r.timings_ms.count("learn"), 1u);
           break;
-        case 1:  // a reader of the models learns first
+        case 1:  // the const readers leave the updates pending
           EXPECT_TRUE(std::isfinite(tracker.confidenceAt(frame, r.state)));
-          EXPECT_FALSE(tracker.learningPending());
+          tracker.histogramTemplate();
+          tracker.superpixelImage();
+          EXPECT_TRUE(tracker.learningPending());
           break;
         case 2:  // the same parameters again: learnt first, nothing else changes
           ASSERT_TRUE(tracker.setParams(tracker.params()));
