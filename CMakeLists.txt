@@ -3,6 +3,8 @@ project(sht_tracker CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# compile_commands.json: scripts/check_layout.py runs clang-tidy on it.
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
@@ -64,10 +66,14 @@ set(SHT_CORE_SOURCES
   src/core/tracker.cpp
   src/core/multi_tracker.cpp
   src/core/work_pool.cpp)
+# include/sht_tracker: the API, installed. src/core/include/sht_tracker: the stages' headers,
+# private to the core, its tools and its tests (SHT_CORE_PRIVATE_INCLUDE).
+set(SHT_CORE_PRIVATE_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/src/core/include)
 # The exported core (installed, linked by the nodelet): compiled for any CPU of the architecture.
 add_library(sht_tracker_core ${SHT_CORE_SOURCES})
 target_include_directories(sht_tracker_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> ${OpenCV_INCLUDE_DIRS})
+target_include_directories(sht_tracker_core PRIVATE ${SHT_CORE_PRIVATE_INCLUDE})
 target_link_libraries(sht_tracker_core PUBLIC ${OpenCV_LIBS} Eigen3::Eigen Threads::Threads)
 set_target_properties(sht_tracker_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The copy the tools, benchmark and core tests link (not installed); -march=native is PUBLIC so
@@ -75,7 +81,7 @@ set_target_properties(sht_tracker_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(SHT_NATIVE)
   add_library(sht_tracker_core_native STATIC ${SHT_CORE_SOURCES})
   target_include_directories(sht_tracker_core_native PUBLIC
-    ${CMAKE_CURRENT_SOURCE_DIR}/include ${OpenCV_INCLUDE_DIRS})
+    ${CMAKE_CURRENT_SOURCE_DIR}/include ${SHT_CORE_PRIVATE_INCLUDE} ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(sht_tracker_core_native PUBLIC ${OpenCV_LIBS} Eigen3::Eigen Threads::Threads)
   target_compile_options(sht_tracker_core_native PUBLIC -march=native)
   set_target_properties(sht_tracker_core_native PROPERTIES POSITION_INDEPENDENT_CODE ON)

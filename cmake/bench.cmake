@@ -38,5 +38,6 @@ add_test(NAME test_bench_outputs COMMAND test_bench_outputs
 # Microbenchmark of the stages' WorkPool splits (docs/PERFORMANCE.md); not built by default.
 add_executable(bench_stage_split EXCLUDE_FROM_ALL test/bench/bench_stage_split.cpp)
 target_link_libraries(bench_stage_split sht_tracker_core_native)
-target_include_directories(bench_stage_split PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(bench_stage_split PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+                           ${SHT_CORE_PRIVATE_INCLUDE})
 set_target_properties(bench_stage_split PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

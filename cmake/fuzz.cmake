@@ -19,7 +19,7 @@ if(SHT_FUZZ)
         -fno-omit-frame-pointer -g)
     add_library(sht_tracker_core_fuzz STATIC ${SHT_CORE_SOURCES})
     target_include_directories(sht_tracker_core_fuzz PUBLIC
-      ${CMAKE_CURRENT_SOURCE_DIR}/include ${OpenCV_INCLUDE_DIRS})
+      ${CMAKE_CURRENT_SOURCE_DIR}/include ${SHT_CORE_PRIVATE_INCLUDE} ${OpenCV_INCLUDE_DIRS})
     target_link_libraries(sht_tracker_core_fuzz PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)
     target_compile_options(sht_tracker_core_fuzz PRIVATE -fsanitize=fuzzer-no-link ${SHT_FUZZ_FLAGS})
 

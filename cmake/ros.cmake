@@ -46,8 +46,8 @@ install(TARGETS sht_tracker_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-# include/sht_tracker holds the exported core's headers only (the tools' and the ROS layer's
-# are private, beside their sources).
+# include/sht_tracker holds the core's API only (the stages', the tools' and the ROS layer's
+# headers are private, beside their sources).
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(TARGETS sht_tracker_nodelet

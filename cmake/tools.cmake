@@ -8,12 +8,14 @@ function(sht_tools_library suffix core)
     src/tools/sequence.cpp
     src/tools/metrics.cpp
     src/tools/params_io.cpp)
-  target_include_directories(sht_tools_common${suffix} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/tools)
+  target_include_directories(sht_tools_common${suffix} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/tools
+                             ${SHT_CORE_PRIVATE_INCLUDE})
   target_link_libraries(sht_tools_common${suffix} PUBLIC ${core} yaml-cpp)
   set_target_properties(sht_tools_common${suffix} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
   add_library(sht_overlay${suffix} STATIC src/tools/overlay.cpp)
-  target_include_directories(sht_overlay${suffix} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/tools)
+  target_include_directories(sht_overlay${suffix} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/tools
+                             ${SHT_CORE_PRIVATE_INCLUDE})
   target_link_libraries(sht_overlay${suffix} PUBLIC ${core} ${OpenCV_LIBS})
   set_target_properties(sht_overlay${suffix} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()

@@ -8,9 +8,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "sht_tracker/geometry.hpp"
 #include "sht_tracker/saliency.hpp"
 #include "sht_tracker/steerable_pyramid.hpp"
-#include "sht_tracker/warp.hpp"
 #include "core/work_pool.hpp"
 
 namespace {

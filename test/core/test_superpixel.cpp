@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "sht_tracker/geometry.hpp"
 #include "sht_tracker/superpixel_matching.hpp"
-#include "sht_tracker/warp.hpp"
 #include "core/work_pool.hpp"
 
 namespace {

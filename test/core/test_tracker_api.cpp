@@ -1,6 +1,8 @@
 // The Tracker's diagnostic confidenceAt() and its handling of the caller's frames: the
 // diagnostic changes nothing in the track, scores what the model knows highest, and refuses
-// what it cannot score; frames of either encoding are never written into.
+// what it cannot score; frames of either encoding are never written into. The models' life
+// cycle: a model switched off is forgotten, switched on again it is trained afresh from the last
+// estimate; the const readers do not run the pending learning.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,9 +13,10 @@
 #include <thread>
 #include <vector>
 
+#include "sht_tracker/geometry.hpp"
 #include "sht_tracker/params.hpp"
+#include "sht_tracker/superpixel_matching.hpp"
 #include "sht_tracker/tracker.hpp"
-#include "sht_tracker/warp.hpp"
 
 namespace {
 
@@ -172,4 +175,36 @@ TEST(WarmUp, RunsOnceAndChangesNoLaterTrack) {
   for (size_t k = 0; k < before.size(); ++k) {
     EXPECT_TRUE(sameState(before[k], after[k])) << "frame " << k + 1;
   }
+}
+
+// The HSV template, switched off while tracking, is forgotten; switched on again, the next
+// answer trains it from the last estimate on that frame, as init trains it from the init box;
+// and histogramTemplate(), a const reader, shows it before the pending learning runs.
+TEST(ModelLifeCycle, ASwitchedOffModelStartsAfreshFromTheLastEstimate) {
+  sht::Params p = cheap();
+  sht::Tracker tracker(p);
+  ASSERT_TRUE(tracker.init(scene(1), kBox).ok);
+  const std::vector<float> at_init = tracker.histogramTemplate();
+  ASSERT_EQ(at_init.size(), static_cast<size_t>(sht::kHistogramLength));
+  for (int k = 1; k <= 3; ++k) ASSERT_TRUE(tracker.update(shifted(scene(1), k)).ok);
+  EXPECT_NE(tracker.histogramTemplate(), at_init) << "the template did not learn";
+
+  p.use_superpixel_matching = false;
+  ASSERT_TRUE(tracker.setParams(p));
+  ASSERT_TRUE(tracker.update(shifted(scene(1), 4)).ok);
+  EXPECT_TRUE(tracker.histogramTemplate().empty()) << "switched off, the template is kept";
+
+  p.use_superpixel_matching = true;
+  ASSERT_TRUE(tracker.setParams(p));
+  const sht::AffineState last = tracker.state();
+  const cv::Mat frame = shifted(scene(1), 5);
+  ASSERT_TRUE(tracker.answer(frame).ok);
+  ASSERT_TRUE(tracker.learningPending());
+  sht::SuperpixelMatcher fresh;
+  fresh.init(frame, last, tracker.params());
+  const Eigen::VectorXf& h = fresh.histogramTemplate();
+  EXPECT_EQ(tracker.histogramTemplate(), std::vector<float>(h.data(), h.data() + h.size()));
+  EXPECT_TRUE(tracker.learningPending()) << "a const reader ran the learning";
+  tracker.learn();
+  EXPECT_NE(tracker.histogramTemplate(), std::vector<float>(h.data(), h.data() + h.size()));
 }

@@ -10,7 +10,9 @@ package resolves to the install space; the exported core library holds no AVX (y
 instruction outside its AVX-512 loops chosen at run time (which it has, on x86-64), while the
 installed native tool does (when SHT_NATIVE is on and the CPU has AVX), i.e. -march=native stays
 out of what is exported; the exported CMake config names Eigen's include
-folder; the track has every frame and a mean IoU above the floor.
+folder; the track has every frame and a mean IoU above the floor. What is installed is the API:
+the installed headers are the public ones alone, and a program that uses them, compiled and
+linked against the install space and OpenCV only, tracks a synthetic target.
 
     test_install.py BUILD_DIR [--gtest_output=xml:FILE]
 """
@@ -27,6 +29,41 @@ import unittest
 import rosunit
 
 BUILD_DIR = None
+# The core's API (include/sht_tracker); the stages' headers stay private (src/core/include).
+PUBLIC_HEADERS = sorted(["geometry.hpp", "multi_tracker.hpp", "params.def", "params.hpp",
+                         "tracker.hpp", "types.hpp"])
+# A user's program: a textured square moving 2 px a frame, tracked through the public API alone.
+USER_PROGRAM = r"""
+#include <cstdio>
+#include <opencv2/imgproc.hpp>
+#include "sht_tracker/geometry.hpp"
+#include "sht_tracker/multi_tracker.hpp"
+#include "sht_tracker/tracker.hpp"
+int main() {
+  cv::Mat frame(240, 320, CV_8UC3, cv::Scalar(90, 110, 70));
+  cv::Mat square(40, 40, CV_8UC3);
+  cv::RNG rng(7);
+  rng.fill(square, cv::RNG::UNIFORM, cv::Scalar::all(0), cv::Scalar::all(256));
+  sht::Params params;
+  std::string error;
+  if (!params.set("seed", "3", &error)) return 1;
+  sht::Tracker tracker(params);
+  cv::Rect box(100, 80, 40, 40);
+  square.copyTo(frame(box));
+  if (!tracker.init(frame, cv::Rect2d(box)).ok) return 2;
+  sht::TrackResult r;
+  for (int k = 1; k <= 10; ++k) {
+    cv::Mat f(240, 320, CV_8UC3, cv::Scalar(90, 110, 70));
+    square.copyTo(f(cv::Rect(box.x + 2 * k, box.y, 40, 40)));
+    r = tracker.update(f);
+    if (!r.ok) return 3;
+  }
+  const cv::Rect2d b = sht::stateBox(r.state, tracker.params().template_size);
+  std::printf("box %.1f %.1f %.1f %.1f status %s\n", b.x, b.y, b.width, b.height,
+              sht::toString(r.status));
+  return b.x > 110.0 && b.x < 130.0 ? 0 : 4;
+}
+"""
 # Mean IoU of the installed nodelet on the bundled bag (the exported, portable core): measured
 # 0.5305 at 6bb4542, the same as from the devel space (tracking.test);
 # the same floor as there, for retuning of the core (the run itself is deterministic).
@@ -98,6 +135,28 @@ class InstallTest(unittest.TestCase):
         for rel in ["lib/sht_tracker/sht_track", "lib/sht_tracker/sht_bench",
                     "lib/sht_tracker/select_target.py"]:
             self.assertTrue(os.access(self.path(rel), os.X_OK), rel + " not executable")
+
+    def test_4_the_api_alone_is_installed_and_builds(self):
+        include = self.path("include", "sht_tracker")
+        installed = sorted(os.listdir(include))
+        self.assertEqual(installed, PUBLIC_HEADERS, "installed headers other than the API's")
+        src = os.path.join(self.tmp, "user.cpp")
+        exe = os.path.join(self.tmp, "user")
+        with open(src, "w") as f:
+            f.write(USER_PROGRAM)
+        opencv = subprocess.run(["pkg-config", "--cflags", "--libs", "opencv4"], check=True,
+                                stdout=subprocess.PIPE, universal_newlines=True).stdout.split()
+        lib = self.path("lib")
+        build = subprocess.run(["g++", "-std=c++17", "-O1", src, "-o", exe,
+                                "-I" + self.path("include"), "-L" + lib, "-Wl,-rpath," + lib,
+                                "-lsht_tracker_core"] + opencv,
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                               universal_newlines=True)
+        self.assertEqual(build.returncode, 0, build.stdout[-3000:])
+        run = subprocess.run([exe], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                             universal_newlines=True, timeout=120)
+        print(run.stdout)
+        self.assertEqual(run.returncode, 0, run.stdout)
 
     def test_2_exported_core_is_not_native(self):
         core = self.path("lib", "libsht_tracker_core.so")

@@ -1,4 +1,4 @@
-// Affine warping: state <-> 2x3 matrix <-> corners, and batched bilinear patch sampling.
+// Batched bilinear patch sampling at affine states (the states' geometry: geometry.hpp).
 #pragma once
 
 #include <array>
@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "sht_tracker/geometry.hpp"
 #include "sht_tracker/types.hpp"
 
 namespace sht {
@@ -14,29 +15,13 @@ namespace detail {
 class WorkPool;  // src/core/work_pool.hpp
 }
 
-/// 2x3 matrix mapping template coordinates (u, v), centred at 0, to image coordinates.
-cv::Matx23d stateToMatrix(const AffineState& state);
-
-/// Inverse of stateToMatrix. The decomposition is made unique by keeping the skew in
-/// (−π/4, π/4] and the rotation in (−π, π]. Returns false for a singular or reflecting matrix.
-bool matrixToState(const cv::Matx23d& matrix, AffineState* state);
-
-/// State of an axis-aligned box (x, y, w, h; top-left, 0-based) for a template of side T.
-AffineState boxToState(const cv::Rect2d& box, int template_size);
-
-/// Corners of the warped template (TL, TR, BR, BL) of side T.
-std::array<cv::Point2d, 4> stateCorners(const AffineState& state, int template_size);
-
-/// Axis-aligned box with the state's centre and its rotation-free size (s·T × s·a·T).
-cv::Rect2d stateBox(const AffineState& state, int template_size);
-
 /// Grey value samplePatches gives a sample outside the image (bilinear: blended with the edge
 /// within one pixel of it). No image has it (grey lies in [0, 1]), so the L2-RLS square
 /// templates always mark such pixels occluded and the δc‖e‖₁ term charges them: a box hanging
-/// out of the frame scores like a partly occluded one. With the border replicated instead, the
-/// smooth streaks were cheap to explain and saliency candidates at a frame corner won the
-/// integration (Girl frame 94: θ* 0.36 > τc on a box three-quarters outside). The model never
-/// learns these values (L2RlsModel replaces negative pixels by its mean).
+/// out of the frame scores like a partly occluded one; a replicated border would be cheap to
+/// explain, so that candidates at a frame corner would win (docs/STAGE_NOTES.md, "The grey
+/// outside the frame"). The model never learns these values (L2RlsModel replaces negative
+/// pixels by its mean).
 constexpr float kOutsideGrey = -0.5f;
 
 /// Bilinear samples of a single-channel CV_32F image at the T×T grid of each state, one column

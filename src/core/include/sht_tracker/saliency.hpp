@@ -71,7 +71,7 @@ class SaliencySearch {
   /// `source` must outlive the use.
   void borrowFeatures(const SaliencySearch* source);
   /// Forgets the weights and the last maps (a new target), keeping the pyramid's masks and the
-  /// workspaces, so a re-initialisation does not rebuild them (~16 ms for 200²).
+  /// workspaces, so a re-initialisation does not rebuild them (the masks are the costly part).
   void reset();
 
   /// Weighted map S' = F w_S, distance prior around `last` (C = exp(−δs·Dis/maxDis)),

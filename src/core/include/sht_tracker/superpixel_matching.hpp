@@ -22,10 +22,8 @@ constexpr int kHistogramLength = 3 * kHistogramBins;  ///< H, S, V concatenated
 
 /// Hue is an angle: red sits at both ends of [0, 1]. The paper measures the hue distance to a
 /// bin centre linearly; this package measures it around the circle (min(|h−c|, 1−|h−c|)) so
-/// that the two halves of a red target fall in the same bins. Measured on the 7 OTB sequences
-/// (70 candidates around the previous ground truth, template from the ground truth, 24×24
-/// patches): rank correlation of e_h with IoU 0.65 circular vs 0.60 linear for candidates spread
-/// by σ = 12 px (IoU of the e_h-best 0.656 vs 0.638); equal within noise at σ = 4 px.
+/// that the two halves of a red target fall in the same bins (docs/STAGE_NOTES.md, "Circular
+/// hue").
 constexpr bool kCircularHue = true;
 
 /// Soft histogram of eq. (hisbin): H_oj = Σ_i exp(−k_o (s_oi − c_oj)²) per channel o of the
@@ -58,15 +56,9 @@ int slicRegionSize(int side, int num_superpixels);
 ///    parts of the superpixels that fall inside its (rotation-free) box, each weighted by its
 ///    pixel count there relative to a nominal superpixel (capped at 1).
 /// SLIC runs on the CIELAB image (OpenCV's recommendation); the colour of a superpixel is the
-/// mean BGR of its pixels converted to HSV, which avoids averaging the circular hue.
-///
-/// Measured cue quality (7 OTB sequences, 70 candidates drawn around the previous ground truth,
-/// template kept on the ground truth; IoU with the ground truth of the candidate with the lowest
-/// e_h, chance = mean IoU of all candidates): candidates σ = 4 px: chance 0.682, kPerPatch
-/// 16×16 (1-5 iterations) 0.714-0.721, 24×24 0.711-0.721, 32×32 0.693-0.709, kUnion 0.689;
-/// σ = 12 px: chance 0.459, kPerPatch 16×16 0.657, 24×24 0.641-0.664, 32×32 0.602-0.622,
-/// kUnion 0.613. The cue separates target from background well but ranks candidates a few
-/// pixels apart only weakly; smaller patches and 1-3 iterations are as good as larger/longer.
+/// mean BGR of its pixels converted to HSV, which avoids averaging the circular hue. The cue
+/// separates target from background well but ranks candidates a few pixels apart only weakly
+/// (docs/STAGE_NOTES.md, "The superpixel cue's quality").
 class SuperpixelMatcher {
  public:
   /// Starts H_t from the target patch of the first frame (CV_8UC3 BGR). A bad image or state

@@ -1,16 +1,15 @@
 // Scale estimation by a one-dimensional discriminative correlation filter over scale (the scale
 // filter of DSST: Danelljan, Häger, Khan, Felsberg, "Accurate Scale Estimation for Robust Visual
 // Tracking", BMVC 2014). Not part of SHT: it fills a gap that docs/ACCURACY.md measures. The
-// L2-RLS likelihood has its minimum at too small a box (Girl shrinks to a few pixels once the
-// particles may change scale freely) and cannot follow a target that shrinks (Dog: sides 1.64×
-// too large). A filter trained discriminatively across scales, from samples at the wrong scales,
-// does not share that bias.
+// L2-RLS likelihood has its minimum at too small a box and cannot follow a target that shrinks;
+// a filter trained discriminatively across scales, from samples at the wrong scales, does not
+// share that bias.
 //
 // Written here because no packaged library exposes it: OpenCV's CSRT contains a DSST scale
 // estimator, but only inside cv::TrackerCSRT, not as a reusable class. The parts come from
 // libraries: HOG features from cv::HOGDescriptor, patches from cv::getRectSubPix and cv::resize,
-// the DFT over scales as an Eigen matrix product (33 points: cheaper than 1764 cv::dft rows),
-// the response's inverse DFT from cv::dft.
+// the DFT over scales as an Eigen matrix product (a few dozen points: cheaper than one cv::dft
+// per feature row), the response's inverse DFT from cv::dft.
 //
 // The same filter also runs over aspect ratio (Axis::kAspect, not in DSST): sample k is the box
 // with its height/width ratio multiplied by step^k at a constant area, so the filter finds how
