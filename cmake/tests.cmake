@@ -39,3 +39,12 @@ sht_core_test(test_sequence_tracking test/core/test_sequence_tracking.cpp)
 sht_core_test(test_multi_tracker test/core/test_multi_tracker.cpp)
 # Fault behaviour on real frames: full occlusion and the target leaving the frame.
 sht_core_test(test_occlusion test/reliability/test_occlusion.cpp)
+
+# The code's layout limits (scripts/check_layout.py: functions, file sizes, the ROS layer's
+# includes), on this build's compile commands; with ROS only, whose sources it reads too (the
+# sanitizer build, ROS off, builds one target per test and has none for this one).
+if(SHT_BUILD_ROS)
+  add_test(NAME test_code_layout
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_layout.py
+                   ${CMAKE_BINARY_DIR} --xml ${CMAKE_BINARY_DIR}/test_results/layout/test_code_layout.xml)
+endif()
