@@ -31,6 +31,9 @@ set(SHT_ROS_COMPONENTS roscpp nodelet cv_bridge image_transport dynamic_reconfig
     geometry_msgs std_msgs std_srvs diagnostic_msgs diagnostic_updater opencv_apps message_generation)
 if(SHT_BUILD_ROS)
   find_package(catkin REQUIRED COMPONENTS ${SHT_ROS_COMPONENTS})
+  # python/sht_tracker (setup.py) beside the generated sht_tracker.msg: before generate_messages
+  # (cmake/python.cmake builds its compiled part).
+  catkin_python_setup()
   include(cmake/ros_interfaces.cmake)   # messages, services, dynamic_reconfigure
   catkin_package(
     INCLUDE_DIRS include
@@ -94,3 +97,6 @@ endif()
 # ---- tests ----------------------------------------------------------------------------------
 include(cmake/tests.cmake)
 include(cmake/fuzz.cmake)     # libFuzzer harness (clang only) and its corpus regression test
+
+# ---- Python module --------------------------------------------------------------------------
+include(cmake/python.cmake)   # sht_tracker._tracker (pybind11) on the exported core, its pytests
