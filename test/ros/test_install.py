@@ -10,7 +10,10 @@ package resolves to the install space; the exported core library holds no AVX (y
 instruction outside its AVX-512 loops chosen at run time (which it has, on x86-64), while the
 installed native tool does (when SHT_NATIVE is on and the CPU has AVX), i.e. -march=native stays
 out of what is exported; the exported CMake config names Eigen's include
-folder; the track has every frame and a mean IoU above the floor.
+folder; the track has every frame and a mean IoU above the floor. The Python module: from the
+install space alone, `from sht_tracker import Tracker` and `from sht_tracker.msg import
+TrackedObject` both resolve there (the compiled module loading the installed core), and a run of
+the installed module gives the devel space's boxes.
 
     test_install.py BUILD_DIR [--gtest_output=xml:FILE]
 """
@@ -27,6 +30,7 @@ import unittest
 import rosunit
 
 BUILD_DIR = None
+PYTHON_DIR = "lib/python3/dist-packages"
 # Mean IoU of the installed nodelet on the bundled bag (the exported, portable core): measured
 # 0.5305 at 6bb4542, the same as from the devel space (tracking.test);
 # the same floor as there, for retuning of the core (the run itself is deterministic).
@@ -93,10 +97,17 @@ class InstallTest(unittest.TestCase):
                     "share/sht_tracker/launch/play_bag.launch",
                     "share/sht_tracker/config/default.yaml",
                     "share/sht_tracker/test/data/bags/bird2.bag",
-                    "share/sht_tracker/cmake/sht_trackerConfig.cmake"]:
+                    "share/sht_tracker/cmake/sht_trackerConfig.cmake",
+                    "lib/sht_tracker/track_video.py",
+                    PYTHON_DIR + "/sht_tracker/__init__.py",
+                    PYTHON_DIR + "/sht_tracker/opencv_shim.py",
+                    PYTHON_DIR + "/sht_tracker/msg/__init__.py"]:
             self.assertTrue(os.path.exists(self.path(rel)), rel + " not installed")
+        modules = [n for n in os.listdir(self.path(PYTHON_DIR, "sht_tracker"))
+                   if n.startswith("_tracker.") and n.endswith(".so")]
+        self.assertEqual(len(modules), 1, "the compiled module is not installed")
         for rel in ["lib/sht_tracker/sht_track", "lib/sht_tracker/sht_bench",
-                    "lib/sht_tracker/select_target.py"]:
+                    "lib/sht_tracker/select_target.py", "lib/sht_tracker/track_video.py"]:
             self.assertTrue(os.access(self.path(rel), os.X_OK), rel + " not executable")
 
     def test_2_exported_core_is_not_native(self):
@@ -159,6 +170,74 @@ rostopic echo -b {out}/tracks.bag -p --nostr --noarr /sht_tracker/track > {out}/
         print("install space: nodelet mean IoU %.4f on the bundled bag (floor %.2f)" %
               (miou, MIOU_FLOOR))
         self.assertGreaterEqual(miou, MIOU_FLOOR)
+
+    def test_4_python_module_from_the_install_space(self):
+        # A short run on synthetic frames (a textured square moving over a textured background,
+        # seeded), printed to full precision by the module of each space.
+        probe = os.path.join(self.tmp, "probe.py")
+        with open(probe, "w") as f:
+            f.write(PYTHON_PROBE)
+        script = 'source "{prefix}/setup.bash"\n/usr/bin/python3 {probe}\n'.format(
+            prefix=self.prefix, probe=probe)
+        env = {"PATH": "/usr/bin:/bin", "HOME": self.tmp, "LANG": "C.UTF-8",
+               "ROS_HOME": os.path.join(self.tmp, "ros_home")}
+        run = subprocess.run(["bash", "-c", script], env=env, cwd=self.tmp,
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                             universal_newlines=True, timeout=300)
+        print(run.stdout)
+        self.assertEqual(run.returncode, 0, run.stdout)
+        found = dict(line.split("=", 1) for line in run.stdout.splitlines() if "=" in line)
+        package = self.path(PYTHON_DIR, "sht_tracker")
+        for key in ("init", "module", "msg", "cfg", "core"):
+            self.assertTrue(found[key].startswith(self.prefix), key + " = " + found[key])
+        self.assertTrue(found["module"].startswith(package + "/_tracker."), found["module"])
+        self.assertEqual(found["msg"], package + "/msg/__init__.py")
+        self.assertEqual(found["core"], self.path("lib", "libsht_tracker_core.so"))
+        self.assertEqual(found["core_build"], "portable")
+        # The same run from the devel space: the same boxes.
+        devel = subprocess.run([os.path.join(BUILD_DIR, "devel", "env.sh"), "/usr/bin/python3",
+                                probe], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                               universal_newlines=True, timeout=300)
+        self.assertEqual(devel.returncode, 0, devel.stdout)
+        devel_found = dict(line.split("=", 1) for line in devel.stdout.splitlines() if "=" in line)
+        self.assertFalse(devel_found["module"].startswith(self.prefix))
+        self.assertEqual(found["boxes"], devel_found["boxes"])
+        self.assertEqual(found["ok"], "10")
+
+
+# Run by test_4 in each space: where the package, its parts and the core come from, and the boxes.
+PYTHON_PROBE = """
+import numpy as np
+import sht_tracker
+import sht_tracker.cfg
+import sht_tracker.msg
+from sht_tracker import Tracker
+from sht_tracker.cfg import TrackerConfig
+from sht_tracker.msg import TrackedObject
+
+TrackedObject()
+rng = np.random.default_rng(5)
+background = rng.integers(60, 200, (120, 160, 3), dtype=np.uint8)
+target = rng.integers(0, 256, (24, 24, 3), dtype=np.uint8)
+frames = []
+for k in range(11):
+    frame = background.copy()
+    frame[40 + k:64 + k, 30 + 2 * k:54 + 2 * k] = target
+    frames.append(frame)
+tracker = Tracker({"num_particles": 200})
+results = [tracker.init(frames[0], (30.0, 40.0, 24.0, 24.0))]
+results += [tracker.update(f) for f in frames[1:]]
+with open("/proc/self/maps") as maps:
+    core = [line.split()[-1] for line in maps if "libsht_tracker_core" in line][0]
+print("init=" + sht_tracker.__file__)
+print("module=" + sht_tracker._tracker.__file__)
+print("msg=" + sht_tracker.msg.__file__)
+print("cfg=" + sht_tracker.cfg.__file__)
+print("core=" + core)
+print("core_build=" + sht_tracker.core_build)
+print("ok=%d" % sum(r.ok and r.status != "no_target" for r in results[1:]))
+print("boxes=" + ";".join("%r,%r,%r,%r" % r.box for r in results))
+"""
 
 
 if __name__ == "__main__":
