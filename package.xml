@@ -12,6 +12,8 @@
   <license>BSD</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <!-- setup.py: the Python package sht_tracker (catkin_python_setup) -->
+  <buildtool_depend>python3-setuptools</buildtool_depend>
 
   <depend>roscpp</depend>
   <depend>nodelet</depend>
@@ -32,6 +34,8 @@
   <depend>yaml-cpp</depend>
 
   <build_depend>message_generation</build_depend>
+  <!-- the Python module (cmake/python.cmake) -->
+  <build_depend>pybind11-dev</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rospy</exec_depend>
@@ -46,6 +50,8 @@
   <test_depend>roslaunch</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
+  <!-- the Python module's tests (test/python) -->
+  <test_depend>python3-pytest</test_depend>
   <!-- test_select_target drives the selection window on a virtual X display -->
   <test_depend>xvfb</test_depend>
   <test_depend>xdotool</test_depend>

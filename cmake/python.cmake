@@ -39,6 +39,8 @@ set_target_properties(sht_tracker_python PROPERTIES
   # Installed in lib/python3/dist-packages/sht_tracker: libsht_tracker_core.so is in lib.
   INSTALL_RPATH "$ORIGIN/../../..")
 if(SHT_BUILD_ROS)
+  # catkin_lint does not count pybind11_add_module's targets as defined.
+  #catkin_lint: ignore_once undefined_target
   install(TARGETS sht_tracker_python LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
   catkin_install_python(PROGRAMS scripts/track_video.py
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
