@@ -68,6 +68,7 @@ foreach(name test_python_api test_python_sequence)
                    ${CMAKE_CURRENT_SOURCE_DIR}/test/python/${name}.py
                    --junitxml=${CMAKE_BINARY_DIR}/test_results/python/${name}.xml)
   set_tests_properties(${name} PROPERTIES
-    ENVIRONMENT "SHT_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR};SHT_TRACK_RUNNER=${SHT_PY_RUNNER};SHT_ROS=${SHT_BUILD_ROS}"
+    # No __pycache__ in the source tree.
+    ENVIRONMENT "SHT_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR};SHT_TRACK_RUNNER=${SHT_PY_RUNNER};SHT_ROS=${SHT_BUILD_ROS};PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 900)
 endforeach()

@@ -117,6 +117,16 @@ def test_contiguous_frames_and_crops_are_read_in_place():
     assert sht_tracker.frame_read_in_place(FRAMES[0].astype(np.uint16))
 
 
+def test_read_only_frames_are_read_in_place(reference):
+    # The core only reads the caller's pixels.
+    frames = [f.copy() for f in FRAMES]
+    for f in frames:
+        f.flags.writeable = False
+    assert sht_tracker.frame_read_in_place(frames[0])
+    assert boxes(track(Tracker(), frames, BOX)) == reference
+    assert all(np.array_equal(a, b) for a, b in zip(frames, FRAMES))
+
+
 @pytest.mark.parametrize("view", [
     lambda f: f[:, ::2],            # every other column
     lambda f: f[::-1],              # flipped upside down: negative row stride
