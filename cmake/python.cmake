@@ -7,6 +7,12 @@
 # generated sht_tracker.msg and sht_tracker.cfg; _tracker is built into the devel space's copy
 # of the package and installed into the install space's. Without ROS, build/python/sht_tracker
 # holds the package and the module (PYTHONPATH=build/python).
+# Not in the sanitizer build (scripts/test_sanitized.sh runs every ctest test there as a gtest):
+# an ASan extension module cannot load into Debian's uninstrumented python3.
+if(SHT_SANITIZE)
+  return()
+endif()
+
 # FindPython3 (the interpreter setup.sh names: /usr/bin/python3) for pybind11's new mode, which it
 # picks when Python3 was already looked for.
 find_package(Python3 COMPONENTS Interpreter Development.Module)
