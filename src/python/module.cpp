@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <mutex>
@@ -135,11 +136,17 @@ Frame toFrame(py::handle obj) {
   return f;
 }
 
-sht::TrackResult rejected(const std::string& error) {
-  sht::TrackResult r;
-  r.ok = false;
-  r.error = error;
-  return r;
+// A frame (or box) refused here is given to the core as an empty frame (or a NaN box), which it
+// rejects keeping its state: the result carries the core's status and last estimate, and here
+// the reason the module refused it.
+void refused(const std::string& error, sht::TrackResult* r) {
+  if (!error.empty() && !r->ok) r->error = error;
+}
+
+void refusedAll(const std::string& error, const std::vector<int>& known, sht::MultiTrackResult* m) {
+  for (sht::TargetResult& t : m->targets) {
+    if (std::find(known.begin(), known.end(), t.id) != known.end()) refused(error, &t.result);
+  }
 }
 
 // ---- boxes ----------------------------------------------------------------------------------
@@ -148,6 +155,8 @@ sht::TrackResult rejected(const std::string& error) {
 bool toBox(py::handle obj, cv::Rect2d* box, sht::AffineState* state, bool* is_state,
            std::string* error) {
   *is_state = false;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  *box = cv::Rect2d(nan, nan, nan, nan);  // what the core is given when this fails
   if (py::isinstance<sht::AffineState>(obj)) {
     *state = obj.cast<sht::AffineState>();
     *is_state = true;
@@ -166,7 +175,7 @@ bool toBox(py::handle obj, cv::Rect2d* box, sht::AffineState* state, bool* is_st
     }
     double v[4];
     for (size_t i = 0; i < 4; ++i) {
-      py::handle item = seq[i];
+      py::object item = seq[i];  // owned: an array's item is a new object
       if (py::isinstance<py::str>(item)) throw py::type_error("text");
       v[i] = py::float_(py::reinterpret_borrow<py::object>(item)).cast<double>();
     }
@@ -290,32 +299,32 @@ class PyTracker {
     sht::AffineState state;
     bool is_state = false;
     std::string error;
-    if (!toBox(box, &rect, &state, &is_state, &error)) return rejected(error);
+    const bool box_ok = toBox(box, &rect, &state, &is_state, &error);
     Frame f = toFrame(image);
-    if (!f.error.empty()) return rejected(f.error);
     sht::TrackResult r;
     const bool pending =
         run([&] { r = is_state ? tracker_.init(f.mat, state) : tracker_.init(f.mat, rect); });
     keepFrame(&held_, pending, false, py::object());
+    refused(box_ok ? f.error : error, &r);
     return r;
   }
 
   sht::TrackResult update(py::handle image) {
     Frame f = toFrame(image);
-    if (!f.error.empty()) return rejected(f.error);
     sht::TrackResult r;
     const bool pending = run([&] { r = tracker_.update(f.mat); });
     keepFrame(&held_, pending, false, py::object());
+    refused(f.error, &r);
     return r;
   }
 
   sht::TrackResult answer(py::handle image) {
     Frame f = toFrame(image);
-    if (!f.error.empty()) return rejected(f.error);
     sht::TrackResult r;
     const bool pending = run([&] { r = tracker_.answer(f.mat); });
     // The core reads this frame's pixels until learn(): keep the array (or its copy).
     keepFrame(&held_, pending, r.ok, f.owner);
+    refused(f.error, &r);
     return r;
   }
 
@@ -427,13 +436,13 @@ class PyMultiTracker {
     sht::AffineState state;
     bool is_state = false;
     std::string error;
-    if (!toBox(box, &rect, &state, &is_state, &error)) return rejected(error);
+    const bool box_ok = toBox(box, &rect, &state, &is_state, &error);
     Frame f = toFrame(image);
-    if (!f.error.empty()) return rejected(f.error);
     sht::TrackResult r;
     const bool pending =
         run([&] { r = is_state ? multi_.init(id, f.mat, state) : multi_.init(id, f.mat, rect); });
     keepFrame(&held_, pending, false, py::object());
+    refused(box_ok ? f.error : error, &r);
     return r;
   }
 
@@ -448,39 +457,32 @@ class PyMultiTracker {
     multi_.clear();
   }
 
-  // A frame the core cannot be given: every target asked for gets the error, as the core
-  // answers each one for a frame it rejects.
-  sht::MultiTrackResult rejectAll(const std::string& error, py::handle ids) {
-    sht::MultiTrackResult m;
-    std::vector<int> which = toIds(ids);
-    if (ids.is_none()) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      which = multi_.ids();
-    }
-    for (int id : which) m.targets.push_back(sht::TargetResult{id, rejected(error)});
-    return m;
-  }
-
   sht::MultiTrackResult update(py::handle image, py::handle ids) {
     Frame f = toFrame(image);
-    if (!f.error.empty()) return rejectAll(f.error, ids);
     const std::vector<int> which = toIds(ids);
     sht::MultiTrackResult m;
-    const bool pending =
-        run([&] { m = ids.is_none() ? multi_.update(f.mat) : multi_.update(f.mat, which); });
+    std::vector<int> known;  // the targets there were: the others keep the core's "unknown id"
+    const bool pending = run([&] {
+      m = ids.is_none() ? multi_.update(f.mat) : multi_.update(f.mat, which);
+      known = multi_.ids();
+    });
     keepFrame(&held_, pending, false, py::object());
+    refusedAll(f.error, known, &m);
     return m;
   }
 
   sht::MultiTrackResult answer(py::handle image, py::handle ids) {
     Frame f = toFrame(image);
-    if (!f.error.empty()) return rejectAll(f.error, ids);
     const std::vector<int> which = toIds(ids);
     sht::MultiTrackResult m;
-    const bool pending =
-        run([&] { m = ids.is_none() ? multi_.answer(f.mat) : multi_.answer(f.mat, which); });
+    std::vector<int> known;  // the targets there were: the others keep the core's "unknown id"
+    const bool pending = run([&] {
+      m = ids.is_none() ? multi_.answer(f.mat) : multi_.answer(f.mat, which);
+      known = multi_.ids();
+    });
     // The core reads this frame's pixels until learn(): keep the array (or its copy).
     keepFrame(&held_, pending, anyOk(m), f.owner);
+    refusedAll(f.error, known, &m);
     return m;
   }
 

@@ -183,9 +183,14 @@ def test_bad_frames_are_rejected_with_their_message(frame, message, reference):
     assert not t.tracking
     # Mid-sequence: rejected, the state kept, the next frames tracked as without it.
     t.init(FRAMES[0], BOX)
-    got = [t.update(FRAMES[1]).box]
+    last = t.update(FRAMES[1])
+    got = [last.box]
     r = t.update(frame)
     assert not r.ok and message in r.error, r.error
+    # The core's answer to a frame it rejects: its status and last estimate.
+    assert r.status == last.status and r.box == last.box
+    r = t.answer(frame)
+    assert not r.ok and message in r.error and not t.learning_pending
     got += [t.update(f).box for f in FRAMES[2:]]
     assert got == reference[1:]
 
@@ -378,6 +383,10 @@ def test_multi_tracker_bad_input():
     res = m.track(np.zeros((400, 720), np.float32))
     assert res.ids == [1, 2]
     assert all(not res[i].ok and "image depth 32F" in res[i].error for i in (1, 2))
+    res = m.track(None, ids=[2, 9])
+    assert not res[2].ok and "image is None" in res[2].error
+    assert res[2].status == "tracking" and res[2].box == OTHER_BOX
+    assert not res[9].ok and "9" in res[9].error and "None" not in res[9].error
     res = m.track(FRAMES[1])
     assert res[1].ok and res[2].ok
     with pytest.raises(ValueError):
