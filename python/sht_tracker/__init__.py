@@ -9,6 +9,19 @@ Tracker, MultiTracker, TrackResult, MultiTrackResult and AffineState are the cor
 (sht_tracker._tracker, built on the exported portable core: core_build). TrackerSHT is a
 cv2.Tracker-style wrapper. The generated ROS messages are in sht_tracker.msg.
 """
-from ._tracker import (AffineState, MultiTracker, MultiTrackResult, Tracker, TrackResult,
-                       core_build, default_params, frame_read_in_place, param_table, warm_up)
-from .opencv_shim import TrackerSHT, TrackerSHT_create
+try:
+    from ._tracker import (AffineState, MultiTracker, MultiTrackResult, Tracker, TrackResult,
+                           core_build, default_params, frame_read_in_place, param_table,
+                           warm_up)
+except ImportError as _error:
+    # Built without the compiled module (no pybind11): sht_tracker.msg and .cfg still import,
+    # and asking for the tracker says why it is missing.
+    _missing = _error
+
+    def __getattr__(name):
+        if name.startswith("__"):
+            raise AttributeError(name)
+        raise ImportError("sht_tracker.%s: the compiled module sht_tracker._tracker did not "
+                          "load (%s)" % (name, _missing))
+else:
+    from .opencv_shim import TrackerSHT, TrackerSHT_create

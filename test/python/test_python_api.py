@@ -3,6 +3,7 @@ with its message, parameters, answer/learn, MultiTracker, the cv2-style shim and
 import os
 import re
 import subprocess
+import sys
 import threading
 
 import cv2
@@ -498,3 +499,25 @@ def test_one_tracker_called_from_two_threads_is_not_torn():
         th.join()
     assert not errors and len(results) == 2 * (len(FRAMES) - 1)
     assert all(r.ok and r.status in STATUSES for r in results)
+
+
+def test_messages_import_without_the_compiled_module():
+    # A build without pybind11 has no _tracker: sht_tracker.msg must still import, and the
+    # tracker's absence must be said, not hidden.
+    if os.environ.get("SHT_ROS", "ON") not in ("ON", "1", "TRUE"):
+        pytest.skip("no messages without ROS")
+    code = """
+import sys
+sys.modules["sht_tracker._tracker"] = None  # what a failed import of the module gives
+from sht_tracker.msg import TrackedObject
+TrackedObject()
+try:
+    from sht_tracker import Tracker
+except ImportError as e:
+    print("refused: " + str(e))
+"""
+    run = subprocess.run([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, universal_newlines=True)
+    assert run.returncode == 0, run.stdout
+    assert "refused: sht_tracker.Tracker: the compiled module sht_tracker._tracker did not load" \
+        in run.stdout, run.stdout
