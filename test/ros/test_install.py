@@ -177,8 +177,14 @@ rostopic echo -b {out}/tracks.bag -p --nostr --noarr /sht_tracker/track > {out}/
         probe = os.path.join(self.tmp, "probe.py")
         with open(probe, "w") as f:
             f.write(PYTHON_PROBE)
-        script = 'source "{prefix}/setup.bash"\n/usr/bin/python3 {probe}\n'.format(
-            prefix=self.prefix, probe=probe)
+        # Then the installed example on the probe's frames, written as an image folder.
+        script = """
+set -e
+source "{prefix}/setup.bash"
+/usr/bin/python3 {probe} {tmp}/frames
+"{prefix}/lib/sht_tracker/track_video.py" {tmp}/frames --init 30,40,24,24 \\
+    --output {tmp}/track_video.txt --video-out {tmp}/track_video.avi
+""".format(prefix=self.prefix, probe=probe, tmp=self.tmp)
         env = {"PATH": "/usr/bin:/bin", "HOME": self.tmp, "LANG": "C.UTF-8",
                "ROS_HOME": os.path.join(self.tmp, "ros_home")}
         run = subprocess.run(["bash", "-c", script], env=env, cwd=self.tmp,
@@ -203,10 +209,16 @@ rostopic echo -b {out}/tracks.bag -p --nostr --noarr /sht_tracker/track > {out}/
         self.assertFalse(devel_found["module"].startswith(self.prefix))
         self.assertEqual(found["boxes"], devel_found["boxes"])
         self.assertEqual(found["ok"], "10")
+        self.assertIn("frames=11 ", run.stdout)
+        self.assertIn("rejected=0", run.stdout)
+        self.assertTrue(os.path.exists(os.path.join(self.tmp, "track_video.avi")))
 
 
 # Run by test_4 in each space: where the package, its parts and the core come from, and the boxes.
 PYTHON_PROBE = """
+import os
+import sys
+
 import numpy as np
 import sht_tracker
 import sht_tracker.cfg
@@ -237,6 +249,11 @@ print("core=" + core)
 print("core_build=" + sht_tracker.core_build)
 print("ok=%d" % sum(r.ok and r.status != "no_target" for r in results[1:]))
 print("boxes=" + ";".join("%r,%r,%r,%r" % r.box for r in results))
+if len(sys.argv) > 1:  # a folder to write the frames into
+    import cv2
+    os.makedirs(sys.argv[1])
+    for k, frame in enumerate(frames):
+        cv2.imwrite(os.path.join(sys.argv[1], "%04d.png" % (k + 1)), frame)
 """
 
 
