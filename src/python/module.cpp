@@ -362,12 +362,16 @@ class PyTracker {
     Frame f = toFrame(image);
     if (!f.error.empty()) throw py::value_error(f.error);
     double c = 0.0;
+    bool tracking = false;
     {
       py::gil_scoped_release release;
       std::lock_guard<std::mutex> lock(mutex_);
+      tracking = tracker_.tracking();
       c = is_state ? tracker_.confidenceAt(f.mat, state, &error)
                    : tracker_.confidenceAt(f.mat, rect, &error);
     }
+    // NaN when not tracking, as in C++; a frame or box the core refuses raises, as here.
+    if (tracking && !error.empty()) throw py::value_error(error);
     return c;
   }
 

@@ -521,3 +521,19 @@ except ImportError as e:
     assert run.returncode == 0, run.stdout
     assert "refused: sht_tracker.Tracker: the compiled module sht_tracker._tracker did not load" \
         in run.stdout, run.stdout
+
+
+def test_confidence_at():
+    t = Tracker()
+    assert np.isnan(t.confidence_at(FRAMES[1], BOX))  # not tracking
+    t.init(FRAMES[0], BOX)
+    c = t.confidence_at(FRAMES[1], BOX)
+    assert 0.0 <= c <= 1.0
+    with pytest.raises(ValueError, match="image depth 32F"):
+        t.confidence_at(FRAMES[1].astype(np.float32), BOX)
+    with pytest.raises(ValueError, match="box must be"):
+        t.confidence_at(FRAMES[1], (1, 2))
+    # Without changing the tracker: the next update is the one it gives without the call.
+    alone = Tracker()
+    alone.init(FRAMES[0], BOX)
+    assert t.update(FRAMES[1]).box == alone.update(FRAMES[1]).box
