@@ -5,6 +5,7 @@ import re
 import subprocess
 import sys
 import threading
+import time
 
 import cv2
 import numpy as np
@@ -537,3 +538,32 @@ def test_confidence_at():
     alone = Tracker()
     alone.init(FRAMES[0], BOX)
     assert t.update(FRAMES[1]).box == alone.update(FRAMES[1]).box
+
+
+def test_the_gil_is_released_while_the_core_runs():
+    # With a long switch interval Python threads change hands only where the GIL is released:
+    # one thread's update can then begin while the other's is inside the core only if the
+    # module releases the GIL there. (An ordering check, not a timing one.)
+    spans = {1: [], 2: []}
+
+    def run(key, box):
+        t = Tracker()
+        t.init(FRAMES[0], box)
+        for f in FRAMES[1:]:
+            start = time.perf_counter()
+            t.update(f)
+            spans[key].append((start, time.perf_counter()))
+
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(10.0)
+    try:
+        threads = [threading.Thread(target=run, args=(1, BOX)),
+                   threading.Thread(target=run, args=(2, OTHER_BOX))]
+        for th in threads:
+            th.start()
+        for th in threads:
+            th.join()
+    finally:
+        sys.setswitchinterval(old)
+    assert len(spans[1]) == len(spans[2]) == len(FRAMES) - 1
+    assert any(a0 < b1 and b0 < a1 for a0, a1 in spans[1] for b0, b1 in spans[2])
