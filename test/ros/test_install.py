@@ -149,8 +149,10 @@ class InstallTest(unittest.TestCase):
 
     def test_5_the_api_alone_is_installed_and_builds(self):
         include = self.path("include", "sht_tracker")
-        installed = sorted(os.listdir(include))
+        # Beside them, catkin's generated message, service and config headers (NAME.h).
+        installed = sorted(n for n in os.listdir(include) if n.endswith((".hpp", ".def")))
         self.assertEqual(installed, PUBLIC_HEADERS, "installed headers other than the API's")
+        self.assertIn("TrackedObject.h", os.listdir(include))
         src = os.path.join(self.tmp, "user.cpp")
         exe = os.path.join(self.tmp, "user")
         with open(src, "w") as f:
