@@ -2,18 +2,19 @@
 
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
-# The ROS layer is built on the exported (portable) core: the tool helpers and the debug drawings
-# built on it too serve the nodelet and its tests, and a sequence runner built on it lets the
+# The ROS layer is built on the exported (portable) core: the debug drawings (sht_draw) built on
+# it too serve the nodelet, the tool helpers its tests, and a sequence runner built on it lets the
 # nodelet-vs-runner checks (tracking.test, demo.sh) compare like with like (SHT_NATIVE changes
 # the boxes: README, "Install space").
 if(SHT_NATIVE)
   sht_tools_library(_portable sht_tracker_core)
+  sht_draw_library(_portable sht_tracker_core)
 else()
   add_library(sht_tools_common_portable ALIAS sht_tools_common)
-  add_library(sht_overlay_portable ALIAS sht_overlay)
+  add_library(sht_draw_portable ALIAS sht_draw)
 endif()
 add_executable(sht_track_portable src/tools/sht_track.cpp)
-target_link_libraries(sht_track_portable sht_tools_common_portable sht_overlay_portable)
+target_link_libraries(sht_track_portable sht_tools_common_portable sht_draw_portable)
 set_target_properties(sht_track_portable PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
 
 # Message/config conversions, diagnostics, the frame buffer and the background task (private
@@ -25,7 +26,7 @@ add_library(sht_tracker_ros STATIC
   src/ros/frame_buffer.cpp
   src/ros/background_task.cpp)
 target_include_directories(sht_tracker_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/ros)
-target_link_libraries(sht_tracker_ros PUBLIC sht_tracker_core sht_overlay_portable ${catkin_LIBRARIES})
+target_link_libraries(sht_tracker_ros PUBLIC sht_tracker_core sht_draw_portable ${catkin_LIBRARIES})
 set_target_properties(sht_tracker_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_dependencies(sht_tracker_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 

@@ -2,7 +2,8 @@
 # sht_tools_library(SUFFIX CORE): one copy of the helpers per core build, so that a target never
 # mixes a native and a portable core (their headers' Eigen layouts differ):
 #   sht_tools_common<SUFFIX>  sequence loading, scoring, YAML parameters
-#   sht_overlay<SUFFIX>       the debug drawings (sht_track's video, the nodelet's debug images)
+# The debug drawings are a library of their own (cmake/draw.cmake: sht_draw<SUFFIX>).
+include(cmake/draw.cmake)
 function(sht_tools_library suffix core)
   add_library(sht_tools_common${suffix} STATIC
     src/tools/sequence.cpp
@@ -11,17 +12,13 @@ function(sht_tools_library suffix core)
   target_include_directories(sht_tools_common${suffix} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/tools)
   target_link_libraries(sht_tools_common${suffix} PUBLIC ${core} yaml-cpp)
   set_target_properties(sht_tools_common${suffix} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
-  add_library(sht_overlay${suffix} STATIC src/tools/overlay.cpp)
-  target_include_directories(sht_overlay${suffix} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/tools)
-  target_link_libraries(sht_overlay${suffix} PUBLIC ${core} ${OpenCV_LIBS})
-  set_target_properties(sht_overlay${suffix} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 # The tools, the benchmark and the core tests: the native core when SHT_NATIVE is on.
 sht_tools_library("" sht_tracker_core_native)
+sht_draw_library("" sht_tracker_core_native)
 
 add_executable(sht_track src/tools/sht_track.cpp)
-target_link_libraries(sht_track sht_tools_common sht_overlay)
+target_link_libraries(sht_track sht_tools_common sht_draw)
 set_target_properties(sht_track PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
 
 # Scores a recorded track like sht_track does (scripts/demo.sh scores the nodelet's track).

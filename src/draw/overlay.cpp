@@ -224,11 +224,18 @@ std::vector<double> superpixelSimilarities(const cv::Mat& bgr, const cv::Mat& la
   return similarity;
 }
 
+bool canDrawSuperpixels(cv::Size frame_size, const sht::TrackResult& result,
+                        const Eigen::VectorXf& histogram, const sht::Params& params) {
+  return frame_size.area() > 0 && histogram.size() == sht::kHistogramLength &&
+         searchRegion(result, frame_size, params).area() > 0;
+}
+
 cv::Mat drawSuperpixels(const cv::Mat& frame, const sht::TrackResult& result,
                         const Eigen::VectorXf& histogram, const sht::Params& params) {
-  if (frame.empty() || histogram.size() != sht::kHistogramLength) return cv::Mat();
+  if (frame.empty() || !canDrawSuperpixels(frame.size(), result, histogram, params)) {
+    return cv::Mat();
+  }
   const cv::Rect region = searchRegion(result, frame.size(), params);
-  if (region.area() == 0) return cv::Mat();
   cv::Mat bgr;
   if (frame.channels() == 1) {
     cv::cvtColor(frame, bgr, cv::COLOR_GRAY2BGR);

@@ -1,5 +1,6 @@
-// Debug images of a track, without ROS: the overlay sht_track writes to its video and the
-// nodelet publishes on ~debug/overlay, and the nodelet's ~debug/saliency and ~debug/superpixels.
+// Debug images of a track, without ROS (the library sht_draw): the overlay sht_track writes to
+// its video and the nodelet publishes on ~debug/overlay, and the nodelet's ~debug/saliency and
+// ~debug/superpixels.
 // (Namespace sht_tracker, the package's, as the nodelet that publishes them.)
 #pragma once
 
@@ -63,13 +64,17 @@ std::vector<double> superpixelSimilarities(const cv::Mat& bgr, const cv::Mat& la
                                            const Eigen::VectorXf& histogram,
                                            const sht::Params& params);
 
+/// True when drawSuperpixels draws for these inputs: a frame, a colour template of the
+/// superpixel stage's length and a search region (searchRegion) that overlaps the frame.
+bool canDrawSuperpixels(cv::Size frame_size, const sht::TrackResult& result,
+                        const Eigen::VectorXf& histogram, const sht::Params& params);
+
 /// ~debug/superpixels: a copy of the frame (BGR, its resolution), dimmed outside the search
 /// region (searchRegion); inside it the SLIC superpixels, as the tracker makes them (CIELAB
 /// SLIC, slic_iterations) and at its scale (about num_superpixels of them across the target's
 /// box), filled by their similarity to the colour template (superpixelSimilarities; JET
 /// colours from blue, the region's lowest, to red, its highest, both values in the legend),
-/// their outlines, and the estimate in white. Empty without an estimate, a template or a
-/// region.
+/// their outlines, and the estimate in white. Empty unless canDrawSuperpixels.
 cv::Mat drawSuperpixels(const cv::Mat& frame, const sht::TrackResult& result,
                         const Eigen::VectorXf& histogram, const sht::Params& params);
 
