@@ -17,14 +17,21 @@ add_executable(sht_track_portable src/tools/sht_track.cpp)
 target_link_libraries(sht_track_portable sht_tools_common_portable sht_draw_portable)
 set_target_properties(sht_track_portable PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
 
-# Message/config conversions, diagnostics, the frame buffer and the background task (private
-# headers beside them): no node handles, so the ROS-layer unit tests link them without a master.
+# The nodelet's parts without node handles (private headers beside them), so the ROS-layer unit
+# tests link them without a master: message/config conversions, the node's own parameters, the
+# frame buffer and the request queue, the tracking session and its background task, the answer
+# messages, the debug images' plan and the diagnostics.
 add_library(sht_tracker_ros STATIC
   src/ros/config_conversion.cpp
   src/ros/conversions.cpp
-  src/ros/diagnostics.cpp
+  src/ros/node_params.cpp
   src/ros/frame_buffer.cpp
-  src/ros/background_task.cpp)
+  src/ros/request_queue.cpp
+  src/ros/background_task.cpp
+  src/ros/tracking_session.cpp
+  src/ros/messages.cpp
+  src/ros/debug_images.cpp
+  src/ros/diagnostics.cpp)
 target_include_directories(sht_tracker_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/ros)
 target_link_libraries(sht_tracker_ros PUBLIC sht_tracker_core sht_draw_portable ${catkin_LIBRARIES})
 set_target_properties(sht_tracker_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -79,6 +86,7 @@ if(CATKIN_ENABLE_TESTING)
   sht_ros_test(test_ros_config test/ros/test_ros_config.cpp)
   sht_ros_test(test_ros_conversions test/ros/test_ros_conversions.cpp)
   sht_ros_test(test_ros_outputs test/ros/test_ros_outputs.cpp)
+  sht_ros_test(test_ros_nodelet_parts test/ros/test_ros_nodelet_parts.cpp)
 
   # The main job, scripts/demo.sh, on this build (it starts and stops a master of its own).
   add_test(NAME test_demo

@@ -1,5 +1,7 @@
 #include "config_conversion.hpp"
 
+#include <sstream>
+
 #include <boost/any.hpp>
 
 namespace sht_tracker {
@@ -112,6 +114,18 @@ std::vector<std::string> changedParams(const sht::Params& a, const sht::Params& 
     if (info.read(a) != info.read(b)) names.push_back(info.name);
   }
   return names;
+}
+
+std::string describeChanges(const sht::Params& previous, const sht::Params& next) {
+  std::ostringstream changed;
+  for (const std::string& name : changedParams(previous, next)) {
+    for (const sht::ParamInfo& info : sht::paramTable()) {
+      if (info.name != name) continue;
+      changed << " " << name << "=" << next.get(name)
+              << (info.needs_reinit ? " (applies at the next init)" : "");
+    }
+  }
+  return changed.str();
 }
 
 }  // namespace sht_tracker

@@ -27,4 +27,8 @@ bool paramsToConfig(const sht::Params& params, TrackerConfig* config, std::strin
 /// Names of the table parameters whose values differ between `a` and `b`.
 std::vector<std::string> changedParams(const sht::Params& a, const sht::Params& b);
 
+/// The changes from `previous` to `next` as logged: " name=value" for each, with
+/// " (applies at the next init)" after those that wait for one; empty when none.
+std::string describeChanges(const sht::Params& previous, const sht::Params& next);
+
 }  // namespace sht_tracker

@@ -142,4 +142,68 @@ void fillDiagnostics(const DiagnosticSnapshot& s, const DiagnosticThresholds& t,
   status->add("last remove error", s.last_remove_error.empty() ? "none" : s.last_remove_error);
 }
 
+void DiagnosticState::recordAnswer(const TrackedObjectArray& tracks, const TrackedObject* track,
+                                   const std::string& frame_error) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const TrackedObject* any = track ? track : tracks.objects.empty() ? nullptr : &tracks.objects[0];
+  if (any != nullptr) {
+    processed_ = any->frames_processed;
+    rejected_ = any->frames_rejected;
+    retracked_ = any->frames_retracked;
+  }
+  if (track != nullptr) {
+    status_ = sht::TrackStatus(track->status);
+    confidence_ = track->status != TrackedObject::STATUS_NO_TARGET ? track->confidence : 0.0;
+    track_id_ = track->track_id;
+  }
+  if (!tracks.retracked) targets_.clear();
+  for (const TrackedObject& msg : tracks.objects) {
+    TargetDiagnostic d;
+    d.id = int(msg.target_id);
+    d.status = sht::TrackStatus(msg.status);
+    d.confidence = msg.status != TrackedObject::STATUS_NO_TARGET ? msg.confidence : 0.0;
+    d.track_id = msg.track_id;
+    targets_[d.id] = d;
+  }
+  if (!frame_error.empty()) last_error_ = frame_error;
+  for (const TrackedObject& msg : tracks.objects) {
+    if (!msg.error.empty()) last_error_ = msg.error;
+  }
+}
+
+void DiagnosticState::removeTarget(int id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  targets_.erase(id);
+  if (id == 1) {
+    status_ = sht::TrackStatus::kNoTarget;
+    confidence_ = 0.0;
+  }
+}
+
+void DiagnosticState::clearTargets() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  targets_.clear();
+  status_ = sht::TrackStatus::kNoTarget;
+  confidence_ = 0.0;
+}
+
+void DiagnosticState::report(DiagnosticSnapshot* s) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  s->status = status_;
+  s->confidence = confidence_;
+  s->track_id = track_id_;
+  s->targets.clear();
+  for (const auto& t : targets_) s->targets.push_back(t.second);
+  s->processed = processed_;
+  s->rejected = rejected_;
+  s->retracked = retracked_;
+  s->last_error = last_error_;
+  s->received_since_report = s->received - report_received_;
+  s->dropped_since_report = s->dropped - report_dropped_;
+  s->rejected_since_report = s->rejected - report_rejected_;
+  report_received_ = s->received;
+  report_dropped_ = s->dropped;
+  report_rejected_ = s->rejected;
+}
+
 }  // namespace sht_tracker

@@ -1,13 +1,18 @@
 // The tracker nodelet's /diagnostics status task: what the nodelet knows at a report
-// (DiagnosticSnapshot), the thresholds (DiagnosticThresholds, the ~diagnostics_* parameters) and
-// the level and message derived from them. No node handles: unit-tested without a master.
+// (DiagnosticSnapshot), the thresholds (DiagnosticThresholds, the ~diagnostics_* parameters),
+// the level and message derived from them, and the answers' side of the state between reports
+// (DiagnosticState). No node handles: unit-tested without a master.
 #pragma once
 
 #include <cstdint>
+#include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include <diagnostic_updater/DiagnosticStatusWrapper.h>
+
+#include "sht_tracker/TrackedObjectArray.h"
 
 #include "sht_tracker/types.hpp"
 
@@ -71,5 +76,33 @@ DiagnosticSummary summarizeDiagnostics(const DiagnosticSnapshot& s, const Diagno
 /// "target <id>" per target ("tracking, confidence 0.830, track 1").
 void fillDiagnostics(const DiagnosticSnapshot& s, const DiagnosticThresholds& t,
                      diagnostic_updater::DiagnosticStatusWrapper* status);
+
+/// What the published answers said, for /diagnostics: written by the worker at each answer, read
+/// by the diagnostics timer (a mutex of its own). The input side (frames, buffer, request
+/// errors) comes from the request queue.
+class DiagnosticState {
+ public:
+  /// An answer was published: `tracks` (every target of a first answer, or the targets tracked
+  /// again), `track` (target 1's ~track, null when not published), the worker's counters.
+  void recordAnswer(const TrackedObjectArray& tracks, const TrackedObject* track,
+                    const std::string& frame_error);
+  /// Target `id` was removed (target 1: ~track reports no target).
+  void removeTarget(int id);
+  /// ~stop: every target removed.
+  void clearTargets();
+  /// Completes `s` (its input side filled) with these values and the counts since the previous
+  /// report, which this call starts anew.
+  void report(DiagnosticSnapshot* s);
+
+ private:
+  std::mutex mutex_;
+  uint32_t processed_ = 0, rejected_ = 0, retracked_ = 0;
+  sht::TrackStatus status_ = sht::TrackStatus::kNoTarget;  // target 1's
+  double confidence_ = 0.0;
+  uint32_t track_id_ = 0;
+  std::map<int, TargetDiagnostic> targets_;  // every target's last answer
+  std::string last_error_;
+  uint64_t report_received_ = 0, report_dropped_ = 0, report_rejected_ = 0;
+};
 
 }  // namespace sht_tracker
