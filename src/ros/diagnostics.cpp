@@ -18,6 +18,41 @@ std::string format(const char* fmt, double a, double b = 0.0) {
   return text;
 }
 
+// The targets' low confidence and losses (named by id when there are `several`) into
+// *warnings; returns the ids tracking ("1, 2").
+std::string targetWarnings(const DiagnosticSnapshot& s, bool several,
+                           std::vector<std::string>* warnings) {
+  if (!several) {
+    if (s.status == sht::TrackStatus::kLost) {
+      warnings->push_back(format("target lost (confidence %.2f)", s.confidence));
+    } else if (s.status == sht::TrackStatus::kLowConfidence) {
+      warnings->push_back(format("low confidence (%.2f)", s.confidence));
+    }
+  }
+  std::string tracked;
+  for (const TargetDiagnostic& t : s.targets) {
+    const std::string id = std::to_string(t.id);
+    if (several && t.status == sht::TrackStatus::kLost) {
+      warnings->push_back(format(("target " + id + " lost (confidence %.2f)").c_str(), t.confidence));
+    } else if (several && t.status == sht::TrackStatus::kLowConfidence) {
+      warnings->push_back(
+          format(("target " + id + " low confidence (%.2f)").c_str(), t.confidence));
+    } else if (t.status == sht::TrackStatus::kTracking) {
+      tracked += (tracked.empty() ? "" : ", ") + id;
+    }
+  }
+  return tracked;
+}
+
+std::string okMessage(const DiagnosticSnapshot& s, bool several, const std::string& tracked) {
+  if (several && !tracked.empty()) {
+    return (tracked.find(',') == std::string::npos ? "tracking target " : "tracking targets ") +
+           tracked;
+  }
+  if (!several && s.status == sht::TrackStatus::kTracking) return "tracking";
+  return "no target (waiting for an init)";
+}
+
 }  // namespace
 
 std::vector<std::string> DiagnosticThresholds::validate() const {
@@ -60,25 +95,7 @@ DiagnosticSummary summarizeDiagnostics(const DiagnosticSnapshot& s, const Diagno
   // One target: the messages of the single-target nodelet; several: each names its id.
   const bool several = std::any_of(s.targets.begin(), s.targets.end(),
                                    [](const TargetDiagnostic& t) { return t.id != 1; });
-  if (!several) {
-    if (s.status == sht::TrackStatus::kLost) {
-      warnings.push_back(format("target lost (confidence %.2f)", s.confidence));
-    } else if (s.status == sht::TrackStatus::kLowConfidence) {
-      warnings.push_back(format("low confidence (%.2f)", s.confidence));
-    }
-  }
-  std::string tracked;  // the ids with status tracking
-  for (const TargetDiagnostic& t : s.targets) {
-    const std::string id = std::to_string(t.id);
-    if (several && t.status == sht::TrackStatus::kLost) {
-      warnings.push_back(format(("target " + id + " lost (confidence %.2f)").c_str(), t.confidence));
-    } else if (several && t.status == sht::TrackStatus::kLowConfidence) {
-      warnings.push_back(
-          format(("target " + id + " low confidence (%.2f)").c_str(), t.confidence));
-    } else if (t.status == sht::TrackStatus::kTracking) {
-      tracked += (tracked.empty() ? "" : ", ") + id;
-    }
-  }
+  const std::string tracked = targetWarnings(s, several, &warnings);
   if (s.received_since_report > 0) {
     const double rate = double(s.dropped_since_report) / double(s.received_since_report);
     if (rate > t.max_drop_rate) {
@@ -98,13 +115,7 @@ DiagnosticSummary summarizeDiagnostics(const DiagnosticSnapshot& s, const Diagno
     reasons = &warnings;
   } else {
     out.level = DiagnosticStatus::OK;
-    if (several && !tracked.empty()) {
-      out.message = (tracked.find(',') == std::string::npos ? "tracking target " : "tracking targets ") + tracked;
-    } else if (!several && s.status == sht::TrackStatus::kTracking) {
-      out.message = "tracking";
-    } else {
-      out.message = "no target (waiting for an init)";
-    }
+    out.message = okMessage(s, several, tracked);
     return out;
   }
   for (size_t i = 0; i < reasons->size(); ++i) out.message += (i ? "; " : "") + (*reasons)[i];
