@@ -37,8 +37,13 @@ target_link_libraries(sht_tracker_ros PUBLIC sht_tracker_core sht_draw_portable 
 set_target_properties(sht_tracker_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_dependencies(sht_tracker_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
-# The nodelet plugin (nodelet_plugins.xml names lib/libsht_tracker_nodelet).
-add_library(sht_tracker_nodelet SHARED src/ros/tracker_nodelet.cpp)
+# The nodelet plugin (nodelet_plugins.xml names lib/libsht_tracker_nodelet): the wiring, and its
+# parts that hold publishers (the answer and debug topics, /diagnostics).
+add_library(sht_tracker_nodelet SHARED
+  src/ros/tracker_nodelet.cpp
+  src/ros/answer_publisher.cpp
+  src/ros/debug_publisher.cpp
+  src/ros/diagnostics_reporter.cpp)
 target_link_libraries(sht_tracker_nodelet PRIVATE sht_tracker_ros)
 set_target_properties(sht_tracker_nodelet PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_LIB_DESTINATION})

@@ -1,0 +1,79 @@
+#include "debug_publisher.hpp"
+
+#include <utility>
+
+#include <cv_bridge/cv_bridge.h>
+#include <ros/console.h>
+
+namespace sht_tracker {
+namespace {
+
+constexpr double kThrottle = 2.0;  // seconds between repeats of a per-frame message
+
+}  // namespace
+
+DebugPublisher::~DebugPublisher() { wait(); }
+
+void DebugPublisher::advertise(image_transport::ImageTransport* it, int debug_target,
+                               const std::string& log_name) {
+  target_ = debug_target;
+  log_name_ = log_name;
+  saliency_ = it->advertise("debug/saliency", 1);
+  superpixels_ = it->advertise("debug/superpixels", 1);
+  overlay_ = it->advertise("debug/overlay", 1);
+}
+
+DebugWanted DebugPublisher::wanted(const ros::NodeHandle& pnh) {
+  DebugWanted w;
+  w.overlay = overlay_.getNumSubscribers() > 0;
+  w.saliency = saliency_.getNumSubscribers() > 0;
+  w.superpixels = superpixels_.getNumSubscribers() > 0;
+  int target = target_;
+  if (!w.any() || !pnh.getParamCached("debug_target", target) || target == target_) return w;
+  if (target >= 1) {
+    ROS_INFO_NAMED(log_name_, "~debug_target: %d (was %d)", target, target_);
+    target_ = target;
+  } else {
+    ROS_ERROR_THROTTLE_NAMED(kThrottle, log_name_,
+                             "~debug_target = %d is not a target id (ids start at 1); %d stays",
+                             target, target_);
+  }
+  return w;
+}
+
+void DebugPublisher::publish(DebugPlan plan, bool on_thread) {
+  if (!plan.overlay && !plan.saliency && !plan.superpixels) return;
+  if (!on_thread) {
+    draw(plan);
+    return;
+  }
+  wait();
+  drawer_.start([this, plan = std::move(plan)] { draw(plan); });
+}
+
+void DebugPublisher::wait() {
+  const std::string error = drawer_.wait();
+  if (!error.empty()) {
+    ROS_ERROR_THROTTLE_NAMED(kThrottle, log_name_, "debug images failed: %s", error.c_str());
+  }
+}
+
+void DebugPublisher::draw(const DebugPlan& plan) {
+  const DebugImages images = drawDebugImages(plan);
+  const auto send = [&](bool planned, const cv::Mat& image, image_transport::Publisher& pub,
+                        const char* topic) {
+    if (!planned) return;
+    if (image.empty()) {  // debug_published announced it: say that it does not come
+      ROS_ERROR_THROTTLE_NAMED(kThrottle, log_name_,
+                               "~debug/%s of the frame of %.6f could not be drawn", topic,
+                               plan.frame.header.stamp.toSec());
+      return;
+    }
+    pub.publish(cv_bridge::CvImage(plan.frame.header, "bgr8", image).toImageMsg());
+  };
+  send(plan.overlay, images.overlay, overlay_, "overlay");
+  send(plan.saliency, images.saliency, saliency_, "saliency");
+  send(plan.superpixels, images.superpixels, superpixels_, "superpixels");
+}
+
+}  // namespace sht_tracker
