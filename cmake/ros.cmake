@@ -125,13 +125,14 @@ if(CATKIN_ENABLE_TESTING)
 
   set(SHT_ROSTEST_DEPENDS sht_tracker_nodelet sht_tracker_node sht_track sht_track_portable)
   # test/ros/NAME.test, in this order: tracking (one thread, and two with the runner's boxes
-  # exactly), debug topics, reconfigure and re-init, bad
+  # exactly), debug topics (one thread, and two: drawn on their own thread), reconfigure and
+  # re-init, bad
   # input; ~track_box, /diagnostics, ~init_box, the counters after a stamped init, the buffer's
   # bytes; node faults (docs/RELIABILITY.md): playback at 5x/10x, unload/reload in a running
   # manager, dynamic_reconfigure on every frame; the selection window under Xvfb, driven by
   # xdotool; rosbag play --clock at 1x; several targets in one node (~add_target,
   # ~remove_target, ~tracks; a bag made at test time).
-  foreach(name tracking tracking_threads debug_topics reconfigure_reinit bad_input
+  foreach(name tracking tracking_threads debug_topics debug_topics_threads reconfigure_reinit bad_input
                track_box diagnostics counters
                fast_playback nodelet_reload reconfigure_stress
                select_target rosbag_play rosbag_play_init_box multi_target)

@@ -480,9 +480,11 @@ bool TrackerNodelet::processFrame(const BufferedFrame& frame,
                           "or ~debug/superpixels",
                           debug_target, joinIds(session_.ids()).c_str());
   }
-  debug_.publish(plan, false);
+  // The answer first; then the learning and the debug images (with threads >= 2 each on a
+  // thread of its own, the drawing from the plan's copies), so neither delays it.
   answers_.publish(frame, outcome, plan, queue_.counters(), &answer_state_, &diagnostics_);
   session_.startLearning(frame, outcome.image);
+  debug_.publish(std::move(plan), session_.params().threads >= 2);
   return true;
 }
 
