@@ -1,6 +1,9 @@
 #include "background_task.hpp"
 
 #include <exception>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 #include <utility>
 
 namespace sht_tracker {
@@ -17,8 +20,8 @@ BackgroundTask::~BackgroundTask() {
 
 void BackgroundTask::start(std::function<void()> task) {
   std::unique_lock<std::mutex> lock(mutex_);
-  changed_.wait(lock, [this] { return !task_; });
-  task_ = std::move(task);
+  changed_.wait(lock, [this] { return tasks_.size() < capacity_; });
+  tasks_.push_back(std::move(task));
   if (!thread_.joinable()) thread_ = std::thread(&BackgroundTask::loop, this);
   lock.unlock();
   changed_.notify_all();
@@ -26,16 +29,22 @@ void BackgroundTask::start(std::function<void()> task) {
 
 std::string BackgroundTask::wait() {
   std::unique_lock<std::mutex> lock(mutex_);
-  changed_.wait(lock, [this] { return !task_; });
+  changed_.wait(lock, [this] { return tasks_.empty(); });
   return std::exchange(error_, std::string());
 }
 
 void BackgroundTask::loop() {
+  // Niceness is per thread on Linux, inherited from the thread that started this one; raised by
+  // nice_ (the kernel caps it at 19).
+  if (nice_ > 0) {
+    const pid_t tid = pid_t(syscall(SYS_gettid));
+    setpriority(PRIO_PROCESS, id_t(tid), getpriority(PRIO_PROCESS, id_t(tid)) + nice_);
+  }
   std::unique_lock<std::mutex> lock(mutex_);
   while (true) {
-    changed_.wait(lock, [this] { return quit_ || task_; });
-    if (!task_) return;  // quit_, nothing left to run
-    std::function<void()> task = task_;
+    changed_.wait(lock, [this] { return quit_ || !tasks_.empty(); });
+    if (tasks_.empty()) return;  // quit_, nothing left to run
+    std::function<void()> task = std::move(tasks_.front());  // stays queued until done
     lock.unlock();
     std::string error;
     try {
@@ -47,7 +56,7 @@ void BackgroundTask::loop() {
     }
     lock.lock();
     if (!error.empty()) error_ = error;
-    task_ = nullptr;
+    tasks_.pop_front();
     changed_.notify_all();
   }
 }

@@ -1,5 +1,6 @@
 #include "debug_publisher.hpp"
 
+#include <exception>
 #include <utility>
 
 #include <cv_bridge/cv_bridge.h>
@@ -41,13 +42,8 @@ DebugWanted DebugPublisher::wanted(const ros::NodeHandle& pnh) {
   return w;
 }
 
-void DebugPublisher::publish(DebugPlan plan, bool on_thread) {
+void DebugPublisher::publish(DebugPlan plan) {
   if (!plan.overlay && !plan.saliency && !plan.superpixels) return;
-  if (!on_thread) {
-    draw(plan);
-    return;
-  }
-  wait();
   drawer_.start([this, plan = std::move(plan)] { draw(plan); });
 }
 
@@ -59,7 +55,13 @@ void DebugPublisher::wait() {
 }
 
 void DebugPublisher::draw(const DebugPlan& plan) {
-  const DebugImages images = drawDebugImages(plan);
+  DebugImages images;
+  try {
+    images = drawDebugImages(plan);
+  } catch (const std::exception& e) {  // e.g. cv::Exception: the images announced do not come
+    ROS_ERROR_THROTTLE_NAMED(kThrottle, log_name_, "debug images of the frame of %.6f failed: %s",
+                             plan.frame.header.stamp.toSec(), e.what());
+  }
   const auto send = [&](bool planned, const cv::Mat& image, image_transport::Publisher& pub,
                         const char* topic) {
     if (!planned) return;

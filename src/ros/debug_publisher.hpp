@@ -1,6 +1,7 @@
 // The nodelet's debug topics (~debug/overlay, ~debug/saliency, ~debug/superpixels): their
 // publishers, ~debug_target, and the drawing of a frame's images after its answer is published
-// (debug_images.hpp), with threads >= 2 on a thread of its own.
+// (debug_images.hpp) on a thread of its own at a lower priority, a few frames queued, so that it
+// takes the cores the worker and the learning leave.
 #pragma once
 
 #include <string>
@@ -26,11 +27,14 @@ class DebugPublisher {
   /// (`rosparam set` applies live; the cached read costs nothing).
   DebugWanted wanted(const ros::NodeHandle& pnh);
   int target() const { return target_; }
-  /// Draws and publishes the plan's images: on the drawing thread when `on_thread` (after the
-  /// previous frame's are out), else now.
-  void publish(DebugPlan plan, bool on_thread);
-  /// Waits for the drawing in progress.
+  /// Draws and publishes the plan's images on the drawing thread, after the earlier frames'
+  /// (waits while kQueued of them are not out yet).
+  void publish(DebugPlan plan);
+  /// Waits for the drawings queued.
   void wait();
+
+  static constexpr size_t kQueued = 3;  ///< frames whose images may wait to be drawn
+  static constexpr int kNice = 10;      ///< the drawing thread's niceness
 
  private:
   void draw(const DebugPlan& plan);
@@ -38,7 +42,7 @@ class DebugPublisher {
   int target_ = 1;
   std::string log_name_;
   image_transport::Publisher overlay_, saliency_, superpixels_;
-  BackgroundTask drawer_;  // last: it stops before the publishers go
+  BackgroundTask drawer_{kQueued, kNice};  // last: it stops before the publishers go
 };
 
 }  // namespace sht_tracker

@@ -19,7 +19,7 @@
 // which returns a FrameOutcome; the answers built from it (messages.hpp) are published before
 // anything else is done with the frame; then the models learn from it (threads >= 2: on a thread
 // of their own, beside the next frame's arrival and decoding) and the debug images that have
-// subscribers are drawn (DebugPublisher: threads >= 2 on a thread of its own, from copies). A
+// subscribers are drawn (DebugPublisher: on a thread of its own at a lower priority). A
 // frame that arrives while another is processed waits in a single slot; a newer arrival replaces
 // it and counts as dropped, so the queue never grows. Requests (inits per target, removals,
 // ~stop) and parameter changes apply between frames: ~stop, then removals, then the inits due on
@@ -480,11 +480,11 @@ bool TrackerNodelet::processFrame(const BufferedFrame& frame,
                           "or ~debug/superpixels",
                           debug_target, joinIds(session_.ids()).c_str());
   }
-  // The answer first; then the learning and the debug images (with threads >= 2 each on a
-  // thread of its own, the drawing from the plan's copies), so neither delays it.
+  // The answer first; then the learning (threads >= 2: on a thread of its own) and the debug
+  // images (on the drawing thread, from the plan's copies), so neither delays it.
   answers_.publish(frame, outcome, plan, queue_.counters(), &answer_state_, &diagnostics_);
   session_.startLearning(frame, outcome.image);
-  debug_.publish(std::move(plan), session_.params().threads >= 2);
+  debug_.publish(std::move(plan));
   return true;
 }
 

@@ -2,13 +2,21 @@
 // bound, the order of the requests, a stamped init's catch-up), the answer messages built from a
 // FrameOutcome, the debug images' plan, the tracking session on real frames, the node's own
 // parameters and the answers' side of /diagnostics.
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <cmath>
+#include <future>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "background_task.hpp"
 #include "debug_images.hpp"
 #include "diagnostics.hpp"
 #include "messages.hpp"
@@ -221,6 +229,39 @@ TEST(RequestQueue, RequestErrorsGoWithTheNextFirstAnswerInOrder) {
   EXPECT_EQ(s.last_remove_error, "no target 5");
   EXPECT_FALSE(s.any_frame);
   EXPECT_DOUBLE_EQ(s.seconds_since_frame, 2.5);  // since start-up
+}
+
+// ---- the drawing thread's queue ---------------------------------------------------------------
+
+// Up to `capacity` tasks wait or run without holding up start(); the next start() waits until
+// the first is done. They run in order, on a thread at the niceness asked for.
+TEST(BackgroundTaskQueue, QueuesUpToItsCapacityAtItsNiceness) {
+  const int caller_nice = getpriority(PRIO_PROCESS, pid_t(syscall(SYS_gettid)));
+  sht_tracker::BackgroundTask task(3, 5);
+  std::promise<void> gate;
+  std::shared_future<void> open = gate.get_future().share();
+  std::vector<int> order;
+  std::atomic<int> nice{-100};
+  task.start([&, open] {
+    nice = getpriority(PRIO_PROCESS, pid_t(syscall(SYS_gettid)));
+    open.wait();
+    order.push_back(0);
+  });
+  task.start([&] { order.push_back(1); });
+  task.start([&] { order.push_back(2); });  // three queued: start() returned each time
+  std::atomic<bool> fourth_queued{false};
+  std::thread fourth([&] {
+    task.start([&] { order.push_back(3); });
+    fourth_queued = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_FALSE(fourth_queued.load());  // the first still runs: no room
+  gate.set_value();
+  fourth.join();
+  EXPECT_TRUE(fourth_queued.load());
+  EXPECT_EQ(task.wait(), "");
+  EXPECT_EQ(order, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(nice.load(), std::min(19, caller_nice + 5));
 }
 
 // ---- answer messages -------------------------------------------------------------------------
