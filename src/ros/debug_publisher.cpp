@@ -63,7 +63,7 @@ void DebugPublisher::draw(const DebugPlan& plan) {
                              plan.frame.header.stamp.toSec(), e.what());
   }
   const auto send = [&](bool planned, const cv::Mat& image, image_transport::Publisher& pub,
-                        const char* topic) {
+                        sensor_msgs::ImagePtr* last, const char* topic) {
     if (!planned) return;
     if (image.empty()) {  // debug_published announced it: say that it does not come
       ROS_ERROR_THROTTLE_NAMED(kThrottle, log_name_,
@@ -71,11 +71,16 @@ void DebugPublisher::draw(const DebugPlan& plan) {
                                plan.frame.header.stamp.toSec());
       return;
     }
-    pub.publish(cv_bridge::CvImage(plan.frame.header, "bgr8", image).toImageMsg());
+    // The topic's last message again once nobody holds it (sent to every subscriber): its
+    // buffer's pages are mapped already, where a fresh frame-sized one pays a page fault per
+    // page (about 2 ms for a 720x400 image on the test machine).
+    if (!*last || last->use_count() > 1) *last = boost::make_shared<sensor_msgs::Image>();
+    cv_bridge::CvImage(plan.frame.header, "bgr8", image).toImageMsg(**last);
+    pub.publish(sensor_msgs::ImageConstPtr(*last));
   };
-  send(plan.overlay, images.overlay, overlay_, "overlay");
-  send(plan.saliency, images.saliency, saliency_, "saliency");
-  send(plan.superpixels, images.superpixels, superpixels_, "superpixels");
+  send(plan.overlay, images.overlay, overlay_, &last_overlay_, "overlay");
+  send(plan.saliency, images.saliency, saliency_, &last_saliency_, "saliency");
+  send(plan.superpixels, images.superpixels, superpixels_, &last_superpixels_, "superpixels");
 }
 
 }  // namespace sht_tracker

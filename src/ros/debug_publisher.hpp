@@ -42,6 +42,7 @@ class DebugPublisher {
   int target_ = 1;
   std::string log_name_;
   image_transport::Publisher overlay_, saliency_, superpixels_;
+  sensor_msgs::ImagePtr last_overlay_, last_saliency_, last_superpixels_;  // the drawing thread's
   BackgroundTask drawer_{kQueued, kNice};  // last: it stops before the publishers go
 };
 
