@@ -73,7 +73,7 @@ void DebugPublisher::draw(const DebugPlan& plan) {
     }
     // The topic's last message again once nobody holds it (sent to every subscriber): its
     // buffer's pages are mapped already, where a fresh frame-sized one pays a page fault per
-    // page (about 2 ms for a 720x400 image on the test machine).
+    // page.
     if (!*last || last->use_count() > 1) *last = boost::make_shared<sensor_msgs::Image>();
     cv_bridge::CvImage(plan.frame.header, "bgr8", image).toImageMsg(**last);
     pub.publish(sensor_msgs::ImageConstPtr(*last));
