@@ -2,35 +2,48 @@
 
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
-# The ROS layer is built on the exported (portable) core: the tool helpers and the debug drawings
-# built on it too serve the nodelet and its tests, and a sequence runner built on it lets the
+# The ROS layer is built on the exported (portable) core: the debug drawings (sht_draw) built on
+# it too serve the nodelet, the tool helpers its tests, and a sequence runner built on it lets the
 # nodelet-vs-runner checks (tracking.test, demo.sh) compare like with like (SHT_NATIVE changes
 # the boxes: README, "Install space").
 if(SHT_NATIVE)
   sht_tools_library(_portable sht_tracker_core)
+  sht_draw_library(_portable sht_tracker_core)
 else()
   add_library(sht_tools_common_portable ALIAS sht_tools_common)
-  add_library(sht_overlay_portable ALIAS sht_overlay)
+  add_library(sht_draw_portable ALIAS sht_draw)
 endif()
 add_executable(sht_track_portable src/tools/sht_track.cpp)
-target_link_libraries(sht_track_portable sht_tools_common_portable sht_overlay_portable)
+target_link_libraries(sht_track_portable sht_tools_common_portable sht_draw_portable)
 set_target_properties(sht_track_portable PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SHT_BIN_DIR})
 
-# Message/config conversions, diagnostics, the frame buffer and the background task (private
-# headers beside them): no node handles, so the ROS-layer unit tests link them without a master.
+# The nodelet's parts without node handles (private headers beside them), so the ROS-layer unit
+# tests link them without a master: message/config conversions, the node's own parameters, the
+# frame buffer and the request queue, the tracking session and its background task, the answer
+# messages, the debug images' plan and the diagnostics.
 add_library(sht_tracker_ros STATIC
   src/ros/config_conversion.cpp
   src/ros/conversions.cpp
-  src/ros/diagnostics.cpp
+  src/ros/node_params.cpp
   src/ros/frame_buffer.cpp
-  src/ros/background_task.cpp)
+  src/ros/request_queue.cpp
+  src/ros/background_task.cpp
+  src/ros/tracking_session.cpp
+  src/ros/messages.cpp
+  src/ros/debug_images.cpp
+  src/ros/diagnostics.cpp)
 target_include_directories(sht_tracker_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/ros)
-target_link_libraries(sht_tracker_ros PUBLIC sht_tracker_core sht_overlay_portable ${catkin_LIBRARIES})
+target_link_libraries(sht_tracker_ros PUBLIC sht_tracker_core sht_draw_portable ${catkin_LIBRARIES})
 set_target_properties(sht_tracker_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_dependencies(sht_tracker_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
-# The nodelet plugin (nodelet_plugins.xml names lib/libsht_tracker_nodelet).
-add_library(sht_tracker_nodelet SHARED src/ros/tracker_nodelet.cpp)
+# The nodelet plugin (nodelet_plugins.xml names lib/libsht_tracker_nodelet): the wiring, and its
+# parts that hold publishers (the answer and debug topics, /diagnostics).
+add_library(sht_tracker_nodelet SHARED
+  src/ros/tracker_nodelet.cpp
+  src/ros/answer_publisher.cpp
+  src/ros/debug_publisher.cpp
+  src/ros/diagnostics_reporter.cpp)
 target_link_libraries(sht_tracker_nodelet PRIVATE sht_tracker_ros)
 set_target_properties(sht_tracker_nodelet PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_LIB_DESTINATION})
@@ -78,6 +91,7 @@ if(CATKIN_ENABLE_TESTING)
   sht_ros_test(test_ros_config test/ros/test_ros_config.cpp)
   sht_ros_test(test_ros_conversions test/ros/test_ros_conversions.cpp)
   sht_ros_test(test_ros_outputs test/ros/test_ros_outputs.cpp)
+  sht_ros_test(test_ros_nodelet_parts test/ros/test_ros_nodelet_parts.cpp)
 
   # The main job, scripts/demo.sh, on this build (it starts and stops a master of its own).
   add_test(NAME test_demo
@@ -111,13 +125,14 @@ if(CATKIN_ENABLE_TESTING)
 
   set(SHT_ROSTEST_DEPENDS sht_tracker_nodelet sht_tracker_node sht_track sht_track_portable)
   # test/ros/NAME.test, in this order: tracking (one thread, and two with the runner's boxes
-  # exactly), debug topics, reconfigure and re-init, bad
+  # exactly), debug topics (one thread, and two: drawn on their own thread), reconfigure and
+  # re-init, bad
   # input; ~track_box, /diagnostics, ~init_box, the counters after a stamped init, the buffer's
   # bytes; node faults (docs/RELIABILITY.md): playback at 5x/10x, unload/reload in a running
   # manager, dynamic_reconfigure on every frame; the selection window under Xvfb, driven by
   # xdotool; rosbag play --clock at 1x; several targets in one node (~add_target,
   # ~remove_target, ~tracks; a bag made at test time).
-  foreach(name tracking tracking_threads debug_topics reconfigure_reinit bad_input
+  foreach(name tracking tracking_threads debug_topics debug_topics_threads reconfigure_reinit bad_input
                track_box diagnostics counters
                fast_playback nodelet_reload reconfigure_stress
                select_target rosbag_play rosbag_play_init_box multi_target)

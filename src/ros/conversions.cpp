@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "sht_tracker/warp.hpp"
+#include "sht_tracker/geometry.hpp"
 
 namespace sht_tracker {
 namespace {

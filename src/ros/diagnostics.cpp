@@ -18,6 +18,41 @@ std::string format(const char* fmt, double a, double b = 0.0) {
   return text;
 }
 
+// The targets' low confidence and losses (named by id when there are `several`) into
+// *warnings; returns the ids tracking ("1, 2").
+std::string targetWarnings(const DiagnosticSnapshot& s, bool several,
+                           std::vector<std::string>* warnings) {
+  if (!several) {
+    if (s.status == sht::TrackStatus::kLost) {
+      warnings->push_back(format("target lost (confidence %.2f)", s.confidence));
+    } else if (s.status == sht::TrackStatus::kLowConfidence) {
+      warnings->push_back(format("low confidence (%.2f)", s.confidence));
+    }
+  }
+  std::string tracked;
+  for (const TargetDiagnostic& t : s.targets) {
+    const std::string id = std::to_string(t.id);
+    if (several && t.status == sht::TrackStatus::kLost) {
+      warnings->push_back(format(("target " + id + " lost (confidence %.2f)").c_str(), t.confidence));
+    } else if (several && t.status == sht::TrackStatus::kLowConfidence) {
+      warnings->push_back(
+          format(("target " + id + " low confidence (%.2f)").c_str(), t.confidence));
+    } else if (t.status == sht::TrackStatus::kTracking) {
+      tracked += (tracked.empty() ? "" : ", ") + id;
+    }
+  }
+  return tracked;
+}
+
+std::string okMessage(const DiagnosticSnapshot& s, bool several, const std::string& tracked) {
+  if (several && !tracked.empty()) {
+    return (tracked.find(',') == std::string::npos ? "tracking target " : "tracking targets ") +
+           tracked;
+  }
+  if (!several && s.status == sht::TrackStatus::kTracking) return "tracking";
+  return "no target (waiting for an init)";
+}
+
 }  // namespace
 
 std::vector<std::string> DiagnosticThresholds::validate() const {
@@ -60,25 +95,7 @@ DiagnosticSummary summarizeDiagnostics(const DiagnosticSnapshot& s, const Diagno
   // One target: the messages of the single-target nodelet; several: each names its id.
   const bool several = std::any_of(s.targets.begin(), s.targets.end(),
                                    [](const TargetDiagnostic& t) { return t.id != 1; });
-  if (!several) {
-    if (s.status == sht::TrackStatus::kLost) {
-      warnings.push_back(format("target lost (confidence %.2f)", s.confidence));
-    } else if (s.status == sht::TrackStatus::kLowConfidence) {
-      warnings.push_back(format("low confidence (%.2f)", s.confidence));
-    }
-  }
-  std::string tracked;  // the ids with status tracking
-  for (const TargetDiagnostic& t : s.targets) {
-    const std::string id = std::to_string(t.id);
-    if (several && t.status == sht::TrackStatus::kLost) {
-      warnings.push_back(format(("target " + id + " lost (confidence %.2f)").c_str(), t.confidence));
-    } else if (several && t.status == sht::TrackStatus::kLowConfidence) {
-      warnings.push_back(
-          format(("target " + id + " low confidence (%.2f)").c_str(), t.confidence));
-    } else if (t.status == sht::TrackStatus::kTracking) {
-      tracked += (tracked.empty() ? "" : ", ") + id;
-    }
-  }
+  const std::string tracked = targetWarnings(s, several, &warnings);
   if (s.received_since_report > 0) {
     const double rate = double(s.dropped_since_report) / double(s.received_since_report);
     if (rate > t.max_drop_rate) {
@@ -98,13 +115,7 @@ DiagnosticSummary summarizeDiagnostics(const DiagnosticSnapshot& s, const Diagno
     reasons = &warnings;
   } else {
     out.level = DiagnosticStatus::OK;
-    if (several && !tracked.empty()) {
-      out.message = (tracked.find(',') == std::string::npos ? "tracking target " : "tracking targets ") + tracked;
-    } else if (!several && s.status == sht::TrackStatus::kTracking) {
-      out.message = "tracking";
-    } else {
-      out.message = "no target (waiting for an init)";
-    }
+    out.message = okMessage(s, several, tracked);
     return out;
   }
   for (size_t i = 0; i < reasons->size(); ++i) out.message += (i ? "; " : "") + (*reasons)[i];
@@ -140,6 +151,70 @@ void fillDiagnostics(const DiagnosticSnapshot& s, const DiagnosticThresholds& t,
   status->add("last error", s.last_error.empty() ? "none" : s.last_error);
   status->add("last init error", s.last_init_error.empty() ? "none" : s.last_init_error);
   status->add("last remove error", s.last_remove_error.empty() ? "none" : s.last_remove_error);
+}
+
+void DiagnosticState::recordAnswer(const TrackedObjectArray& tracks, const TrackedObject* track,
+                                   const std::string& frame_error) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const TrackedObject* any = track ? track : tracks.objects.empty() ? nullptr : &tracks.objects[0];
+  if (any != nullptr) {
+    processed_ = any->frames_processed;
+    rejected_ = any->frames_rejected;
+    retracked_ = any->frames_retracked;
+  }
+  if (track != nullptr) {
+    status_ = sht::TrackStatus(track->status);
+    confidence_ = track->status != TrackedObject::STATUS_NO_TARGET ? track->confidence : 0.0;
+    track_id_ = track->track_id;
+  }
+  if (!tracks.retracked) targets_.clear();
+  for (const TrackedObject& msg : tracks.objects) {
+    TargetDiagnostic d;
+    d.id = int(msg.target_id);
+    d.status = sht::TrackStatus(msg.status);
+    d.confidence = msg.status != TrackedObject::STATUS_NO_TARGET ? msg.confidence : 0.0;
+    d.track_id = msg.track_id;
+    targets_[d.id] = d;
+  }
+  if (!frame_error.empty()) last_error_ = frame_error;
+  for (const TrackedObject& msg : tracks.objects) {
+    if (!msg.error.empty()) last_error_ = msg.error;
+  }
+}
+
+void DiagnosticState::removeTarget(int id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  targets_.erase(id);
+  if (id == 1) {
+    status_ = sht::TrackStatus::kNoTarget;
+    confidence_ = 0.0;
+  }
+}
+
+void DiagnosticState::clearTargets() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  targets_.clear();
+  status_ = sht::TrackStatus::kNoTarget;
+  confidence_ = 0.0;
+}
+
+void DiagnosticState::report(DiagnosticSnapshot* s) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  s->status = status_;
+  s->confidence = confidence_;
+  s->track_id = track_id_;
+  s->targets.clear();
+  for (const auto& t : targets_) s->targets.push_back(t.second);
+  s->processed = processed_;
+  s->rejected = rejected_;
+  s->retracked = retracked_;
+  s->last_error = last_error_;
+  s->received_since_report = s->received - report_received_;
+  s->dropped_since_report = s->dropped - report_dropped_;
+  s->rejected_since_report = s->rejected - report_rejected_;
+  report_received_ = s->received;
+  report_dropped_ = s->dropped;
+  report_rejected_ = s->rejected;
 }
 
 }  // namespace sht_tracker

@@ -11,7 +11,7 @@
 #include "conversions.hpp"
 #include "frame_buffer.hpp"
 #include "overlay.hpp"
-#include "sht_tracker/warp.hpp"
+#include "sht_tracker/geometry.hpp"
 
 namespace {
 

@@ -19,8 +19,8 @@
 #include "diagnostics.hpp"
 #include "frame_buffer.hpp"
 #include "overlay.hpp"
+#include "sht_tracker/geometry.hpp"
 #include "sht_tracker/superpixel_matching.hpp"
-#include "sht_tracker/warp.hpp"
 
 namespace {
 
