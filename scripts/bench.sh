@@ -2,7 +2,9 @@
 # Builds the package (scripts/setup.sh), runs sht_bench once on two groups of sequences: dev, the
 # seven shared OTB sequences (Bird2, Boy, Dog, DragonBaby, Girl, Jogging-1, MountainBike), and
 # val, every folder of the shared validation set (Biker, Bird1, DTB-MountainBike6,
-# DTB-Surfing06, Singer2, Subway, Suv, Toy, UAV-building5). Entries: SHT, its seeds 2-5
+# DTB-Surfing06, Singer2, Subway, Suv, Toy, UAV-building5, UAV-car16_1, UAV-person12_1), and
+# drone, val's drone sequences (UAV-building5, UAV-car16_1, UAV-person12_1, DTB-MountainBike6,
+# DTB-Surfing06: sht_bench --subgroup, so they stay in val too). Entries: SHT, its seeds 2-5
 # (config/seeds; summarised as "SHT over seeds 1-5" per group with the ratio to CSRT's AUC),
 # SHT without the translation filter (SHT-noTF, config/ablation_notf.yaml, seeds 1-3), the filter
 # over its whole window, without its colour merge and each of its uses switched off
@@ -49,6 +51,13 @@ for dir in "$val_data"/*/; do
   [ -d "$dir/img" ] && val+=("${dir%/}")
 done
 [ "${#val[@]}" -gt 0 ] || { echo "bench: no sequence folders in $val_data"; exit 1; }
+# val's drone video (UAV123, DTB70), scored as a group of its own as well.
+drone=()
+for name in UAV-building5 UAV-car16_1 UAV-person12_1 DTB-MountainBike6 DTB-Surfing06; do
+  [ -d "$val_data/$name/img" ] && drone+=("$name")
+done
+subgroup=()
+[ "${#drone[@]}" -gt 0 ] && subgroup=(--subgroup "drone=$(IFS=,; echo "${drone[*]}")")
 # The cost of 2 and 4 targets in one MultiTracker: Jogging's two runners, and one target
 # duplicated on frames of 352x288 to 1280x720 (MULTI=0 leaves it out).
 multi=()
@@ -111,7 +120,7 @@ start=$(date +%s)
 cd "$here"  # the report names the parameter files relative to the repository
 "$bench" --output "$out_dir" --trackers "$trackers" "${entries[@]}" \
   --repeat "${REPEAT:-1}" --note "$note" "${multi[@]}" "$@" \
-  --group dev "${dev[@]}" --group val "${val[@]}"
+  --group dev "${dev[@]}" --group val "${val[@]}" "${subgroup[@]}"
 echo "bench: sht_bench took $(( $(date +%s) - start )) s"
 
 mkdir -p "$here/docs/benchmark"

@@ -21,7 +21,7 @@ import sys
 
 HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(HERE, "scripts"))
-from sweep import DEV, VAL, built, set_parser  # noqa: E402  (the same sets and options)
+from sweep import DEV, built, set_parser, val_sequences  # noqa: E402  (the same sets and options)
 
 
 def run(track, seq_dir, gt, params, seed, log):
@@ -59,7 +59,7 @@ def main():
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     jobs = []
-    for group, root, names in (("dev", a.dev, DEV), ("val", a.val, VAL)):
+    for group, root, names in (("dev", a.dev, DEV), ("val", a.val, val_sequences(a.val))):
         for name in names:
             base, _, target = name.partition(":")
             gt = os.path.join(root, base, "groundtruth_rect.%s.txt" % target) if target else ""

@@ -3,8 +3,8 @@
 
 Every variant is a set of NAME=VALUE overrides of config/default.yaml (or of --base FILE); each
 runs with every seed in --seeds. Prints, per variant, the success AUC averaged over the seeds
-for dev and val apart (and their seed-by-seed values), then a per-sequence table; writes the
-raw figures to OUT/sweep.csv. This is how defaults are decided (docs/ACCURACY.md): on dev and
+for dev, val and drone apart (and their seed-by-seed values; drone is val's drone video, which
+stays in val), then a per-sequence table; writes the raw figures to OUT/sweep.csv. This is how defaults are decided (docs/ACCURACY.md): on dev and
 val together, never one sequence.
 
   scripts/sweep.py --out out/sweep --seeds 1,2,3 \\
@@ -19,8 +19,13 @@ import sys
 
 HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DEV = ["Bird2", "Boy", "Dog", "DragonBaby", "Girl", "Jogging:1", "MountainBike"]
-VAL = ["Biker", "Bird1", "DTB-MountainBike6", "DTB-Surfing06", "Singer2", "Subway", "Suv", "Toy",
-       "UAV-building5"]
+# val's drone video (UAV123, DTB70): a group of its own as well as in val.
+DRONE = ["UAV-building5", "UAV-car16_1", "UAV-person12_1", "DTB-MountainBike6", "DTB-Surfing06"]
+
+
+def val_sequences(folder):
+    """Every sequence folder (one with img/) of the val set, in name order."""
+    return sorted(d for d in os.listdir(folder) if os.path.isdir(os.path.join(folder, d, "img")))
 
 
 def seq_name(arg):
@@ -48,7 +53,8 @@ def main():
     ap.add_argument("--base", default=os.path.join(HERE, "config", "default.yaml"))
     ap.add_argument("--bench", default=built("sht_bench"))
     ap.add_argument("--jobs", default="2")
-    ap.add_argument("--groups", default="dev,val")
+    ap.add_argument("--groups", default="dev,val,drone",
+                    help="of dev, val, drone (drone alone runs only val's drone sequences)")
     ap.add_argument("--csrt", action="store_true", help="also run OpenCV's CSRT once")
     ap.add_argument("variants", nargs="+",
                     help="NAME=OVERRIDES, OVERRIDES a comma-separated list of param=value "
@@ -57,13 +63,19 @@ def main():
     seeds = [int(s) for s in a.seeds.split(",")]
     os.makedirs(a.out, exist_ok=True)
     groups = a.groups.split(",")
+    val = val_sequences(a.val) if "val" in groups or "drone" in groups else []
     seqs = []
     if "dev" in groups:
         seqs += [os.path.join(a.dev, s) for s in DEV]
     if "val" in groups:
-        seqs += [os.path.join(a.val, s) for s in VAL]
+        seqs += [os.path.join(a.val, s) for s in val]
+    elif "drone" in groups:
+        seqs += [os.path.join(a.val, s) for s in val if s in DRONE]
     group_of = {seq_name(s): "dev" for s in DEV}
-    group_of.update({seq_name(s): "val" for s in VAL})
+    group_of.update({seq_name(s): "val" for s in val})
+
+    def in_group(s, g):
+        return g == "all" or group_of[s] == g or (g == "drone" and s in DRONE)
 
     base = open(a.base).read()
     params = []
@@ -86,24 +98,30 @@ def main():
 
     auc = {}  # (entry, sequence) -> auc
     cpu = {}
+    status = {}  # entry -> (false tracking, missed, CPU ms per frame) pooled over every frame
     with open(os.path.join(a.out, "bench", "benchmark", "results.csv")) as f:
         for row in csv.DictReader(f):
             auc[(row["tracker"], row["sequence"])] = float(row["auc"])
             cpu[(row["tracker"], row["sequence"])] = float(row["cpu_ms_per_frame"])
+            if row["sequence"] == "ALL" and row["group"] == "all":
+                status[row["tracker"]] = tuple(
+                    float(row[k]) if row[k] != "n/a" else float("nan")
+                    for k in ("false_tracking", "missed", "cpu_ms_per_frame"))
     seq_names = [seq_name(os.path.basename(s)) for s in seqs]
     with open(os.path.join(a.out, "sweep.csv"), "w") as f:
         w = csv.writer(f)
-        w.writerow(["variant", "seed", "sequence", "group", "auc", "cpu_ms"])
+        w.writerow(["variant", "seed", "sequence", "group", "drone", "auc", "cpu_ms"])
         for name in names:
             for seed in seeds:
                 for s in seq_names:
                     e = "%s_s%d" % (name, seed)
-                    w.writerow([name, seed, s, group_of[s], auc[(e, s)], cpu[(e, s)]])
+                    w.writerow([name, seed, s, group_of[s], int(s in DRONE), auc[(e, s)],
+                                cpu[(e, s)]])
     print("%-14s %s" % ("variant", "  ".join("%-28s" % g for g in groups + ["all"])))
     for name in names:
         cols = []
         for g in groups + ["all"]:
-            members = [s for s in seq_names if g == "all" or group_of[s] == g]
+            members = [s for s in seq_names if in_group(s, g)]
             per_seed = [statistics.mean(auc[("%s_s%d" % (name, sd), s)] for s in members)
                         for sd in seeds]
             cols.append("%.3f (%s)" % (statistics.mean(per_seed),
@@ -111,8 +129,17 @@ def main():
         print("%-14s %s" % (name, "  ".join("%-28s" % c for c in cols)))
     if a.csrt:
         for g in groups + ["all"]:
-            members = [s for s in seq_names if g == "all" or group_of[s] == g]
+            members = [s for s in seq_names if in_group(s, g)]
             print("CSRT %s %.3f" % (g, statistics.mean(auc[("CSRT", s)] for s in members)))
+    print("\nover every sequence run, per seed: false tracking / missed (pooled over the frames)"
+          + (", CPU time per frame / CSRT's" if a.csrt else ""))
+    for name in names:
+        cells = []
+        for sd in seeds:
+            ft, missed, ms = status["%s_s%d" % (name, sd)]
+            cells.append("%.3f/%.3f" % (ft, missed) +
+                         (" %.2fx" % (ms / status["CSRT"][2]) if a.csrt else ""))
+        print("%-14s %s" % (name, "  ".join(cells)))
     print("\nper sequence (AUC, mean over seeds):")
     print("%-18s" % "sequence" + "".join("%10s" % n[:10] for n in names) +
           ("      CSRT" if a.csrt else ""))

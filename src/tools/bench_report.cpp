@@ -347,7 +347,17 @@ void Report::setup() {
       }
     }
     md << ". Each group is scored over its own sequences, All over every sequence (the mean "
-          "over all sequences, not of the group means) |\n";
+          "over all sequences, not of the group means)";
+    bool subsets = false;
+    for (const Group& g : groups) subsets = subsets || g.subset;
+    if (subsets) {
+      md << "; a sequence of a subgroup (`--subgroup`";
+      for (const Group& g : groups) {
+        if (g.subset) md << ", " << g.name;
+      }
+      md << ") stays in its group too and counts once in All";
+    }
+    md << " |\n";
   }
   md << "| Wall time | " << formatDuration(r_.wall_s) << " for the whole run |\n\n";
 
@@ -355,7 +365,7 @@ void Report::setup() {
      << " Frames | Size | Decoding (ms/frame, not timed) |\n|---|"
      << (named_groups ? "---|" : "") << "---|---|---|\n";
   for (size_t si = 0; si < ns; ++si) {
-    md << "| " << seqs[si].name << " | " << (named_groups ? r_.seq_groups[si] + " | " : "")
+    md << "| " << seqs[si].name << " | " << (named_groups ? groupsOf(r_, si) + " | " : "")
        << seqs[si].frames.size() << " | "
        << r_.frame_sizes[si].width << "×" << r_.frame_sizes[si].height << " | "
        << fixed(r_.decode_ms[si] / double(seqs[si].frames.size()), 2) << " |\n";

@@ -129,6 +129,16 @@ std::string seedsOf(const BenchResults& r, const SeedGroup& sg, const std::strin
   return seedList(seeds, sep);
 }
 
+std::string groupsOf(const BenchResults& r, size_t si) {
+  std::string out = r.seq_groups[si];
+  for (const Group& g : r.groups) {
+    if (g.subset && std::find(g.seqs.begin(), g.seqs.end(), si) != g.seqs.end()) {
+      out += (out.empty() ? "" : ", ") + g.name;
+    }
+  }
+  return out;
+}
+
 std::string seqCount(const Group& g) {
   return std::to_string(g.seqs.size()) + (g.seqs.size() == 1 ? " sequence" : " sequences");
 }

@@ -19,11 +19,13 @@
 namespace sht {
 namespace bench {
 
-/// Sequences scored together: a --group, or "all" (every sequence).
+/// Sequences scored together: a --group, a --subgroup (sequences of --groups, which stay in
+/// them too), or "all" (every sequence).
 struct Group {
   std::string name;
   std::vector<size_t> seqs;  // indices into the loaded sequences, in input order
   bool all = false;          // the group of every sequence
+  bool subset = false;       // a --subgroup
 };
 
 /// --seed-group: SHT entries that differ only in the seed, summarised as one.
@@ -58,7 +60,8 @@ struct BenchResults {
   std::vector<TrackerSpec> specs;
   std::vector<sht::Sequence> seqs;       // ground truth and frames trimmed to those run
   std::vector<std::string> seq_groups;   // the --group of each sequence ("" without --group)
-  std::vector<Group> groups;             // the --group groups in command-line order, then "all"
+  std::vector<Group> groups;             // --group groups in command-line order, --subgroups,
+                                         // then "all"
   std::vector<SeedGroup> seed_groups;
   std::vector<std::vector<RunResult>> runs;  // runs[s][t]: tracker t on sequence s
   std::vector<cv::Size> frame_sizes;         // per sequence
@@ -104,6 +107,8 @@ SeedRow seedRow(const BenchResults& r, const Summary& s, const SeedGroup& sg, si
 std::string entryNames(const BenchResults& r, const SeedGroup& sg, const char* sep);
 std::string seedsOf(const BenchResults& r, const SeedGroup& sg, const std::string& sep);
 
+/// The groups sequence `si` is in but "all": its --group, then its --subgroups ("val, drone").
+std::string groupsOf(const BenchResults& r, size_t si);
 /// "7 sequences"; with --group "dev: 7 sequences".
 std::string seqCount(const Group& g);
 std::string groupLabel(const BenchResults& r, const Group& g);

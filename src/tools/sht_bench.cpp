@@ -4,7 +4,8 @@
 //   sht_bench --output DIR [--params NAME=FILE.yaml ...] [--trackers LIST] [--max-frames N]
 //             [--jobs N] [--repeat N] [--note TEXT] [--quiet]
 //             [--seed-group BASE=NAME,NAME...] [--group NAME] SEQ_DIR[:TARGET]...
-//             [--group NAME SEQ_DIR[:TARGET]...]... [--multi-target SEQ_DIR ...]
+//             [--group NAME SEQ_DIR[:TARGET]...]... [--subgroup NAME=SEQ,SEQ...]
+//             [--multi-target SEQ_DIR ...]
 //
 // OTB one-pass evaluation: every tracker starts from the first ground-truth box and is never
 // re-initialised. Every tracker gets the same decoded frames, is timed the same way (init and
@@ -47,7 +48,7 @@ const char* kUsage =
     "usage: sht_bench --output DIR [--params NAME=FILE.yaml ...] [--trackers LIST]\n"
     "                 [--max-frames N] [--jobs N] [--repeat N] [--note TEXT] [--quiet]\n"
     "                 [--seed-group BASE=NAME,NAME...] [--group NAME] SEQ_DIR[:TARGET]...\n"
-    "                 [--group NAME SEQ_DIR[:TARGET]...]...\n"
+    "                 [--group NAME SEQ_DIR[:TARGET]...]... [--subgroup NAME=SEQ,SEQ...]\n"
     "  SEQ_DIR         OTB folder (img/ + groundtruth_rect.txt, or groundtruth_rect.N.txt for\n"
     "                  several targets, as Jogging); every target is run unless :TARGET (1-based)\n"
     "                  picks one, e.g. Jogging:1 for Jogging-1.\n"
@@ -57,6 +58,9 @@ const char* kUsage =
     "                  the report and results.csv score every group apart and all together,\n"
     "                  with plots benchmark/{success,precision}_NAME.png. With --group, every\n"
     "                  sequence must follow one; without, all sequences are one group\n"
+    "  --subgroup NAME=SEQ,SEQ...  (may be repeated) one more group of sequences already\n"
+    "                  given, by their names (e.g. Jogging-1): scored apart like a --group,\n"
+    "                  while each sequence stays in its --group too (e.g. drone within val)\n"
     "  --seed-group B=N,N...  SHT entries (the same parameters but the seed) summarised as B:\n"
     "                  success AUC mean, min and max over them per group, and the mean's ratio\n"
     "                  to CSRT's AUC (benchmark/seeds.csv); may be given several times\n"
@@ -90,6 +94,7 @@ struct Options {
   std::vector<std::string> input_groups;  // --group in force for inputs[i] ("" before any)
   std::vector<std::string> group_order;   // --group names in command-line order
   std::vector<std::string> seed_groups;   // BASE=NAME,NAME...
+  std::vector<std::string> subgroups;     // NAME=SEQ,SEQ...
   std::vector<std::string> multi_target;  // --multi-target folders
 };
 
@@ -152,6 +157,8 @@ Options parseArgs(int argc, char** argv) {
       o.quiet = true;
     else if (a == "--seed-group")
       o.seed_groups.push_back(next());
+    else if (a == "--subgroup")
+      o.subgroups.push_back(next());
     else if (a == "--multi-target") {
       o.multi_target.push_back(next());
       if (!isDirectory(o.multi_target.back())) {
@@ -189,6 +196,9 @@ Options parseArgs(int argc, char** argv) {
   if (o.output.empty() || o.inputs.empty()) {
     std::cerr << kUsage;
     fail("give --output DIR and at least one SEQ_DIR");
+  }
+  if (!o.subgroups.empty() && o.group_order.empty()) {
+    fail("--subgroup needs --group: a subgroup's sequences stay in their groups");
   }
   if (!o.group_order.empty()) {
     if (o.input_groups.front().empty()) {
@@ -300,9 +310,10 @@ std::vector<sht::Sequence> loadInputs(const Options& o, std::vector<std::string>
   return out;
 }
 
-// The --group groups in command-line order, then "all" (every sequence). `seq_groups` holds
-// the --group of each loaded sequence.
-std::vector<Group> buildGroups(const Options& o, const std::vector<std::string>& seq_groups) {
+// The --group groups in command-line order, the --subgroup groups, then "all" (every
+// sequence). `seq_groups` holds the --group of each loaded sequence.
+std::vector<Group> buildGroups(const Options& o, const std::vector<sht::Sequence>& seqs,
+                               const std::vector<std::string>& seq_groups) {
   std::vector<Group> groups;
   for (const std::string& name : o.group_order) {
     Group g;
@@ -310,6 +321,37 @@ std::vector<Group> buildGroups(const Options& o, const std::vector<std::string>&
     for (size_t si = 0; si < seq_groups.size(); ++si) {
       if (seq_groups[si] == name) g.seqs.push_back(si);
     }
+    groups.push_back(g);
+  }
+  // --subgroup NAME=SEQ,SEQ...: loaded sequences by name, each in its --group as well.
+  for (const std::string& entry : o.subgroups) {
+    const size_t eq = entry.find('=');
+    if (eq == std::string::npos) fail("--subgroup '" + entry + "' is not NAME=SEQ,SEQ...");
+    Group g;
+    g.name = entry.substr(0, eq);
+    g.subset = true;
+    if (!validName(g.name)) {
+      fail("--subgroup name '" + g.name + "' must be 1-40 letters, digits or - _ . +");
+    }
+    std::string lower = g.name;
+    for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (lower == "all") fail("--subgroup name '" + g.name + "' is reserved for every sequence");
+    for (const Group& other : groups) {
+      if (other.name == g.name) fail("group '" + g.name + "' given twice");
+    }
+    std::stringstream ss(entry.substr(eq + 1));
+    for (std::string n; std::getline(ss, n, ',');) {
+      if (n.empty()) continue;
+      size_t si = 0;
+      while (si < seqs.size() && seqs[si].name != n) ++si;
+      if (si == seqs.size()) fail("--subgroup " + g.name + ": no sequence '" + n + "'");
+      if (std::find(g.seqs.begin(), g.seqs.end(), si) != g.seqs.end()) {
+        fail("--subgroup " + g.name + ": '" + n + "' given twice");
+      }
+      g.seqs.push_back(si);
+    }
+    if (g.seqs.empty()) fail("--subgroup " + g.name + ": no sequences");
+    std::sort(g.seqs.begin(), g.seqs.end());  // input order, as a --group
     groups.push_back(g);
   }
   Group all;
@@ -453,7 +495,7 @@ int main(int argc, char** argv) {
   r.specs = buildSpecs(opt);
   r.seed_groups = buildSeedGroups(opt, r.specs);
   r.seqs = loadInputs(opt, &r.seq_groups);
-  r.groups = buildGroups(opt, r.seq_groups);
+  r.groups = buildGroups(opt, r.seqs, r.seq_groups);
   r.jobs = opt.jobs;
   r.repeat = opt.repeat;
   r.note = opt.note;

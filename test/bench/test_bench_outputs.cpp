@@ -282,7 +282,8 @@ void expectShare(const std::string& cell, int num, int den, const std::string& w
 
 // Two groups: dev = Bird2 and Bird2-late (Bird2's frames 21-50 as a sequence of their own),
 // val = Jogging_occlusion (the runner hidden behind the pole on frames 21-25); 30 frames each;
-// SHT with seeds 1 and 2 as a seed group beside CSRT, KCF and MOSSE.
+// SHT with seeds 1 and 2 as a seed group beside CSRT, KCF and MOSSE; and --subgroup pair =
+// Bird2-late and Jogging_occlusion, one sequence of each group (as drone within val).
 class BenchGroups : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -307,7 +308,8 @@ class BenchGroups : public ::testing::Test {
                        "'SHT-seed2=" + std::string(SHT_CONFIG_DIR) + "/seeds/sht_seed2.yaml' "
                        "--seed-group SHT=SHT,SHT-seed2 --output '" + out_.string() +
                            "' --group dev '" + kBird2.string() + "' '" + late.string() +
-                           "' --group val '" + kJogging.string() + "'",
+                           "' --group val '" + kJogging.string() +
+                           "' --subgroup pair=Jogging_occlusion,Bird2-late",
                        &stderr_);
   }
   static void TearDownTestSuite() { fs::remove_all(tempRoot()); }
@@ -316,6 +318,7 @@ class BenchGroups : public ::testing::Test {
   static std::string stderr_;
   const std::vector<std::string> dev_ = {"Bird2", "Bird2-late"};
   const std::vector<std::string> val_ = {"Jogging_occlusion"};
+  const std::vector<std::string> pair_ = {"Bird2-late", "Jogging_occlusion"};
 };
 fs::path BenchGroups::out_;
 int BenchGroups::status_ = -1;
@@ -329,8 +332,9 @@ TEST_F(BenchGroups, EveryGroupHasItsRowsAndAllIsTheMeanOverEverySequence) {
   ASSERT_GE(t.header.size(), 3u);
   EXPECT_EQ(t.header[0], "group");
   EXPECT_EQ(t.header[1], "sequence");
-  // 3 sequences and 3 ALL rows (dev, val, all) for each of the 5 entries.
-  ASSERT_EQ(t.rows.size(), 6 * kGroupEntries.size());
+  // 3 sequences, each once under its --group, and 4 ALL rows (dev, val, pair, all) for each
+  // of the 5 entries.
+  ASSERT_EQ(t.rows.size(), 7 * kGroupEntries.size());
   const std::vector<std::string> all_seqs = {"Bird2", "Bird2-late", "Jogging_occlusion"};
   for (const std::string& e : kGroupEntries) {
     for (const std::string& seq : dev_) ASSERT_FALSE(t.find("dev", seq, e).empty()) << seq << e;
@@ -340,7 +344,7 @@ TEST_F(BenchGroups, EveryGroupHasItsRowsAndAllIsTheMeanOverEverySequence) {
     const struct {
       const char* group;
       std::vector<std::string> seqs;
-    } groups[] = {{"dev", dev_}, {"val", val_}, {"all", all_seqs}};
+    } groups[] = {{"dev", dev_}, {"val", val_}, {"pair", pair_}, {"all", all_seqs}};
     for (const auto& g : groups) {
       const auto all = t.find(g.group, "ALL", e);
       ASSERT_FALSE(all.empty()) << g.group << " " << e;
@@ -371,13 +375,30 @@ TEST_F(BenchGroups, EveryGroupHasItsRowsAndAllIsTheMeanOverEverySequence) {
   for (const char* needle :
        {"### dev (2 sequences)", "### val (1 sequence)", "### All (3 sequences)",
         "](benchmark/success_dev.png)", "](benchmark/precision_val.png)",
-        "](benchmark/success.png)", "| Groups | dev: Bird2, Bird2-late; val: Jogging_occlusion.",
-        "| Bird2-late | dev | 30 |", "| **Mean dev** |", "| **Mean val** |", "| **Mean all** |",
-        "| **All frames dev** |"}) {
+        "](benchmark/success.png)",
+        "| Groups | dev: Bird2, Bird2-late; val: Jogging_occlusion; pair: Bird2-late, "
+        "Jogging_occlusion.",
+        "stays in its group too and counts once in All", "### pair (2 sequences)",
+        "](benchmark/success_pair.png)", "| Bird2 | dev | 30 |", "| Bird2-late | dev, pair | 30 |",
+        "| Jogging_occlusion | val, pair | 30 |", "| **Mean dev** |", "| **Mean val** |",
+        "| **Mean pair** |", "| **Mean all** |", "| **All frames dev** |",
+        "| **All frames pair** |"}) {
     EXPECT_NE(report.find(needle), std::string::npos) << needle;
   }
+  // The per-sequence tables list a subgroup's sequences again, in input order, above its mean.
+  const size_t auc_table = report.find("### Success AUC");
+  ASSERT_NE(auc_table, std::string::npos);
+  const size_t mean_val = report.find("| **Mean val** |", auc_table);
+  const size_t late_again = report.find("| Bird2-late |", mean_val);
+  const size_t jogging_again = report.find("| Jogging_occlusion |", mean_val);
+  const size_t mean_pair = report.find("| **Mean pair** |", mean_val);
+  ASSERT_NE(mean_val, std::string::npos);
+  EXPECT_LT(late_again, jogging_again);
+  EXPECT_LT(jogging_again, mean_pair);
+  EXPECT_NE(mean_pair, std::string::npos);
   for (const char* f : {"success.png", "precision.png", "success_dev.png", "precision_dev.png",
-                        "success_val.png", "precision_val.png"}) {
+                        "success_val.png", "precision_val.png", "success_pair.png",
+                        "precision_pair.png"}) {
     EXPECT_TRUE(fs::exists(out_ / "benchmark" / f)) << f;
   }
 }
@@ -398,6 +419,7 @@ TEST_F(BenchGroups, StatusSharesFollowTheRawPerFrameStatus) {
       expectShare(row.at("missed"), c.missed, c.overlapping, seq + " " + e);
       pooled[group].add(c);
       pooled["all"].add(c);
+      if (seq != std::string("Bird2")) pooled["pair"].add(c);
       const std::vector<std::string> lines = readLines(raw);
       ASSERT_EQ(lines.size(), 31u);
       for (size_t i = 2; i < lines.size(); ++i) {
@@ -428,13 +450,13 @@ TEST_F(BenchGroups, SeedGroupAveragesTheEntriesPerGroupAgainstCsrt) {
   ASSERT_EQ(status_, 0) << stderr_;
   const Table t = readTable(out_ / "benchmark" / "results.csv");
   const Table seeds = readTable(out_ / "benchmark" / "seeds.csv");
-  ASSERT_EQ(seeds.rows.size(), 3u);  // dev, val, all
+  ASSERT_EQ(seeds.rows.size(), 4u);  // dev, val, pair, all
   const std::string report = readText(out_ / "BENCHMARK.md");
   const size_t section = report.find("## Over seeds");
   ASSERT_NE(section, std::string::npos);
   EXPECT_NE(report.find("### SHT over seeds 1, 2"), std::string::npos);
   EXPECT_EQ(report.find("**Not seeds alone:**"), std::string::npos);
-  for (const std::string g : {"dev", "val", "all"}) {
+  for (const std::string g : {"dev", "val", "pair", "all"}) {
     const double a = std::stod(t.find(g, "ALL", "SHT").at("auc"));
     const double b = std::stod(t.find(g, "ALL", "SHT-seed2").at("auc"));
     const double csrt = std::stod(t.find(g, "ALL", "CSRT").at("auc"));
@@ -560,6 +582,13 @@ TEST(BenchRefusals, BadInputIsRefusedWithAMessage) {
       {out + "--seed-group SHT=SHT,CSRT" + bird, "'CSRT' is not an SHT entry", 2},
       {out + "--seed-group SHT=SHT,Nope" + bird, "no tracker entry 'Nope'", 2},
       {out + "--seed-group SHT" + bird, "is not BASE=NAME,NAME", 2},
+      {out + "--subgroup x=Bird2" + bird, "--subgroup needs --group", 2},
+      {out + "--group dev" + bird + " --subgroup x=Nope", "--subgroup x: no sequence 'Nope'", 2},
+      {out + "--group dev" + bird + " --subgroup dev=Bird2", "group 'dev' given twice", 2},
+      {out + "--group dev" + bird + " --subgroup all=Bird2", "name 'all' is reserved", 2},
+      {out + "--group dev" + bird + " --subgroup x=Bird2,Bird2", "'Bird2' given twice", 2},
+      {out + "--group dev" + bird + " --subgroup x", "is not NAME=SEQ,SEQ", 2},
+      {out + "--group dev" + bird + " --subgroup x=", "--subgroup x: no sequences", 2},
   };
   for (const Case& c : cases) {
     std::string err;
