@@ -20,6 +20,7 @@ jump_free_distance: 0.3
 jump_max_distance: 0.0
 recovery_share: 0.5
 recovery_frames: 30
+motion_velocity_share: 0.0
 # ---- l2rls
 max_basis: 16
 update_interval: 5
@@ -79,6 +80,7 @@ translation_filter_check_candidates: true
 translation_filter_min_psr: 0.0
 translation_filter_update_psr: 7.0
 translation_filter_padding: 1.5
+translation_filter_min_window: 0.0
 translation_filter_cell: 4
 translation_filter_sigma: 0.1
 translation_filter_lambda: 0.01
@@ -95,6 +97,8 @@ scale_filter_cell: 4
 scale_filter_rate: 0.01
 scale_filter_lambda: 0.01
 scale_filter_interpolate: false
+scale_filter_max_steps: 0
+scale_filter_update_psr: 0.0
 scale_filter_sigma_scale: 0.005
 use_aspect_filter: false
 # ---- status

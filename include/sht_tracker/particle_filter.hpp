@@ -27,4 +27,24 @@ std::vector<AffineState> drawParticlesAround(const AffineState& centre, const Af
 /// parameters (log scale and log aspect for s and a); parameters with σ = 0 are left out.
 double transitionCost(const AffineState& state, const AffineState& centre, const Params& params);
 
+/// A constant-velocity prediction of the target's centre (motion_velocity_share > 0): motion in
+/// pixels, which a search sized from a small target misses when the camera pans. The velocity
+/// is smoothed over the estimates' displacements and forgotten after a lost frame.
+class MotionModel {
+ public:
+  /// Starts at rest at `state` (init).
+  void reset(const AffineState& state);
+  /// `state` with its centre moved by the velocity; `state` itself while the share is 0.
+  AffineState predict(const AffineState& state, const Params& params) const;
+  /// The frame's estimate; `lost`: its status was lost (the velocity is then reset).
+  void observe(const AffineState& estimate, bool lost, const Params& params);
+  double vx() const { return vx_; }
+  double vy() const { return vy_; }
+
+ private:
+  bool have_last_ = false;
+  double last_x_ = 0.0, last_y_ = 0.0;
+  double vx_ = 0.0, vy_ = 0.0;
+};
+
 }  // namespace sht

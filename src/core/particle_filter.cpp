@@ -52,4 +52,32 @@ double transitionCost(const AffineState& x, const AffineState& c, const Params& 
   return cost;
 }
 
+void MotionModel::reset(const AffineState& state) {
+  have_last_ = true;
+  last_x_ = state.cx;
+  last_y_ = state.cy;
+  vx_ = vy_ = 0.0;
+}
+
+AffineState MotionModel::predict(const AffineState& state, const Params& params) const {
+  if (!(params.motion_velocity_share > 0.0)) return state;
+  AffineState out = state;
+  out.cx += vx_;
+  out.cy += vy_;
+  return out;
+}
+
+void MotionModel::observe(const AffineState& estimate, bool lost, const Params& params) {
+  const double share = params.motion_velocity_share;
+  if (lost || !have_last_ || !std::isfinite(estimate.cx) || !std::isfinite(estimate.cy)) {
+    vx_ = vy_ = 0.0;
+  } else {
+    vx_ = share * (estimate.cx - last_x_) + (1.0 - share) * vx_;
+    vy_ = share * (estimate.cy - last_y_) + (1.0 - share) * vy_;
+  }
+  have_last_ = true;
+  last_x_ = estimate.cx;
+  last_y_ = estimate.cy;
+}
+
 }  // namespace sht

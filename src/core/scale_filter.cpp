@@ -236,6 +236,13 @@ double ScaleFilter::detect(const cv::Mat& grey8, const cv::Point2d& centre,
   response_.assign(y.ptr<float>(0), y.ptr<float>(0) + scales_);
   cv::Point best;
   cv::minMaxLoc(y, nullptr, nullptr, nullptr, &best);
+  // scale_filter_max_steps: the peak among the samples within that many steps of 1 only.
+  const int reach = params.scale_filter_max_steps;
+  if (reach > 0 && reach < scales_ / 2) {
+    const int lo = scales_ / 2 - reach;
+    cv::minMaxLoc(y.colRange(lo, scales_ / 2 + reach + 1), nullptr, nullptr, nullptr, &best);
+    best.x += lo;
+  }
   double offset = 0.0;
   if (params.scale_filter_interpolate && best.x > 0 && best.x + 1 < scales_) {
     const double l = response_[best.x - 1], c = response_[best.x], r = response_[best.x + 1];

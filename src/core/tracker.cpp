@@ -354,6 +354,7 @@ TrackResult Tracker::Impl::init(const cv::Mat& image, const AffineState& state) 
   state_ = state;
   mirrored_ = false;
   verdict_ = detail::FilterVerdict();
+  motion_.reset(state_);
 
   Eigen::MatrixXf patch;
   samplePatches(frame_->grey, {state_}, active_.template_size, &patch);
@@ -422,6 +423,7 @@ TrackResult Tracker::Impl::answer(const cv::Mat& image, const detail::SharedFram
     }
   } unshare_guard{this};
   if (!acceptFrame(image, shared, &result)) return result;
+  if (active_.motion_velocity_share > 0.0) state_ = clampToFrame(motion_.predict(state_, active_));
   pool_.resize(active_.threads);
   result.timings_ms["l2rls"] = 0.0;
   result.cpu_timings_ms["l2rls"] = 0.0;
@@ -686,7 +688,9 @@ void Tracker::Impl::updateModels(detail::PendingLearning* what, TrackResult* tim
     if (learn) model_.addTrackedPatch(assessment.patch.col(0), p);
     t0.addTo(&first, "l2rls");
     // Off, a filter was reset by fitShape and is not initialised.
-    if (learn && (scale_filter_.initialised() || aspect_filter_.initialised())) {
+    const bool shape_sure = !(what->have_translation &&
+                              what->translation_psr < p.scale_filter_update_psr);
+    if (learn && shape_sure && (scale_filter_.initialised() || aspect_filter_.initialised())) {
       t0.restart();
       for (ScaleFilter* f : {&scale_filter_, &aspect_filter_}) {
         if (f->initialised()) f->update(frame_->grey8, b.centre, b.size, p, pool());
@@ -728,6 +732,7 @@ void Tracker::Impl::commit(const AffineState& estimate, TrackStatus model_status
   state_ = estimate;
   last_status_ = model_status;
   reported_status_ = result->status;
+  motion_.observe(estimate, result->status == TrackStatus::kLost, active_);
   if (model_status == TrackStatus::kTracking) {
     last_confident_ = estimate;
     frames_since_confident_ = 0;

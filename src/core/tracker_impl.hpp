@@ -14,6 +14,7 @@
 
 #include "sht_tracker/l2rls.hpp"
 #include "sht_tracker/params.hpp"
+#include "sht_tracker/particle_filter.hpp"
 #include "sht_tracker/saliency.hpp"
 #include "sht_tracker/scale_filter.hpp"
 #include "sht_tracker/superpixel_matching.hpp"
@@ -257,6 +258,7 @@ class Tracker::Impl {
   ScaleFilter scale_filter_;                               // use_scale_filter
   ScaleFilter aspect_filter_{ScaleFilter::Axis::kAspect};  // use_aspect_filter
   TranslationFilter translation_filter_;                   // use_translation_filter
+  MotionModel motion_;                                     // motion_velocity_share
   // Set by checkTranslation; the global search's dual local search still reads the previous
   // frame's (it runs before the filter's check).
   detail::FilterVerdict verdict_;

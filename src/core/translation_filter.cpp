@@ -48,6 +48,13 @@ void TranslationFilter::init(const cv::Mat& bgr, const cv::Point2d& centre,
   if (!usable(bgr, centre, size)) return;
   cell_ = params.translation_filter_cell;
   padding_ = params.translation_filter_padding;
+  // A small target's window is widened to translation_filter_min_window pixels: it moves as
+  // many pixels a frame as a large one (a panning camera), not as many target sizes.
+  const double side = std::sqrt(size.width * size.height);
+  if (params.translation_filter_min_window > 0.0 && side > 0.0 &&
+      side * (1.0 + padding_) < params.translation_filter_min_window) {
+    padding_ = params.translation_filter_min_window / side - 1.0;
+  }
   const double ww = size.width * (1.0 + padding_);
   const double wh = size.height * (1.0 + padding_);
   const double m = kModelSide / std::sqrt(ww * wh);

@@ -273,3 +273,47 @@ TEST(ParticleFilter, DrawAroundKeepsTheShareAroundTheOtherCentre) {
   EXPECT_EQ(all[0].cx, o.cx);
   EXPECT_EQ(std::count(origin.begin(), origin.end(), 1), 600);
 }
+
+// The constant-velocity prediction (motion_velocity_share): off, the state itself; on, the
+// smoothed displacement of the estimates, forgotten after a lost frame.
+TEST(ParticleFilter, MotionModelPredictsTheSmoothedDisplacement) {
+  sht::Params p;
+  sht::AffineState s;
+  s.cx = 100;
+  s.cy = 50;
+  sht::MotionModel m;
+  m.reset(s);
+  for (int k = 1; k <= 3; ++k) {  // 10 px a frame right, 4 px up
+    s.cx += 10;
+    s.cy -= 4;
+    m.observe(s, false, p);
+  }
+  // Off (the default): the prediction is the state, whatever was observed.
+  const sht::AffineState off = m.predict(s, p);
+  EXPECT_EQ(off.cx, s.cx);
+  EXPECT_EQ(off.cy, s.cy);
+  p.motion_velocity_share = 0.5;
+  m.reset(s);
+  m.observe(s, false, p);  // at rest
+  for (int k = 1; k <= 20; ++k) {
+    s.cx += 10;
+    s.cy -= 4;
+    m.observe(s, false, p);
+    if (k == 1) {  // half of the first displacement
+      EXPECT_NEAR(m.vx(), 5.0, 1e-12);
+      EXPECT_NEAR(m.vy(), -2.0, 1e-12);
+    }
+  }
+  const sht::AffineState on = m.predict(s, p);
+  EXPECT_NEAR(on.cx - s.cx, 10.0, 1e-4);
+  EXPECT_NEAR(on.cy - s.cy, -4.0, 1e-4);
+  EXPECT_EQ(on.scale, s.scale);
+  // A lost frame: at rest again, and the next displacement counts from the lost estimate.
+  s.cx += 300;
+  m.observe(s, true, p);
+  EXPECT_EQ(m.vx(), 0.0);
+  EXPECT_EQ(m.vy(), 0.0);
+  s.cx += 6;
+  m.observe(s, false, p);
+  EXPECT_NEAR(m.vx(), 3.0, 1e-12);
+}

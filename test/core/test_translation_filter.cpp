@@ -240,6 +240,41 @@ TEST(TranslationFilter, FollowsAShiftForOtherBoxesAndParameters) {
 
 // 3. relativeResponseAt: the response, bilinear between cells, over the peak value; 1 at the
 // peak, low away from it, min/peak outside the window, 0 without a response.
+// 2c. A small box moved further than its window reaches (translation_filter_min_window): a
+// 16×16 target shifted by 28 px lies outside the window of 2.5 × 16 = 40 px; with a window of at
+// least 128 px the peak follows it.
+TEST(TranslationFilter, MinWindowFollowsAShiftBeyondTheBoxWindow) {
+  const cv::Rect target(152, 152, 16, 16);
+  const cv::Point2d centre(159.5, 159.5);
+  const cv::Size2d size(16, 16);
+  const cv::Point2d t(28, -10);
+  sht::Params p = smallLambda();
+  const cv::Mat frame = scene(11, target, 3, 0.8);
+  sht::TranslationFilter narrow, wide;
+  narrow.init(frame, centre, size, p);
+  sht::Params q = p;
+  q.translation_filter_min_window = 128;
+  wide.init(frame, centre, size, q);
+  ASSERT_TRUE(narrow.initialised());
+  ASSERT_TRUE(wide.initialised());
+  const cv::Mat moved = shifted(frame, t);
+  ASSERT_TRUE(narrow.detect(moved, centre, size, p));
+  ASSERT_TRUE(wide.detect(moved, centre, size, q));
+  EXPECT_GT(distance(narrow.peak(), centre + t), 10.0) << narrow.peak();
+  EXPECT_LT(distance(wide.peak(), centre + t), 2.0) << wide.peak();
+  EXPECT_GT(wide.psr(), 10.0);
+  // Large targets keep their window: 0 and a floor below the box window train the same filter.
+  sht::TranslationFilter a, b;
+  sht::Params r = p;
+  r.translation_filter_min_window = 100;  // the 60 px box's window is 150 px
+  a.init(frame, kCentre, kSize, p);
+  b.init(frame, kCentre, kSize, r);
+  ASSERT_TRUE(a.detect(moved, kCentre, kSize, p));
+  ASSERT_TRUE(b.detect(moved, kCentre, kSize, r));
+  EXPECT_EQ(a.peak(), b.peak());
+  EXPECT_EQ(a.psr(), b.psr());
+}
+
 TEST(TranslationFilter, RelativeResponseAtIsTheResponseOverThePeak) {
   const sht::Params p = smallLambda();
   const cv::Mat frame = scene(9);
