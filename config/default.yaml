@@ -20,7 +20,7 @@ jump_free_distance: 0.3
 jump_max_distance: 0.0
 recovery_share: 0.5
 recovery_frames: 30
-motion_velocity_share: 0.0
+motion_velocity_share: 0.3
 # ---- l2rls
 max_basis: 16
 update_interval: 5
@@ -104,5 +104,5 @@ use_aspect_filter: false
 # ---- status
 low_confidence_threshold: 0.35
 lost_threshold: 0.15
-status_low_psr: 8.0
+status_low_psr: 7.25
 status_lost_psr: 0.0

@@ -20,3 +20,5 @@ motion_prior_weight: 0.15
 # (docs/ACCURACY.md, "A mirror hypothesis").
 use_mirror: true
 use_translation_filter: false
+# No constant-velocity prediction (motion_velocity_share, set for the full SHT).
+motion_velocity_share: 0.0

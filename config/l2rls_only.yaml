@@ -13,3 +13,5 @@ motion_prior_weight: 0.15
 # search): the L2-RLS figures stay those of issue 2.
 jump_penalty: 0.0
 use_translation_filter: false
+# No constant-velocity prediction (motion_velocity_share, set for the full SHT).
+motion_velocity_share: 0.0

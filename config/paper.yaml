@@ -20,7 +20,9 @@
 #   refine_guard           false  the refined state is output without checking its cost
 #   use_translation_filter false  no correlation filter of the target against its surroundings
 #   saliency_size          200    the paper's 200×200 saliency frame (the default is 128)
-# The last three and use_aspect_filter are already off by default; they are listed so that this
+#   motion_velocity_share  0      a random walk around the last estimate, as the paper (no
+#                                 constant-velocity prediction of the centre)
+# use_mirror, dual_local_search and use_aspect_filter are already off by default; they are listed so that this
 # file stays the paper's if a default changes.
 # Kept: every value the paper leaves open or tuned per sequence, as one set for all sequences
 # (sigma_x/y 8 rather than IVT's 4, tau_low, update_min_confidence, motion_prior_weight,
@@ -41,3 +43,4 @@ refine_mask_occlusion: false
 refine_guard: false
 use_translation_filter: false
 saliency_size: 200
+motion_velocity_share: 0.0

@@ -15,3 +15,5 @@ motion_prior_weight: 0.15
 # The mirror hypothesis with the jump penalty at its default, as config/global_search_only.yaml.
 use_mirror: true
 use_translation_filter: false
+# No constant-velocity prediction, as config/global_search_only.yaml.
+motion_velocity_share: 0.0

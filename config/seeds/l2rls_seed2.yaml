@@ -12,3 +12,5 @@ motion_prior_weight: 0.15
 # No jump penalty, as config/l2rls_only.yaml.
 jump_penalty: 0.0
 use_translation_filter: false
+# No constant-velocity prediction, as config/l2rls_only.yaml.
+motion_velocity_share: 0.0

@@ -649,6 +649,7 @@ TEST(BenchConfigs, EveryParameterFileOfTheScriptLoads) {
   EXPECT_EQ(paper.jump_penalty, 0.0);
   EXPECT_EQ(paper.candidate_samples, 1);
   EXPECT_EQ(paper.saliency_size, 200);  // the paper's saliency frame, not the default's
+  EXPECT_EQ(paper.motion_velocity_share, 0.0);  // a random walk, as the paper
   // The paper's three stages stay on.
   EXPECT_TRUE(paper.use_global_search);
   EXPECT_TRUE(paper.use_superpixel_matching);

@@ -278,6 +278,7 @@ TEST(ParticleFilter, DrawAroundKeepsTheShareAroundTheOtherCentre) {
 // smoothed displacement of the estimates, forgotten after a lost frame.
 TEST(ParticleFilter, MotionModelPredictsTheSmoothedDisplacement) {
   sht::Params p;
+  p.motion_velocity_share = 0.0;
   sht::AffineState s;
   s.cx = 100;
   s.cy = 50;
@@ -288,7 +289,7 @@ TEST(ParticleFilter, MotionModelPredictsTheSmoothedDisplacement) {
     s.cy -= 4;
     m.observe(s, false, p);
   }
-  // Off (the default): the prediction is the state, whatever was observed.
+  // Off: the prediction is the state, whatever was observed.
   const sht::AffineState off = m.predict(s, p);
   EXPECT_EQ(off.cx, s.cx);
   EXPECT_EQ(off.cy, s.cy);
