@@ -79,8 +79,11 @@ void Tracker::Impl::updateModels(detail::PendingLearning* what, TrackResult* tim
     StageTimer t0;
     if (learn) model_.addTrackedPatch(assessment.patch.col(0), p);
     t0.addTo(&first, "l2rls");
-    // Off, a filter was reset by syncModels and is not initialised.
-    if (learn && (scale_filter_.initialised() || aspect_filter_.initialised())) {
+    // Off, a filter was reset by syncModels and is not initialised. With
+    // scale_filter_update_psr they learn only while the translation filter's peak stands out.
+    const bool shape_sure =
+        !(what->have_translation && what->translation_psr < p.scale_filter_update_psr);
+    if (learn && shape_sure && (scale_filter_.initialised() || aspect_filter_.initialised())) {
       t0.restart();
       for (ScaleFilter* f : {&scale_filter_, &aspect_filter_}) {
         if (f->initialised()) f->update(frame_->grey8, b.centre, b.size, p, pool());

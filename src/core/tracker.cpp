@@ -346,6 +346,7 @@ TrackResult Tracker::Impl::init(const cv::Mat& image, const AffineState& state) 
   state_ = state;
   mirrored_ = false;
   last_verdict_ = detail::FilterVerdict();
+  motion_.reset(state_);
 
   Eigen::MatrixXf patch;
   samplePatches(frame_->grey, {state_}, active_.template_size, &patch);
@@ -399,6 +400,7 @@ TrackResult Tracker::Impl::answer(const cv::Mat& image, const detail::SharedFram
     }
   } unshare_guard{this};
   if (!acceptFrame(image, shared, &result)) return result;
+  if (active_.motion_velocity_share > 0.0) state_ = clampToFrame(motion_.predict(state_, active_));
   pool_.resize(active_.threads);
   result.timings_ms["l2rls"] = 0.0;
   result.cpu_timings_ms["l2rls"] = 0.0;
@@ -641,6 +643,7 @@ void Tracker::Impl::commit(const AffineState& estimate, TrackStatus model_status
   result->search_case = plan.search_case;
   last_status_ = model_status;
   reported_status_ = result->status;
+  motion_.observe(estimate, result->status == TrackStatus::kLost, active_);
   if (model_status == TrackStatus::kTracking) {
     last_confident_ = estimate;
     frames_since_confident_ = 0;

@@ -16,6 +16,7 @@
 
 #include "sht_tracker/l2rls.hpp"
 #include "sht_tracker/params.hpp"
+#include "sht_tracker/particle_filter.hpp"
 #include "sht_tracker/saliency.hpp"
 #include "sht_tracker/scale_filter.hpp"
 #include "sht_tracker/superpixel_matching.hpp"
@@ -314,6 +315,7 @@ class Tracker::Impl {
   ScaleFilter scale_filter_;                               // use_scale_filter
   ScaleFilter aspect_filter_{ScaleFilter::Axis::kAspect};  // use_aspect_filter
   TranslationFilter translation_filter_;                   // use_translation_filter
+  MotionModel motion_;                                     // motion_velocity_share
   // The last answered frame's verdict (SearchPlan::verdict), the next plan's first one.
   detail::FilterVerdict last_verdict_;
   TrackStatus last_status_ = TrackStatus::kNoTarget;      // from the L2-RLS confidence alone
