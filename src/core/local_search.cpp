@@ -272,7 +272,8 @@ AffineState Tracker::Impl::refine(const detail::ParticleCloud& cloud, const Eige
   const AffineState combined = clampToFrame(combineStates(states, refined.alpha));
   if (p.refine_guard) {
     // The combined state's own patch, by the particles' cost without the jump penalty: a
-    // combination from the penalised cloud passes a little more easily (docs/ACCURACY.md).
+    // combination from the penalised cloud passes a little more easily (measured against the
+    // guard with it: docs/ACCURACY.md#refine_guard).
     const L2RlsScores s = scoreState(combined, mirrored);
     const detail::StateCost c =
         stateCost(combined, s.error(0), *cloud.drawn_around[static_cast<size_t>(order[0])],
