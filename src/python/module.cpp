@@ -288,13 +288,40 @@ void keepFrame(py::object* held, bool pending, bool answered, const py::object& 
   }
 }
 
-/// sht::Tracker with its frame kept alive between answer() and learn(). One call at a time: a
-/// second Python thread calling the same tracker waits on `mutex_` (taken with the GIL released).
-class PyTracker {
- public:
-  explicit PyTracker(py::handle params) : tracker_(applyParams(sht::Params(), params)) {}
+/// A core object (sht::Tracker or sht::MultiTracker) for Python: one call at a time (a second
+/// Python thread calling the same object waits on `mutex_`, taken with the GIL released), and
+/// the frame an answer() read kept alive until its learn() has run.
+template <typename Core>
+class Guarded {
+ protected:
+  explicit Guarded(py::handle params) : core_(applyParams(sht::Params(), params)) {}
 
-  sht::TrackResult init(py::handle image, py::handle box) {
+  // Runs `f` on the core with the GIL released and the lock held; true when a learn is pending
+  // after it.
+  template <typename F>
+  bool run(F&& f) {
+    py::gil_scoped_release release;
+    std::lock_guard<std::mutex> lock(mutex_);
+    f();
+    return core_.learningPending();
+  }
+  // A call that gives the core no frame to learn from later.
+  template <typename F>
+  void call(F&& f) {
+    keepFrame(&held_, run(std::forward<F>(f)), false, py::object());
+  }
+  // An answer: the core reads `f`'s pixels until learn() when `answered(result)`.
+  template <typename R, typename F, typename A>
+  R answerWith(const Frame& f, F&& answer, A&& answered) {
+    R r;
+    const bool pending = run([&] { r = answer(); });
+    keepFrame(&held_, pending, answered(r), f.owner);
+    return r;
+  }
+  // init(box or state) by `init(mat, rect)` / `init(mat, state)`; a refused box or frame gives
+  // the core's answer to an empty frame or a NaN box, with the module's reason.
+  template <typename I>
+  sht::TrackResult initWith(py::handle image, py::handle box, I&& init) {
     cv::Rect2d rect;
     sht::AffineState state;
     bool is_state = false;
@@ -302,55 +329,84 @@ class PyTracker {
     const bool box_ok = toBox(box, &rect, &state, &is_state, &error);
     Frame f = toFrame(image);
     sht::TrackResult r;
-    const bool pending =
-        run([&] { r = is_state ? tracker_.init(f.mat, state) : tracker_.init(f.mat, rect); });
-    keepFrame(&held_, pending, false, py::object());
+    call([&] { r = is_state ? init(f.mat, state) : init(f.mat, rect); });
     refused(box_ok ? f.error : error, &r);
     return r;
+  }
+  // setParams over the parameters `current` reads from the core.
+  template <typename C>
+  void setParamsFrom(py::handle params, C&& current) {
+    sht::Params p = read(current);
+    p = applyParams(p, params);
+    std::string error;
+    bool ok = false;
+    call([&] { ok = core_.setParams(p, &error); });
+    if (!ok) throw py::value_error(error);
+  }
+  // A quick read of the core under the lock (the GIL held).
+  template <typename G>
+  auto read(G&& g) -> decltype(g(std::declval<Core&>())) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return g(core_);
+  }
+
+ public:
+  // learn(), its timings added to `timings` (may be null).
+  template <typename T>
+  void learnInto(T* timings) {
+    call([&] { core_.learn(timings); });
+  }
+  bool learningPending() {
+    return read([](Core& c) { return c.learningPending(); });
+  }
+  py::dict params() {
+    return read([](Core& c) { return paramsDict(c.params()); });
+  }
+
+ protected:
+  // Declared first, destroyed last: the frame an answer() read, until its learn() has run.
+  py::object held_;
+  std::mutex mutex_;
+  Core core_;
+};
+
+/// sht::Tracker for Python (Guarded).
+class PyTracker : public Guarded<sht::Tracker> {
+ public:
+  explicit PyTracker(py::handle params) : Guarded(params) {}
+
+  sht::TrackResult init(py::handle image, py::handle box) {
+    return initWith(image, box, [this](const cv::Mat& m, const auto& at) {
+      return core_.init(m, at);
+    });
   }
 
   sht::TrackResult update(py::handle image) {
     Frame f = toFrame(image);
     sht::TrackResult r;
-    const bool pending = run([&] { r = tracker_.update(f.mat); });
-    keepFrame(&held_, pending, false, py::object());
+    call([&] { r = core_.update(f.mat); });
     refused(f.error, &r);
     return r;
   }
 
   sht::TrackResult answer(py::handle image) {
     Frame f = toFrame(image);
-    sht::TrackResult r;
-    const bool pending = run([&] { r = tracker_.answer(f.mat); });
-    // The core reads this frame's pixels until learn(): keep the array (or its copy).
-    keepFrame(&held_, pending, r.ok, f.owner);
+    sht::TrackResult r = answerWith<sht::TrackResult>(
+        f, [&] { return core_.answer(f.mat); }, [](const sht::TrackResult& t) { return t.ok; });
     refused(f.error, &r);
     return r;
   }
 
   void learn(py::object result) {
-    sht::TrackResult* timings = result.is_none() ? nullptr : result.cast<sht::TrackResult*>();
-    const bool pending = run([&] { tracker_.learn(timings); });
-    keepFrame(&held_, pending, false, py::object());
+    learnInto(result.is_none() ? nullptr : result.cast<sht::TrackResult*>());
   }
 
   void stop() {
-    const bool pending = run([&] { tracker_.stop(); });
-    keepFrame(&held_, pending, false, py::object());
+    call([&] { core_.stop(); });
   }
 
   void setParams(py::handle params) {
-    sht::Params p;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      p = tracker_.pendingParams();
-    }
-    p = applyParams(p, params);
-    std::string error;
-    bool ok = false;
-    const bool pending = run([&] { ok = tracker_.setParams(p, &error); });
-    keepFrame(&held_, pending, false, py::object());
-    if (!ok) throw py::value_error(error);
+    setParamsFrom(params, [](sht::Tracker& t) { return t.pendingParams(); });
   }
 
   double confidenceAt(py::handle image, py::handle box) {
@@ -366,56 +422,28 @@ class PyTracker {
     {
       py::gil_scoped_release release;
       std::lock_guard<std::mutex> lock(mutex_);
-      tracking = tracker_.tracking();
-      c = is_state ? tracker_.confidenceAt(f.mat, state, &error)
-                   : tracker_.confidenceAt(f.mat, rect, &error);
+      tracking = core_.tracking();
+      c = is_state ? core_.confidenceAt(f.mat, state, &error)
+                   : core_.confidenceAt(f.mat, rect, &error);
     }
     // NaN when not tracking, as in C++; a frame or box the core refuses raises, as here.
     if (tracking && !error.empty()) throw py::value_error(error);
     return c;
   }
 
-  py::dict params() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return paramsDict(tracker_.params());
-  }
   py::dict pendingParams() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return paramsDict(tracker_.pendingParams());
+    return read([](sht::Tracker& t) { return paramsDict(t.pendingParams()); });
   }
   bool tracking() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return tracker_.tracking();
-  }
-  bool learningPending() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return tracker_.learningPending();
+    return read([](sht::Tracker& t) { return t.tracking(); });
   }
   sht::AffineState state() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return tracker_.state();
+    return read([](sht::Tracker& t) { return t.state(); });
   }
   py::tuple frameSize() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const cv::Size s = tracker_.frameSize();
+    const cv::Size s = read([](sht::Tracker& t) { return t.frameSize(); });
     return py::make_tuple(s.width, s.height);
   }
-
- private:
-  // Runs `f` on the core with the GIL released and this object's lock held; true when a learn
-  // is pending after it.
-  template <typename F>
-  bool run(F&& f) {
-    py::gil_scoped_release release;
-    std::lock_guard<std::mutex> lock(mutex_);
-    f();
-    return tracker_.learningPending();
-  }
-
-  // Declared first, destroyed last: the frame an answer() read, until its learn() has run.
-  py::object held_;
-  std::mutex mutex_;
-  sht::Tracker tracker_;
 };
 
 bool anyOk(const sht::MultiTrackResult& m) {
@@ -430,128 +458,82 @@ std::vector<int> toIds(py::handle ids) {
   return ids.cast<std::vector<int>>();
 }
 
-/// sht::MultiTracker, kept as PyTracker keeps its Tracker.
-class PyMultiTracker {
+/// sht::MultiTracker for Python (Guarded).
+class PyMultiTracker : public Guarded<sht::MultiTracker> {
  public:
-  explicit PyMultiTracker(py::handle params) : multi_(applyParams(sht::Params(), params)) {}
+  explicit PyMultiTracker(py::handle params) : Guarded(params) {}
 
   sht::TrackResult init(int id, py::handle image, py::handle box) {
-    cv::Rect2d rect;
-    sht::AffineState state;
-    bool is_state = false;
-    std::string error;
-    const bool box_ok = toBox(box, &rect, &state, &is_state, &error);
-    Frame f = toFrame(image);
-    sht::TrackResult r;
-    const bool pending =
-        run([&] { r = is_state ? multi_.init(id, f.mat, state) : multi_.init(id, f.mat, rect); });
-    keepFrame(&held_, pending, false, py::object());
-    refused(box_ok ? f.error : error, &r);
-    return r;
+    return initWith(image, box, [this, id](const cv::Mat& m, const auto& at) {
+      return core_.init(id, m, at);
+    });
   }
 
   bool remove(int id) {
     py::gil_scoped_release release;
     std::lock_guard<std::mutex> lock(mutex_);
-    return multi_.remove(id);
+    return core_.remove(id);
   }
   void clear() {
     py::gil_scoped_release release;
     std::lock_guard<std::mutex> lock(mutex_);
-    multi_.clear();
+    core_.clear();
   }
 
   sht::MultiTrackResult update(py::handle image, py::handle ids) {
-    Frame f = toFrame(image);
-    const std::vector<int> which = toIds(ids);
-    sht::MultiTrackResult m;
-    std::vector<int> known;  // the targets there were: the others keep the core's "unknown id"
-    const bool pending = run([&] {
-      m = ids.is_none() ? multi_.update(f.mat) : multi_.update(f.mat, which);
-      known = multi_.ids();
-    });
-    keepFrame(&held_, pending, false, py::object());
-    refusedAll(f.error, known, &m);
-    return m;
+    return track(image, ids, false);
   }
-
   sht::MultiTrackResult answer(py::handle image, py::handle ids) {
-    Frame f = toFrame(image);
-    const std::vector<int> which = toIds(ids);
-    sht::MultiTrackResult m;
-    std::vector<int> known;  // the targets there were: the others keep the core's "unknown id"
-    const bool pending = run([&] {
-      m = ids.is_none() ? multi_.answer(f.mat) : multi_.answer(f.mat, which);
-      known = multi_.ids();
-    });
-    // The core reads this frame's pixels until learn(): keep the array (or its copy).
-    keepFrame(&held_, pending, anyOk(m), f.owner);
-    refusedAll(f.error, known, &m);
-    return m;
+    return track(image, ids, true);
   }
 
   void learn(py::object result) {
-    sht::MultiTrackResult* timings =
-        result.is_none() ? nullptr : result.cast<sht::MultiTrackResult*>();
-    const bool pending = run([&] { multi_.learn(timings); });
-    keepFrame(&held_, pending, false, py::object());
+    learnInto(result.is_none() ? nullptr : result.cast<sht::MultiTrackResult*>());
   }
 
   void setParams(py::handle params) {
-    sht::Params p;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      p = multi_.params();
-    }
-    p = applyParams(p, params);
-    std::string error;
-    bool ok = false;
-    const bool pending = run([&] { ok = multi_.setParams(p, &error); });
-    keepFrame(&held_, pending, false, py::object());
-    if (!ok) throw py::value_error(error);
+    setParamsFrom(params, [](sht::MultiTracker& m) { return m.params(); });
   }
 
-  py::dict params() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return paramsDict(multi_.params());
-  }
   bool has(int id) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return multi_.has(id);
+    return read([id](sht::MultiTracker& m) { return m.has(id); });
   }
   std::vector<int> ids() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return multi_.ids();
+    return read([](sht::MultiTracker& m) { return m.ids(); });
   }
   size_t size() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return multi_.size();
-  }
-  bool learningPending() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return multi_.learningPending();
+    return read([](sht::MultiTracker& m) { return m.size(); });
   }
   py::object state(int id) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const sht::Tracker* t = multi_.target(id);
+    const sht::Tracker* t = core_.target(id);
     if (!t) return py::none();
     return py::cast(t->state());
   }
 
  private:
-  // Runs `f` on the core with the GIL released and this object's lock held; true when a learn
-  // is pending after it.
-  template <typename F>
-  bool run(F&& f) {
-    py::gil_scoped_release release;
-    std::lock_guard<std::mutex> lock(mutex_);
-    f();
-    return multi_.learningPending();
+  // update() or answer() of every target (ids None) or of those named; the targets there were
+  // keep the module's reason for a refused frame, the others the core's "unknown id".
+  sht::MultiTrackResult track(py::handle image, py::handle ids, bool answer_only) {
+    Frame f = toFrame(image);
+    const std::vector<int> which = toIds(ids);
+    std::vector<int> known;
+    auto step = [&] {
+      sht::MultiTrackResult m;
+      if (answer_only) {
+        m = ids.is_none() ? core_.answer(f.mat) : core_.answer(f.mat, which);
+      } else {
+        m = ids.is_none() ? core_.update(f.mat) : core_.update(f.mat, which);
+      }
+      known = core_.ids();
+      return m;
+    };
+    // An update leaves nothing pending; an answer's frame is kept until learn().
+    sht::MultiTrackResult m = answerWith<sht::MultiTrackResult>(
+        f, step, [answer_only](const sht::MultiTrackResult& r) { return answer_only && anyOk(r); });
+    refusedAll(f.error, known, &m);
+    return m;
   }
-
-  py::object held_;  // as PyTracker's
-  std::mutex mutex_;
-  sht::MultiTracker multi_;
 };
 
 py::tuple boxTuple(const cv::Rect2d& b) { return py::make_tuple(b.x, b.y, b.width, b.height); }

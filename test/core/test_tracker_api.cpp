@@ -182,6 +182,7 @@ TEST(WarmUp, RunsOnceAndChangesNoLaterTrack) {
 // and histogramTemplate(), a const reader, shows it before the pending learning runs.
 TEST(ModelLifeCycle, ASwitchedOffModelStartsAfreshFromTheLastEstimate) {
   sht::Params p = cheap();
+  p.motion_velocity_share = 0.0;  // the frame's search then starts at state() itself
   sht::Tracker tracker(p);
   ASSERT_TRUE(tracker.init(scene(1), kBox).ok);
   const std::vector<float> at_init = tracker.histogramTemplate();
