@@ -176,7 +176,7 @@ detail::StateCost Tracker::Impl::stateCost(const AffineState& s, double error,
   detail::StateCost c;
   c.map = error / p.likelihood_scale +
           p.motion_prior_weight * transitionCost(s, drawn_around, p);
-  if (verdict.sure) c.filter = translationCost(s, verdict);
+  c.filter = translationCost(s, verdict);  // 0 unless the verdict is sure
   if (penalised && p.jump_penalty > 0.0) {
     const double width = state_.scale * p.template_size;
     const double d = std::hypot(s.cx - state_.cx, s.cy - state_.cy) / width;

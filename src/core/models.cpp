@@ -1,7 +1,7 @@
 // The models' life cycle in one place: which models a parameter switches on and off, how each
 // is trained, reset and brought in line with the parameters, and the updates of Tracker::learn
 // (paper Algorithm 2, lines 22-25, with this package's filters). A new model or cue is added to
-// switchableModels() and, if it learns from the estimate, to updateModels().
+// switchable() and, if it learns from the estimate, to updateModels().
 #include <array>
 
 #include "sht_tracker/warp.hpp"
